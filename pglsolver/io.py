@@ -1,0 +1,184 @@
+"""File conventions: run files, label files and cubes on netCDF4, always written atomically.
+
+A run file holds the final field ``psi_re``, ``psi_im`` on dims ``(y, x)`` (netCDF has no portable
+complex type), optional ``rho``, diagnostics on ``time``, optional snapshots on
+``(t_snap, y, x)``, and every parameter as a global attribute. :func:`read_psi` also accepts a
+plain netCDF file holding only ``psi_re``, ``psi_im`` on ``(y, x)`` with coordinates ``x, y``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Mapping
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from pglsolver.errors import RunFileError
+
+CONVENTIONS = "CF-1.10"
+
+FIELD_ATTRS: dict[str, dict[str, str]] = {
+    "psi_re": {"long_name": "real part of the order parameter psi", "units": "1"},
+    "psi_im": {"long_name": "imaginary part of the order parameter psi", "units": "1"},
+    "rho": {"long_name": "layer thickness deviation rho (eq0b)", "units": "1"},
+}
+COORD_ATTRS: dict[str, dict[str, str]] = {
+    "x": {"long_name": "x position (cell centres, periodic)", "units": "1", "axis": "X"},
+    "y": {"long_name": "y position (cell centres, periodic)", "units": "1", "axis": "Y"},
+    "time": {"long_name": "time of diagnostics sample", "units": "1", "axis": "T"},
+    "t_snap": {"long_name": "time of snapshot", "units": "1"},
+}
+DIAG_ATTRS: dict[str, dict[str, str]] = {
+    "mean_abs2": {"long_name": "spatial mean of |psi|^2", "units": "1"},
+    "rate": {"long_name": "relative rate of change ||d_t psi|| / ||psi||", "units": "1"},
+    "frac_plus": {"long_name": "area fraction of the + flat phase", "units": "1"},
+    "frac_minus": {"long_name": "area fraction of the - flat phase", "units": "1"},
+    "mean_locked": {
+        "long_name": "spatial mean of the phase-locked component A = Re(psi exp(-i theta))",
+        "units": "1",
+    },
+}
+
+
+def _attr_value(v: Any) -> Any:
+    """netCDF attributes take numbers and strings only."""
+    if v is None:
+        return "none"
+    if isinstance(v, bool):
+        return int(v)
+    if isinstance(v, (int, float, str, np.integer, np.floating)):
+        return v
+    return str(v)
+
+
+def clean_attrs(attrs: Mapping[str, Any]) -> dict[str, Any]:
+    """Attributes with None/bool/other values converted into netCDF-storable ones."""
+    return {k: _attr_value(v) for k, v in attrs.items()}
+
+
+def history_line(what: str) -> str:
+    """One CF ``history`` entry: ISO timestamp and what made the file."""
+    return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
+
+
+def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | None = None) -> Path:
+    """Write ``ds`` to netCDF4 at ``path`` through a temporary file and ``os.replace``.
+
+    A crash at any moment leaves either the previous file or the complete new one, never a
+    half-written file under ``path``. Float variables are zlib-compressed unless ``encoding``
+    says otherwise.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    enc: dict[str, dict] = {}
+    for name, var in ds.variables.items():
+        if var.dtype.kind == "f" and var.ndim > 0:
+            enc[name] = {"zlib": True, "complevel": 4}
+    for name, e in (encoding or {}).items():
+        enc[name] = {**enc.get(name, {}), **e}
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
+        with open(tmp, "rb") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def grid_coords(Lx: float, Ly: float, Nx: int, Ny: int) -> dict[str, xr.DataArray]:
+    """Cell-centre coordinates of the periodic box, x in [0, Lx), y in [0, Ly)."""
+    x = np.arange(Nx) * (Lx / Nx)
+    y = np.arange(Ny) * (Ly / Ny)
+    return {
+        "x": xr.DataArray(x, dims="x", attrs=COORD_ATTRS["x"]),
+        "y": xr.DataArray(y, dims="y", attrs=COORD_ATTRS["y"]),
+    }
+
+
+def run_dataset(
+    fields: Mapping[str, np.ndarray],
+    box: tuple[float, float],
+    attrs: Mapping[str, Any],
+    diagnostics: Mapping[str, np.ndarray] | None = None,
+    snapshots: Mapping[str, np.ndarray] | None = None,
+) -> xr.Dataset:
+    """Assemble a run file's Dataset.
+
+    ``fields`` maps names (``psi_re``, ``psi_im``, ``rho``) to (Ny, Nx) arrays; ``diagnostics``
+    maps names to 1-D arrays with ``time`` among them; ``snapshots`` maps field names to
+    (n, Ny, Nx) arrays with ``t_snap`` among them.
+    """
+    Ny, Nx = next(iter(fields.values())).shape
+    ds = xr.Dataset(coords=grid_coords(box[0], box[1], Nx, Ny))
+    for name, arr in fields.items():
+        ds[name] = xr.DataArray(np.asarray(arr, dtype=float), dims=("y", "x"),
+                                attrs=FIELD_ATTRS.get(name, {}))  # fmt: skip
+    if diagnostics:
+        ds = ds.assign_coords(time=("time", np.asarray(diagnostics["time"]), COORD_ATTRS["time"]))
+        for name, arr in diagnostics.items():
+            if name != "time":
+                ds[name] = xr.DataArray(np.asarray(arr), dims="time", attrs=DIAG_ATTRS.get(name, {}))
+    if snapshots and len(snapshots.get("t_snap", ())):
+        ds = ds.assign_coords(t_snap=("t_snap", np.asarray(snapshots["t_snap"]),
+                                      COORD_ATTRS["t_snap"]))  # fmt: skip
+        for name, arr in snapshots.items():
+            if name != "t_snap":
+                ds[f"{name}_snap"] = xr.DataArray(
+                    np.asarray(arr), dims=("t_snap", "y", "x"),
+                    attrs={**FIELD_ATTRS.get(name, {}), "long_name": f"snapshots of {name}"},
+                )  # fmt: skip
+    ds.attrs = clean_attrs({"Conventions": CONVENTIONS, **attrs})
+    return ds
+
+
+def _open(path: str | os.PathLike) -> xr.Dataset:
+    path = Path(path)
+    if not path.is_file():
+        raise RunFileError(f"{path}: no such file")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except (OSError, ValueError) as exc:
+        raise RunFileError(f"{path}: not a readable netCDF file ({exc})") from None
+
+
+def read_psi(path: str | os.PathLike) -> tuple[xr.Dataset, np.ndarray, tuple[float, float]]:
+    """Read a run file or a plain psi file: the Dataset, complex ψ (Ny, Nx) and (Lx, Ly).
+
+    The box size comes from the attributes ``Lx, Ly`` when present, else from the (uniform,
+    periodic) coordinates: L = N · Δx. Raises :class:`RunFileError` with the reason otherwise.
+    """
+    ds = _open(path)
+    for name in ("psi_re", "psi_im"):
+        if name not in ds:
+            raise RunFileError(f"{path}: missing variable {name!r} (found {sorted(ds.data_vars)})")
+        if ds[name].dims != ("y", "x"):
+            raise RunFileError(f"{path}: {name} has dims {ds[name].dims}, expected ('y', 'x')")
+    psi = ds["psi_re"].values + 1j * ds["psi_im"].values
+    if not np.all(np.isfinite(psi)):
+        raise RunFileError(f"{path}: psi contains NaN or infinite values")
+    Ny, Nx = psi.shape
+    if "Lx" in ds.attrs and "Ly" in ds.attrs:
+        box = (float(ds.attrs["Lx"]), float(ds.attrs["Ly"]))
+    else:
+        box = []
+        for c, n in (("x", Nx), ("y", Ny)):
+            if c not in ds.coords or n < 2:
+                raise RunFileError(f"{path}: coordinate {c!r} is needed to know the box size")
+            d = np.diff(ds[c].values)
+            if not np.allclose(d, d[0], rtol=1e-6) or d[0] <= 0:
+                raise RunFileError(f"{path}: coordinate {c!r} is not uniform and increasing")
+            box.append(float(d[0] * n))
+        box = tuple(box)
+    return ds, psi, box
