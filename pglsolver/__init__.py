@@ -17,7 +17,7 @@ except PackageNotFoundError:  # running from a source tree that was not installe
 NUMERICS_VERSION = "1"
 
 
-def open_cube(path):  # noqa: ANN001, ANN201 - thin lazy re-export
+def open_cube(path):
     """Open a result cube lazily (dask-backed); see :func:`pglsolver.cube.open_cube`."""
     from pglsolver.cube import open_cube as _open_cube
 

@@ -128,7 +128,9 @@ def run_dataset(
         ds = ds.assign_coords(time=("time", np.asarray(diagnostics["time"]), COORD_ATTRS["time"]))
         for name, arr in diagnostics.items():
             if name != "time":
-                ds[name] = xr.DataArray(np.asarray(arr), dims="time", attrs=DIAG_ATTRS.get(name, {}))
+                ds[name] = xr.DataArray(
+                    np.asarray(arr), dims="time", attrs=DIAG_ATTRS.get(name, {})
+                )
     if snapshots and len(snapshots.get("t_snap", ())):
         ds = ds.assign_coords(t_snap=("t_snap", np.asarray(snapshots["t_snap"]),
                                       COORD_ATTRS["t_snap"]))  # fmt: skip
