@@ -1,0 +1,48 @@
+"""Shared helpers of the theory package: the error class and input checks."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pglsolver.errors import PglError
+
+
+class TheoryError(PglError, ValueError):
+    """Bad input to, or failure of, a theory computation; the message names parameter and value."""
+
+
+def finite_array(name: str, value: object) -> np.ndarray:
+    """``value`` as a float array, or :class:`TheoryError` naming ``name`` if any entry is not finite."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TheoryError(f"{name}={value!r}: not a real number") from exc
+    if not np.all(np.isfinite(arr)):
+        bad = arr[~np.isfinite(arr)].ravel()[0] if arr.ndim else arr
+        raise TheoryError(f"{name}={bad!r}: must be finite")
+    return arr
+
+
+def finite_scalar(name: str, value: object) -> float:
+    """``value`` as a finite float, else :class:`TheoryError` naming ``name``."""
+    arr = finite_array(name, value)
+    if arr.ndim != 0:
+        raise TheoryError(f"{name}={value!r}: must be a scalar")
+    return float(arr)
+
+
+def s_of(omega: float, gamma: float) -> float:
+    """s = sqrt(gamma^2 - omega^2) (eq2a/eq2b); NaN where gamma^2 < omega^2."""
+    d = gamma * gamma - omega * omega
+    return float(np.sqrt(d)) if d >= 0 else float("nan")
+
+
+def require_s_above_one(omega: float, gamma: float) -> float:
+    """s of (omega, gamma), or TheoryError if the flat states (s > 1) do not exist there."""
+    s = s_of(omega, gamma)
+    if not s > 1.0:
+        raise TheoryError(
+            f"gamma={gamma!r}: at omega={omega!r} s = sqrt(gamma^2 - omega^2) = {s:.6g} must exceed"
+            " 1 for the flat states A = +-sqrt(s-1) (and an interface) to exist"
+        )
+    return s
