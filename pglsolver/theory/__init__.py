@@ -14,6 +14,18 @@ from pglsolver.theory.amplitude import (
     line5,
     line6,
 )
+from pglsolver.theory.interface import (
+    Drift,
+    Interface,
+    adjoint_mode,
+    decay_rate,
+    drift,
+    interface_bvp,
+    interface_fd,
+    line7,
+    surface_tension,
+    transverse_spectrum,
+)
 from pglsolver.theory.linear import (
     flat_growth_rate,
     kc2,
@@ -26,12 +38,19 @@ from pglsolver.theory.linear import (
 )
 
 __all__ = [
+    "Drift",
+    "Interface",
     "TheoryError",
+    "adjoint_mode",
     "amplitude_coefficients",
+    "decay_rate",
+    "drift",
     "eta",
     "eta_plus",
     "flat_growth_rate",
     "hexagon_line",
+    "interface_bvp",
+    "interface_fd",
     "kc2",
     "line1",
     "line2",
@@ -39,7 +58,10 @@ __all__ = [
     "line4",
     "line5",
     "line6",
+    "line7",
     "rotation_angle",
     "s_c",
+    "surface_tension",
+    "transverse_spectrum",
     "trivial_growth_rate",
 ]

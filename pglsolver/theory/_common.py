@@ -12,13 +12,13 @@ class TheoryError(PglError, ValueError):
 
 
 def finite_array(name: str, value: object) -> np.ndarray:
-    """``value`` as a float array, or :class:`TheoryError` naming ``name`` if any entry is not finite."""
+    """``value`` as a float array; :class:`TheoryError` naming ``name`` if not all finite."""
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise TheoryError(f"{name}={value!r}: not a real number") from exc
     if not np.all(np.isfinite(arr)):
-        bad = arr[~np.isfinite(arr)].ravel()[0] if arr.ndim else arr
+        bad = float(arr[~np.isfinite(arr)].ravel()[0]) if arr.ndim else float(arr)
         raise TheoryError(f"{name}={bad!r}: must be finite")
     return arr
 

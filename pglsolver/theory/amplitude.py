@@ -6,7 +6,8 @@ obtained by projecting eq2a/eq2b, expanded about A = sqrt(s-1), onto the adjoint
 (1, eta+) (eq13) of the critical mode (1, eta) (eq11).
 
 Projection (our derivation): with U = Psi, V = eta Psi the quadratic terms are
-``Psi^2 (-3a - a eta^2, -2 a eta)`` (a = +-sqrt(s-1)) and the cubic ones ``-(1+eta^2) Psi^2 (U, V)``.
+``Psi^2 (-3a - a eta^2, -2 a eta)`` (a = +-sqrt(s-1)), the cubic ones
+``-(1+eta^2) Psi^2 (U, V)``.
 Hence ``a2 = 2 sqrt(s-1) (2 + (1+eta^2)/(1+eta eta+))`` (coef, up to the overall sign that only
 swaps up/down hexagons) and ``a3 = 1 + eta^2`` per unit of ``Psi^3``'s resonant coefficient, i.e.
 ``a3 = 3 (1 + eta^2)`` in eq14's normalisation. The paper prints ``a3 = 3(1 + eta eta+)``: the
