@@ -165,7 +165,7 @@ class Numerics:
     max_amplitude: float = 1e3
     threads: int = 1
     planner: str = "estimate"
-    contour_points: int = 64
+    contour_points: int = 32
 
     def __post_init__(self) -> None:
         _set(self, "dt", _positive("dt", self.dt))
@@ -265,6 +265,10 @@ class RunSpec:
         for key in ("L", "N"):
             if key not in d and (key + "x" not in d or key + "y" not in d):
                 raise ParameterError(key, None, "is required (or both of its x and y forms)")
+        if "L" in d:  # name the key the user gave, not the derived Lx/Ly
+            _positive("L", d["L"])
+        if "N" in d and (_int("N", d["N"], minimum=8) % 2):
+            raise ParameterError("N", d["N"], "must be even")
         domain = Domain(
             Lx=d.get("Lx", d.get("L")),
             Ly=d.get("Ly", d.get("L")),

@@ -1,0 +1,57 @@
+"""The only module that imports pyFFTW: batched 2-D real transforms with plans made once.
+
+Plans default to ``FFTW_ESTIMATE``, which does not time candidate algorithms, so repeated runs
+give identical results bit for bit; ``measure``/``patient`` planning is opt-in.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyfftw
+
+_FLAGS = {"estimate": "FFTW_ESTIMATE", "measure": "FFTW_MEASURE", "patient": "FFTW_PATIENT"}
+
+
+class RealFFT2:
+    """Forward/backward 2-D real FFTs of ``batch`` fields of shape ``(Ny, Nx)`` at once.
+
+    ``real`` (batch, Ny, Nx) and ``spec`` (batch, Ny, Nx//2+1) are the plans' own aligned arrays:
+    :meth:`forward` maps ``real`` → ``spec`` and :meth:`backward` maps ``spec`` → ``real``
+    *unnormalised* (multiply by :attr:`scale` = 1/(Nx·Ny) to invert) and destroys ``spec``.
+    The hot loops work on these arrays in place; :meth:`rfft`/:meth:`irfft` are the safe,
+    normalised, copying versions.
+    """
+
+    def __init__(self, shape: tuple[int, int], batch: int = 1, threads: int = 1,
+                 planner: str = "estimate") -> None:  # fmt: skip
+        ny, nx = shape
+        flag = _FLAGS[planner]
+        self.real = pyfftw.empty_aligned((batch, ny, nx), dtype="float64")
+        self.spec = pyfftw.empty_aligned((batch, ny, nx // 2 + 1), dtype="complex128")
+        self.real[...] = 0.0
+        self.spec[...] = 0.0
+        self._fwd = pyfftw.FFTW(self.real, self.spec, axes=(1, 2), direction="FFTW_FORWARD",
+                                flags=(flag,), threads=threads)  # fmt: skip
+        self._bwd = pyfftw.FFTW(self.spec, self.real, axes=(1, 2), direction="FFTW_BACKWARD",
+                                flags=(flag, "FFTW_DESTROY_INPUT"), threads=threads)  # fmt: skip
+        self.scale = 1.0 / (nx * ny)
+
+    def forward(self) -> np.ndarray:
+        """``spec`` ← FFT(``real``); returns ``spec``."""
+        self._fwd.execute()
+        return self.spec
+
+    def backward(self) -> np.ndarray:
+        """``real`` ← unnormalised inverse FFT(``spec``) (``spec`` is destroyed); returns ``real``."""
+        self._bwd.execute()
+        return self.real
+
+    def rfft(self, x: np.ndarray) -> np.ndarray:
+        """Copy of the spectrum of ``x`` (batch, Ny, Nx)."""
+        self.real[...] = x
+        return self.forward().copy()
+
+    def irfft(self, xhat: np.ndarray) -> np.ndarray:
+        """Copy of the (normalised) inverse transform of ``xhat`` (batch, Ny, Nx//2+1)."""
+        self.spec[...] = xhat
+        return self.backward() * self.scale

@@ -1,0 +1,105 @@
+"""``pgl run``: one solver run from flags or a YAML file, written to a netCDF run file."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+
+from pglsolver.errors import ParameterError
+from pglsolver.params import INIT_KINDS, MODELS, STEPPERS, W_NORMS, RunSpec
+
+#: (flag, key, type, help). Every RunSpec key has a flag; the key is the YAML name too.
+FLAGS: list[tuple[str, str, type, str]] = [
+    ("--model", "model", str, f"equation: {', '.join(MODELS)} (default pgle)"),
+    ("--omega", "omega", float, "frequency detuning omega (eq1)"),
+    ("--gamma", "gamma", float, "forcing amplitude gamma (gamma0 with the non-local term)"),
+    ("--b", "b", float, "dispersion/diffusion ratio b (eq1)"),
+    ("--q", "q", float, "subharmonic forcing amplitude q (eq_11, default 0)"),
+    ("--Phi", "Phi", float, "subharmonic forcing phase Phi in radians, frame of eq1 (default 0)"),
+    ("--eps", "eps", float, "non-local coupling amplitude epsilon (eq. w, default 0: off)"),
+    ("--r0", "r0", float, "non-local coupling range r0 (eq. w, default 40)"),
+    ("--w-norm", "w_norm", str, f"non-local normalisation: {', '.join(W_NORMS)} (default area)"),
+    ("--delta", "delta", float, "Swift-Hohenberg coefficient delta (sh1)"),
+    ("--zeta", "zeta", float, "density model transport coefficient zeta (eq0b)"),
+    ("--beta", "beta", float, "density model diffusion beta (eq0b)"),
+    ("--rho0", "rho0", float, "density model mean thickness rho0 (default 0)"),
+    ("--L", "L", float, "side of the square box (or --Lx/--Ly)"),
+    ("--Lx", "Lx", float, "box side along x"),
+    ("--Ly", "Ly", float, "box side along y"),
+    ("--N", "N", int, "mesh points per side, even, >= 8 (or --Nx/--Ny)"),
+    ("--Nx", "Nx", int, "mesh points along x"),
+    ("--Ny", "Ny", int, "mesh points along y"),
+    ("--dt", "dt", float, "time step"),
+    ("--t-end", "t_end", float, "final time"),
+    ("--stepper", "stepper", str, f"time stepper: {', '.join(STEPPERS)} (default split)"),
+    ("--diag-every", "diag_every", float, "time between diagnostics samples (default 1)"),
+    ("--steady-tol", "steady_tol", float, "stop once ||d_t psi||/||psi|| < tol (default: off)"),
+    ("--steady-window", "steady_window", float, "time the rate must stay below tol (default 50)"),
+    ("--snapshot-every", "snapshot_every", float, "time between stored snapshots (default off)"),
+    ("--checkpoint-every", "checkpoint_every", float, "time between checkpoints (default off)"),
+    ("--max-amplitude", "max_amplitude", float, "blow-up bound on |psi| (default 1e3)"),
+    ("--threads", "threads", int, "FFTW threads (default 1)"),
+    ("--planner", "planner", str, "FFTW planning: estimate (reproducible), measure, patient"),
+    ("--init", "init", str, f"initial state: {', '.join(INIT_KINDS)} or a run file to continue"),
+    ("--seed", "seed", int, "seed of the initial noise (default 0)"),
+    ("--noise", "noise", float, "amplitude of the initial noise (default 0.01)"),
+    ("--sign", "sign", int, "which flat state, 1 or -1 (default 1)"),
+    ("--radius", "radius", float, "spot radius for --init spot (default 10)"),
+    ("--hex-k", "hex_k", float, "hexagon wavenumber for --init hexagons (default: fastest)"),
+]
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
+    """Register ``pgl run``."""
+    p = subparsers.add_parser(
+        "run",
+        help="solve one parameter point and write a run file",
+        description="Solve eq1 (or sh1, eq0a/eq0b) once. Every parameter is a flag; --config "
+        "reads them from a YAML mapping with the same names (flags win over the file).",
+    )
+    p.add_argument("--config", type=Path, help="YAML file of parameters (keys as flag names "
+                   "with underscores, e.g. t_end)")  # fmt: skip
+    for flag, key, typ, help_ in FLAGS:
+        p.add_argument(flag, dest=key, type=typ, default=None, help=help_)
+    p.add_argument("-o", "--output", type=Path, required=True, help="run file to write (.nc)")
+    p.add_argument("--checkpoint", type=Path, help="checkpoint file (resumed from if present)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar (default: only on a terminal)")  # fmt: skip
+    p.set_defaults(func=main)
+
+
+def load_yaml(path: Path) -> dict:
+    """A YAML mapping of run parameters; ParameterError naming the file otherwise."""
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ParameterError("config", str(path), f"cannot be read ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise ParameterError("config", str(path), f"is not valid YAML ({exc})") from None
+    if not isinstance(data, dict):
+        raise ParameterError("config", str(path), "must hold a mapping of parameter: value")
+    return data
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run and print a one-line summary."""
+    from pglsolver.solver import run
+
+    params = load_yaml(args.config) if args.config else {}
+    params.update({key: getattr(args, key) for _, key, _, _ in FLAGS
+                   if getattr(args, key) is not None})  # fmt: skip
+    spec = RunSpec.from_dict(params)
+    if args.output.suffix != ".nc":
+        raise ParameterError("output", str(args.output), "must end in .nc")
+    ds = run(spec, out=args.output, checkpoint=args.checkpoint, progress=args.progress)
+    a = ds.attrs
+    pars = " ".join(f"{k}={v:g}" for k, v in vars(spec.params).items() if isinstance(v, float))
+    print(
+        f"{args.output}: {spec.model} {pars} mesh={spec.domain.Nx}x{spec.domain.Ny} "
+        f"{spec.numerics.stepper} dt={spec.numerics.dt:g} t={a['t_reached']:g} "
+        f"status={a['status']} <|psi|^2>={float(ds['mean_abs2'][-1]):.4g} "
+        f"wall={a['wall_time']:.2f}s"
+    )
+    return 0
