@@ -22,18 +22,31 @@ class RealFFT2:
     normalised, copying versions.
     """
 
-    def __init__(self, shape: tuple[int, int], batch: int = 1, threads: int = 1,
-                 planner: str = "estimate") -> None:  # fmt: skip
+    def __init__(
+        self, shape: tuple[int, int], batch: int = 1, threads: int = 1, planner: str = "estimate"
+    ) -> None:
         ny, nx = shape
         flag = _FLAGS[planner]
         self.real = pyfftw.empty_aligned((batch, ny, nx), dtype="float64")
         self.spec = pyfftw.empty_aligned((batch, ny, nx // 2 + 1), dtype="complex128")
         self.real[...] = 0.0
         self.spec[...] = 0.0
-        self._fwd = pyfftw.FFTW(self.real, self.spec, axes=(1, 2), direction="FFTW_FORWARD",
-                                flags=(flag,), threads=threads)  # fmt: skip
-        self._bwd = pyfftw.FFTW(self.spec, self.real, axes=(1, 2), direction="FFTW_BACKWARD",
-                                flags=(flag, "FFTW_DESTROY_INPUT"), threads=threads)  # fmt: skip
+        self._fwd = pyfftw.FFTW(
+            self.real,
+            self.spec,
+            axes=(1, 2),
+            direction="FFTW_FORWARD",
+            flags=(flag,),
+            threads=threads,
+        )
+        self._bwd = pyfftw.FFTW(
+            self.spec,
+            self.real,
+            axes=(1, 2),
+            direction="FFTW_BACKWARD",
+            flags=(flag, "FFTW_DESTROY_INPUT"),
+            threads=threads,
+        )
         self.scale = 1.0 / (nx * ny)
 
     def forward(self) -> np.ndarray:
@@ -42,7 +55,7 @@ class RealFFT2:
         return self.spec
 
     def backward(self) -> np.ndarray:
-        """``real`` ← unnormalised inverse FFT(``spec``) (``spec`` is destroyed); returns ``real``."""
+        """``real`` ← unnormalised inverse FFT(``spec``), destroying ``spec``; returns ``real``."""
         self._bwd.execute()
         return self.real
 

@@ -26,8 +26,11 @@ def flat_state(omega: float, gamma: float) -> tuple[float, float]:
     d = gamma**2 - omega**2
     s = math.sqrt(d) if d > 0 else 0.0
     if s <= 1:
-        raise ParameterError("gamma", gamma, f"no flat states: s = sqrt(gamma^2 - omega^2) = "
-                             f"{s:.4g} <= 1 at omega={omega}")  # fmt: skip
+        raise ParameterError(
+            "gamma",
+            gamma,
+            f"no flat states: s = sqrt(gamma^2 - omega^2) = {s:.4g} <= 1 at omega={omega}",
+        )
     return math.sqrt(s - 1), 0.5 * math.atan2(omega, s)
 
 

@@ -122,8 +122,9 @@ def run_dataset(
     Ny, Nx = next(iter(fields.values())).shape
     ds = xr.Dataset(coords=grid_coords(box[0], box[1], Nx, Ny))
     for name, arr in fields.items():
-        ds[name] = xr.DataArray(np.asarray(arr, dtype=float), dims=("y", "x"),
-                                attrs=FIELD_ATTRS.get(name, {}))  # fmt: skip
+        ds[name] = xr.DataArray(
+            np.asarray(arr, dtype=float), dims=("y", "x"), attrs=FIELD_ATTRS.get(name, {})
+        )
     if diagnostics:
         ds = ds.assign_coords(time=("time", np.asarray(diagnostics["time"]), COORD_ATTRS["time"]))
         for name, arr in diagnostics.items():
@@ -132,14 +133,16 @@ def run_dataset(
                     np.asarray(arr), dims="time", attrs=DIAG_ATTRS.get(name, {})
                 )
     if snapshots and len(snapshots.get("t_snap", ())):
-        ds = ds.assign_coords(t_snap=("t_snap", np.asarray(snapshots["t_snap"]),
-                                      COORD_ATTRS["t_snap"]))  # fmt: skip
+        ds = ds.assign_coords(
+            t_snap=("t_snap", np.asarray(snapshots["t_snap"]), COORD_ATTRS["t_snap"])
+        )
         for name, arr in snapshots.items():
             if name != "t_snap":
                 ds[f"{name}_snap"] = xr.DataArray(
-                    np.asarray(arr), dims=("t_snap", "y", "x"),
+                    np.asarray(arr),
+                    dims=("t_snap", "y", "x"),
                     attrs={**FIELD_ATTRS.get(name, {}), "long_name": f"snapshots of {name}"},
-                )  # fmt: skip
+                )
     ds.attrs = clean_attrs({"Conventions": CONVENTIONS, **attrs})
     return ds
 

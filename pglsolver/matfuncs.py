@@ -54,8 +54,9 @@ def _contour(lam: np.ndarray, npts: int) -> tuple[np.ndarray, np.ndarray]:
     z[~split] = zs[~split]
     w[~split] = (zs[~split] - mid[~split]) / (2 * npts)
     if split.any():
-        c = np.concatenate([np.repeat(lam[split, :1], npts, 1), np.repeat(lam[split, 1:], npts, 1)],
-                           axis=1)  # fmt: skip
+        c = np.concatenate(
+            [np.repeat(lam[split, :1], npts, 1), np.repeat(lam[split, 1:], npts, 1)], axis=1
+        )
         r = np.minimum(1.0, half[split] / 2)  # keeps the other pole 4 radii away
         zz = c + r * np.tile(unit, 2)[None, :]
         z[split] = zz
@@ -83,8 +84,11 @@ def block_functions(Z: np.ndarray, funcs: Sequence[ScalarFunc], npts: int = 32) 
     out = []
     for f in funcs:
         g = w * f(z)
-        out.append(np.real(np.array([[np.sum(g * inv[i][j], axis=1) for j in range(2)]
-                                     for i in range(2)])).transpose(2, 0, 1))  # fmt: skip
+        out.append(
+            np.real(
+                np.array([[np.sum(g * inv[i][j], axis=1) for j in range(2)] for i in range(2)])
+            ).transpose(2, 0, 1)
+        )
     return out
 
 

@@ -222,8 +222,14 @@ class InitSpec:
 
 
 _MODEL_PARAMS = {"pgle": PGLEParams, "sh": SHParams, "density": DensityParams}
-_INIT_KEYS = {"init": "kind", "seed": "seed", "noise": "noise", "sign": "sign",
-              "radius": "radius", "hex_k": "hex_k"}  # fmt: skip
+_INIT_KEYS = {
+    "init": "kind",
+    "seed": "seed",
+    "noise": "noise",
+    "sign": "sign",
+    "radius": "radius",
+    "hex_k": "hex_k",
+}
 
 
 @dataclass(frozen=True)

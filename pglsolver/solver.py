@@ -98,8 +98,13 @@ class Progress:
             self.bar.update(step - self.last)
             self.bar.set_postfix(t=f"{step * self.dt:.4g}", rate=f"{diag['rate']:.2e}")
         elif step >= self.next_log:
-            log.info("t=%.6g (%d%%) rate=%.3e <|psi|^2>=%.4g", step * self.dt,
-                     100 * step // self.total, diag["rate"], diag["mean_abs2"])  # fmt: skip
+            log.info(
+                "t=%.6g (%d%%) rate=%.3e <|psi|^2>=%.4g",
+                step * self.dt,
+                100 * step // self.total,
+                diag["rate"],
+                diag["mean_abs2"],
+            )
             self.next_log = (step * 10 // self.total + 1) * self.total // 10
         self.last = step
 
@@ -152,15 +157,20 @@ def spec_json(spec: RunSpec) -> str:
 def load_field(path: str | os.PathLike, spec: RunSpec, grid: Grid) -> np.ndarray:
     """State from a run file (``--init PATH``): the mesh must match the run's."""
     if not Path(path).exists():
-        raise ParameterError("init", str(path), f"is neither one of {', '.join(INIT_KINDS)} "
-                             "nor an existing run file")  # fmt: skip
+        raise ParameterError(
+            "init", str(path), f"is neither one of {', '.join(INIT_KINDS)} nor an existing run file"
+        )
     try:
         ds, psi, _ = read_psi(path)
     except RunFileError as exc:
         raise ParameterError("init", str(path), f"cannot continue from it: {exc}") from None
     if psi.shape != grid.shape:
-        raise ParameterError("init", str(path), f"mesh {psi.shape[1]}x{psi.shape[0]} differs "
-                             f"from the run's {grid.shape[1]}x{grid.shape[0]}")  # fmt: skip
+        raise ParameterError(
+            "init",
+            str(path),
+            f"mesh {psi.shape[1]}x{psi.shape[0]} differs "
+            f"from the run's {grid.shape[1]}x{grid.shape[0]}",
+        )
     if spec.model == "sh":
         return psi.real[None].copy()
     X = [psi.real, psi.imag]
@@ -173,8 +183,11 @@ def _load_checkpoint(path: Path, spec: RunSpec) -> tuple[int, np.ndarray, Histor
     with xr.open_dataset(path, engine="netcdf4") as ds:
         ds = ds.load()
     if ds.attrs.get("spec_json") != spec_json(spec):
-        raise ParameterError("checkpoint", str(path), "was written by a run with other "
-                             "parameters; delete it or use another path")  # fmt: skip
+        raise ParameterError(
+            "checkpoint",
+            str(path),
+            "was written by a run with other parameters; delete it or use another path",
+        )
     names = list(_fields(spec, np.zeros((3, 1, 1))))
     X = np.array([ds[n].values for n in names])
     if spec.model == "sh":
@@ -203,8 +216,9 @@ def _dataset(spec: RunSpec, X: np.ndarray, hist: History, attrs: dict) -> xr.Dat
         "numerics_version": NUMERICS_VERSION,
         "spec_json": spec_json(spec),
     }
-    return run_dataset(_fields(spec, X), (spec.domain.Lx, spec.domain.Ly), {**base, **attrs},
-                       diag, snaps)  # fmt: skip
+    return run_dataset(
+        _fields(spec, X), (spec.domain.Lx, spec.domain.Ly), {**base, **attrs}, diag, snaps
+    )
 
 
 def run(
@@ -225,18 +239,21 @@ def run(
     wall0 = time.perf_counter()
     num = spec.numerics
     grid = Grid(spec.domain)
-    if spec.init.is_file:
-        X = load_field(spec.init.kind, spec, grid)
-    else:
-        X = make_initial(spec, grid)
+    X = load_field(spec.init.kind, spec, grid) if spec.init.is_file else make_initial(spec, grid)
     step, hist = 0, History()
     ckpt = Path(checkpoint) if checkpoint is not None else None
     if ckpt is not None and ckpt.exists():
         step, X, hist = _load_checkpoint(ckpt, spec)
         log.info("resuming from %s at t=%g", ckpt, step * num.dt)
     model = build_model(spec.model, spec.params, grid, num.threads, num.planner)
-    stepper = build_stepper(num.stepper, model, num.dt, threads=num.threads,
-                            planner=num.planner, contour_points=num.contour_points)  # fmt: skip
+    stepper = build_stepper(
+        num.stepper,
+        model,
+        num.dt,
+        threads=num.threads,
+        planner=num.planner,
+        contour_points=num.contour_points,
+    )
 
     total = num.steps(num.t_end)
     every = {"diag": num.steps(num.diag_every)}
@@ -280,10 +297,7 @@ def run(
                     write_atomic(_dataset(spec, X, hist, {"checkpoint_step": step}), ckpt)
     finally:
         bar.close()
-    if num.steady_tol is None:
-        status = "ok"
-    else:
-        status = "ok" if steady.reached else "not_converged"
+    status = "not_converged" if num.steady_tol is not None and not steady.reached else "ok"
     attrs = {
         "status": status,
         "steady": int(steady.reached),

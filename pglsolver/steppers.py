@@ -69,8 +69,14 @@ class Stepper:
     name = ""
     order = 0
 
-    def __init__(self, model: Model, dt: float, threads: int = 1, planner: str = "estimate",
-                 contour_points: int = 32) -> None:  # fmt: skip
+    def __init__(
+        self,
+        model: Model,
+        dt: float,
+        threads: int = 1,
+        planner: str = "estimate",
+        contour_points: int = 32,
+    ) -> None:
         self.model = model
         self.dt = dt
         self.npts = contour_points
@@ -260,7 +266,7 @@ SCHEMES: dict[str, Scheme] = {
             4,
             "Cox & Matthews, J. Comput. Phys. 176, 430 (2002); "
             "Kassam & Trefethen, SIAM J. Sci. Comput. 26, 1214 (2005)",
-        ),  # fmt: skip
+        ),
     )
 }
 

@@ -59,14 +59,21 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         description="Solve eq1 (or sh1, eq0a/eq0b) once. Every parameter is a flag; --config "
         "reads them from a YAML mapping with the same names (flags win over the file).",
     )
-    p.add_argument("--config", type=Path, help="YAML file of parameters (keys as flag names "
-                   "with underscores, e.g. t_end)")  # fmt: skip
+    p.add_argument(
+        "--config",
+        type=Path,
+        help="YAML file of parameters (keys as flag names with underscores, e.g. t_end)",
+    )
     for flag, key, typ, help_ in FLAGS:
         p.add_argument(flag, dest=key, type=typ, default=None, help=help_)
     p.add_argument("-o", "--output", type=Path, required=True, help="run file to write (.nc)")
     p.add_argument("--checkpoint", type=Path, help="checkpoint file (resumed from if present)")
-    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
-                   help="progress bar (default: only on a terminal)")  # fmt: skip
+    p.add_argument(
+        "--progress",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="progress bar (default: only on a terminal)",
+    )
     p.set_defaults(func=main)
 
 
@@ -88,8 +95,9 @@ def main(args: argparse.Namespace) -> int:
     from pglsolver.solver import run
 
     params = load_yaml(args.config) if args.config else {}
-    params.update({key: getattr(args, key) for _, key, _, _ in FLAGS
-                   if getattr(args, key) is not None})  # fmt: skip
+    params.update(
+        {key: getattr(args, key) for _, key, _, _ in FLAGS if getattr(args, key) is not None}
+    )
     spec = RunSpec.from_dict(params)
     if args.output.suffix != ".nc":
         raise ParameterError("output", str(args.output), "must end in .nc")

@@ -11,8 +11,9 @@ from pglsolver.models.swift_hohenberg import SwiftHohenberg
 MODELS: dict[str, type[Model]] = {"pgle": PGLE, "sh": SwiftHohenberg, "density": DensityModel}
 
 
-def build_model(name: str, params: object, grid: Grid, threads: int = 1,
-                planner: str = "estimate") -> Model:  # fmt: skip
+def build_model(
+    name: str, params: object, grid: Grid, threads: int = 1, planner: str = "estimate"
+) -> Model:
     """Instantiate the model registered under ``name``."""
     return MODELS[name](params, grid, threads=threads, planner=planner)
 

@@ -54,8 +54,9 @@ class PGLE(Model):
 
     def forcing(self) -> np.ndarray:
         """q e^{iΦ} of eq_11 as (q cos Φ, q sin Φ)."""
-        return np.array([self.params.q * np.cos(self.params.Phi),
-                         self.params.q * np.sin(self.params.Phi)])  # fmt: skip
+        return np.array(
+            [self.params.q * np.cos(self.params.Phi), self.params.q * np.sin(self.params.Phi)]
+        )
 
     def w(self, X: np.ndarray) -> np.ndarray:
         """The non-local forcing increment w(r) of eq. w for the state X; zeros when ε = 0."""
