@@ -1,0 +1,26 @@
+# pglsolver parameter-study workflow (see docs/workflow.md).
+#   snakemake --cores 2                                  the default study, config/config.yaml
+#   snakemake --cores 8 --configfile config/<study>.yaml another study
+#   snakemake --cores 2 phase_diagram                    only the figures, from the cube
+from snakemake.utils import min_version
+
+min_version("8.20")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/solve.smk"
+include: "workflow/rules/classify.smk"
+include: "workflow/rules/theory.smk"
+include: "workflow/rules/cube.smk"
+include: "workflow/rules/plot.smk"
+
+
+# The result cube and the figures of the configured study.
+rule all:
+    input:
+        CUBE,
+        FIGURES,
+    default_target: True

@@ -1,0 +1,25 @@
+# Default study: an 8 x 8 (omega, gamma) grid at b = 4 that crosses lines 1-7 of the paper's
+# Fig. phase; about 3 minutes on 2 cores. Other studies: config/<study>.yaml, run with
+#   snakemake --cores N --configfile config/<study>.yaml
+# (keys not set there fall back to this file; see docs/workflow.md).
+study: default
+grid:
+  omega: {start: 0.25, stop: 2.0, num: 8}
+  gamma: {start: 0.8, stop: 3.6, num: 8}
+  b: [4.0]
+  q: [0.0]
+  Phi: [0.0]
+  init: [noise]
+  seed: [1]
+model:
+  name: pgle
+mesh:
+  L: 50.0
+  N: 64
+numerics:
+  stepper: etdrk4
+  dt: 0.1
+  t_end: 300.0
+  steady_tol: 1.0e-4
+  steady_window: 30.0
+classifier: {}

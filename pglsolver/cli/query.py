@@ -1,0 +1,44 @@
+"""``pgl query``: print points of a result cube, by axis values or by pattern class."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from pglsolver.studyconfig import AXES, FLOAT_AXES
+
+
+def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Register ``pgl query``."""
+    p = subparsers.add_parser(
+        "query",
+        help="print points of a result cube",
+        description="Select points of a cube by axis values (exact grid values, or the nearest "
+        "with --nearest) and/or by class; print them as a table, CSV or JSON.",
+    )
+    p.add_argument("cube", help="result cube (netCDF)")
+    for a in AXES:
+        kind = float if a in FLOAT_AXES else int if a == "seed" else str
+        p.add_argument(f"--{a}", type=kind, help=f"value of {a}")
+    p.add_argument("--nearest", action="store_true", help="take the nearest grid value")
+    p.add_argument("--pattern", help="keep the points of this class (e.g. hexagons)")
+    p.add_argument("--status", help="keep the points of this status (ok, not_converged, failed)")
+    p.add_argument("--format", choices=("table", "csv", "json"), default="table")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the matching points; exit code 1 when none match."""
+    from pglsolver.cube import open_cube, query
+
+    sel = {a: getattr(args, a) for a in AXES if getattr(args, a) is not None}
+    with open_cube(args.cube) as ds:
+        df = query(ds, sel, pattern=args.pattern, status=args.status, nearest=args.nearest)
+    if args.format == "csv":
+        df.to_csv(sys.stdout, index=False)
+    elif args.format == "json":
+        print(df.to_json(orient="records", indent=1))
+    else:
+        print(df.to_string(index=False) if len(df) else "no matching points")
+    return 0 if len(df) else 1

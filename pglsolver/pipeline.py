@@ -1,0 +1,248 @@
+"""The functions the workflow's rules and the ``pgl`` CLI call: one per stage of a study.
+
+``solve_point`` → ``state.nc`` (or a failure record at the same path), ``classify_point`` →
+``label.nc``, ``theory_file`` → ``theory/b~<b>.nc``, ``merge_study`` → ``cube.nc``,
+``plot_study`` → the figures. Each writes its output atomically, so a killed job leaves either
+no file or a complete one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import time
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from pglsolver import NUMERICS_VERSION, __version__
+from pglsolver.errors import PglError
+from pglsolver.io import CONVENTIONS, clean_attrs, history_line, write_atomic
+from pglsolver.patterns import flag_attrs, pattern_code
+
+log = logging.getLogger(__name__)
+
+#: Names of the per-point files inside ``runs/<point>/``.
+STATE_FILE = "state.nc"
+LABEL_FILE = "label.nc"
+
+
+@contextlib.contextmanager
+def log_to(path: str | os.PathLike) -> Iterator[logging.Logger]:
+    """Send pglsolver's log records (and an uncaught exception's traceback) to ``path``."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    handler = logging.FileHandler(path, mode="w")
+    handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(levelname)s: %(message)s"))
+    root = logging.getLogger()
+    root.addHandler(handler)
+    root.setLevel(logging.INFO)
+    logging.captureWarnings(True)
+    try:
+        yield log
+    except BaseException:
+        log.exception("job failed")
+        raise
+    finally:
+        root.removeHandler(handler)
+        handler.close()
+
+
+def failure_record(params: Mapping[str, Any], exc: BaseException, wall_time: float) -> xr.Dataset:
+    """The small file a failed solve leaves in place of its state: no fields, the reason."""
+    ds = xr.Dataset()
+    ds.attrs = clean_attrs(
+        {
+            "Conventions": CONVENTIONS,
+            "title": "pglsolver failure record (the solve of this point failed)",
+            **dict(params),
+            "status": "failed",
+            "failure_type": type(exc).__name__,
+            "failure_reason": str(exc),
+            "t_reached": float("nan"),
+            "wall_time": wall_time,
+            "numerics_version": NUMERICS_VERSION,
+            "pglsolver_version": __version__,
+            "history": history_line("pglsolver.pipeline.solve_point (failed)"),
+        }
+    )
+    return ds
+
+
+def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, Any]:
+    """Solve one grid point (the flat :class:`~pglsolver.params.RunSpec` mapping) into ``out``.
+
+    A blow-up, bad parameters or another :class:`~pglsolver.errors.PglError` (or a floating
+    point error) does not raise: ``out`` then holds a failure record (attributes
+    ``status="failed"``, ``failure_reason``), so the workflow sees its output and goes on.
+    Returns ``{"status", "t_reached", "wall_time"}`` (plus ``failure_reason`` on failure).
+    """
+    from pglsolver.params import RunSpec
+    from pglsolver.solver import run
+
+    t0 = time.perf_counter()
+    try:
+        spec = RunSpec.from_dict(params)
+        ds = run(spec, out=out)
+    except (PglError, ArithmeticError) as exc:
+        wall = time.perf_counter() - t0
+        log.warning("solve failed after %.2f s: %s: %s", wall, type(exc).__name__, exc)
+        write_atomic(failure_record(params, exc, wall), out)
+        return {
+            "status": "failed",
+            "t_reached": float("nan"),
+            "wall_time": wall,
+            "failure_reason": str(exc),
+        }
+    info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
+    log.info(
+        "solve %s: t_reached=%s wall_time=%s", info["status"], info["t_reached"], info["wall_time"]
+    )
+    return info
+
+
+def read_status(path: str | os.PathLike) -> dict[str, Any]:
+    """Status attributes of a state file (or failure record) without loading its fields."""
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        a = ds.attrs
+        return {
+            "status": str(a.get("status", "ok")),
+            "t_reached": float(a.get("t_reached", np.nan)),
+            "wall_time": float(a.get("wall_time", np.nan)),
+            "failure_reason": str(a.get("failure_reason", "")),
+        }
+
+
+def not_run_label(reason: str, status: str = "failed") -> xr.Dataset:
+    """Label file of a point without a successful solve: pattern ``not_run``."""
+    ds = xr.Dataset(
+        {
+            "pattern": xr.DataArray(np.int8(pattern_code("not_run")), attrs=flag_attrs()),
+            "confidence": xr.DataArray(
+                np.float64(np.nan), attrs={"long_name": "classifier confidence", "units": "1"}
+            ),
+        }
+    )
+    ds.attrs = clean_attrs(
+        {
+            "Conventions": CONVENTIONS,
+            "title": "pglsolver pattern label (not classified: no successful solve)",
+            "status": status,
+            "failure_reason": reason,
+            "pglsolver_version": __version__,
+            "history": history_line("pglsolver.pipeline.classify_point"),
+        }
+    )
+    return ds
+
+
+def classify_point(
+    state: str | os.PathLike,
+    out: str | os.PathLike,
+    settings: Mapping[str, Any] | None = None,
+) -> str:
+    """Classify a state file into the label file ``out``; returns the pattern name.
+
+    A failure record gets a ``not_run`` label without calling the classifier.
+    """
+    st = read_status(state)
+    if st["status"] == "failed":
+        write_atomic(
+            not_run_label(st["failure_reason"]), out, encoding={"pattern": {"_FillValue": None}}
+        )
+        return "not_run"
+    from pglsolver.classify import ClassifierSettings, classify_file
+
+    label = classify_file(state, out=out, settings=ClassifierSettings(**dict(settings or {})))
+    log.info("classified %s as %s (confidence %.3f)", state, label.pattern, label.confidence)
+    return label.pattern
+
+
+def theory_file(omega: Sequence[float] | np.ndarray, b: float, out: str | os.PathLike) -> Path:
+    """Write the phase-diagram lines 1–7 at ``b`` over ``omega`` (see pglsolver.theory)."""
+    from pglsolver.theory import phase_lines
+
+    ds = phase_lines(np.asarray(omega, dtype=float), float(b))
+    ds.attrs = clean_attrs(
+        {
+            "Conventions": CONVENTIONS,
+            **ds.attrs,
+            "b": float(b),
+            "pglsolver_version": __version__,
+            "history": history_line("pglsolver.pipeline.theory_file"),
+        }
+    )
+    return write_atomic(ds, out)
+
+
+def theory_omega(config: Mapping[str, Any]) -> np.ndarray:
+    """The ω samples of the theory lines: the study's ω range, half a cell wider each side."""
+    from pglsolver.studyconfig import axis_values
+
+    om = np.asarray(axis_values(config, "omega"), dtype=float)
+    pad = 0.5 * (om.max() - om.min()) / max(len(om) - 1, 1) if len(om) > 1 else 0.5
+    return np.linspace(om.min() - pad, om.max() + pad, config["theory"]["omega_points"])
+
+
+def point_files(config: Mapping[str, Any], name: str) -> list[Path]:
+    """``<study>/runs/<point>/<name>`` for every grid point, in :func:`grid` order."""
+    from pglsolver.studyconfig import grid, point_path, study_dir
+
+    base = study_dir(config) / "runs"
+    return [base / point_path(row) / name for row in grid(config).to_dict("records")]
+
+
+def merge_study(config: Mapping[str, Any], out: str | os.PathLike) -> xr.Dataset:
+    """Merge every point's state and label file of a study into the cube ``out``."""
+    import yaml
+
+    from pglsolver.cube import merge
+    from pglsolver.studyconfig import grid, study_dir
+
+    runs = study_dir(config) / "runs"
+    attrs = {
+        "study": config["study"],
+        "model": config["model"]["name"],
+        **{
+            k: config["model"][k]
+            for k in (
+                ("eps", "r0", "w_norm")
+                if config["model"]["name"] == "pgle"
+                else ("zeta", "beta", "rho0")
+            )
+        },
+        "L": config["mesh"]["L"],
+        "N": config["mesh"]["N"],
+        **config["numerics"],
+        "study_config": yaml.safe_dump(dict(config), sort_keys=False),
+    }
+    return merge(grid(config), runs, out, fields=config["cube"]["fields"], attrs=attrs)
+
+
+def plot_study(
+    cube: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None,
+    phase_png: str | os.PathLike,
+    phase_svg: str | os.PathLike | None = None,
+    gallery_png: str | os.PathLike | None = None,
+    dpi: int = 150,
+) -> None:
+    """Draw the phase diagram (PNG and SVG) and the gallery of a cube."""
+    from pglsolver.cube import open_cube
+    from pglsolver.plotting import gallery, phase_diagram
+
+    with open_cube(cube) as ds:
+        ds = ds.load()
+    lines = None
+    if theory:
+        lines = {}
+        for p in theory:
+            with xr.open_dataset(p, engine="netcdf4") as t:
+                lines[float(t.attrs["b"])] = t.load()
+    outs = [p for p in (phase_png, phase_svg) if p is not None]
+    phase_diagram(ds, outs, theory=lines, dpi=dpi)
+    if gallery_png is not None:
+        gallery(ds, gallery_png, dpi=dpi)

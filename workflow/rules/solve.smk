@@ -1,0 +1,20 @@
+# Solve one grid point with pglsolver.pipeline.solve_point. A blow-up or bad parameters leave a
+# failure record (status="failed" and the reason) as state.nc, so the point is marked failed in
+# the cube and the other jobs go on. numerics_version: a bump of pglsolver's numerics reruns
+# every solve, and nothing else does.
+rule solve:
+    output:
+        f"{RUN}/state.nc",
+    log:
+        f"{LOGS}/solve/{POINT}.log",
+    params:
+        run=solve_params,
+        numerics_version=pglsolver.NUMERICS_VERSION,
+    threads: RESOURCES["solve"]["threads"]
+    resources:
+        mem_mb=RESOURCES["solve"]["mem_mb"],
+        runtime=RESOURCES["solve"]["runtime"],
+    conda:
+        "../envs/pglsolver.yaml"
+    script:
+        "../scripts/solve.py"

@@ -1,0 +1,17 @@
+# Theory lines 1-7 of the phase diagram (pglsolver.theory.phase_lines), once per value of b,
+# over the study's omega range.
+rule theory:
+    output:
+        f"{STUDY}/theory/b~{{b}}.nc",
+    log:
+        f"{LOGS}/theory/b~{{b}}.log",
+    params:
+        omega=theory_omega(config).tolist(),
+    threads: RESOURCES["other"]["threads"]
+    resources:
+        mem_mb=RESOURCES["other"]["mem_mb"],
+        runtime=RESOURCES["other"]["runtime"],
+    conda:
+        "../envs/pglsolver.yaml"
+    script:
+        "../scripts/theory.py"

@@ -1,0 +1,185 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >-
+  Configuration of one pglsolver parameter study (config/config.yaml or config/<study>.yaml).
+  Every key has a default except grid.omega and grid.gamma; unknown keys are refused.
+type: object
+additionalProperties: false
+
+$defs:
+  range:
+    description: "Evenly spaced values: numpy.linspace(start, stop, num), both ends included."
+    type: object
+    additionalProperties: false
+    required: [start, stop, num]
+    properties:
+      start: {type: number, description: "first value"}
+      stop: {type: number, description: "last value (included)"}
+      num: {type: integer, minimum: 1, description: "number of values"}
+  number_axis:
+    description: "A list of values or a {start, stop, num} range."
+    oneOf:
+      - type: array
+        items: {type: number}
+        minItems: 1
+      - $ref: "#/$defs/range"
+  nonneg_axis:
+    description: "A list of values >= 0 or a {start, stop, num} range."
+    oneOf:
+      - type: array
+        items: {type: number, minimum: 0}
+        minItems: 1
+      - allOf:
+          - $ref: "#/$defs/range"
+          - properties:
+              start: {minimum: 0}
+              stop: {minimum: 0}
+  resources:
+    type: object
+    additionalProperties: false
+    properties:
+      threads: {type: integer, minimum: 1, default: 1, description: "threads of each job"}
+      mem_mb: {type: integer, minimum: 1, default: 1000, description: "memory of each job (MB)"}
+      runtime: {type: integer, minimum: 1, default: 30, description: "wall-time limit of each job (minutes)"}
+    default: {}
+
+properties:
+  study:
+    description: "Name of the study; outputs go to <results>/<study>/."
+    type: string
+    pattern: "^[A-Za-z0-9][A-Za-z0-9_.-]*$"
+    default: default
+  results:
+    description: "Directory (relative to the working directory) that holds every study's outputs."
+    type: string
+    minLength: 1
+    default: results
+  grid:
+    description: "The axes of the study; the grid is their Cartesian product, one job per point."
+    type: object
+    additionalProperties: false
+    required: [omega, gamma]
+    properties:
+      omega:
+        description: "Detuning omega of eq1."
+        $ref: "#/$defs/number_axis"
+      gamma:
+        description: "Forcing amplitude gamma of eq1 (>= 0)."
+        $ref: "#/$defs/nonneg_axis"
+      b:
+        description: "Dispersion coefficient b of eq1."
+        $ref: "#/$defs/number_axis"
+        default: [4.0]
+      q:
+        description: "Subharmonic forcing amplitude q (eq_11), >= 0."
+        $ref: "#/$defs/nonneg_axis"
+        default: [0.0]
+      Phi:
+        description: "Subharmonic forcing phase Phi (radians)."
+        $ref: "#/$defs/number_axis"
+        default: [0.0]
+      init:
+        description: "Initial conditions, one axis value each."
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {enum: [noise, flat, interface, spot, hexagons]}
+        default: [noise]
+      seed:
+        description: "Random seeds (replicates): a list of integers >= 0 or a {start, stop, num} range of integers."
+        oneOf:
+          - type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 0}
+          - $ref: "#/$defs/range"
+        default: [1]
+  model:
+    description: "The equation and its parameters that do not vary over the grid."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      name:
+        description: "pgle: eq1 (with non-local term when eps > 0); density: eq0a/eq0b."
+        enum: [pgle, density]
+        default: pgle
+      eps: {type: number, default: 0.0, description: "non-local coupling amplitude eps (pgle)"}
+      r0: {type: number, exclusiveMinimum: 0, default: 40.0, description: "range r0 of the non-local coupling (pgle)"}
+      w_norm: {enum: [area, none], default: area, description: "normalisation of the non-local kernel (pgle)"}
+      zeta: {type: number, default: 1.0, description: "coupling zeta of psi and rho (density)"}
+      beta: {type: number, exclusiveMinimum: 0, default: 1.0, description: "diffusion beta of rho (density)"}
+      rho0: {type: number, default: 0.0, description: "mean rho0 of rho (density)"}
+  mesh:
+    description: "Square periodic box L x L on an N x N mesh."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      L: {type: number, exclusiveMinimum: 0, default: 50.0, description: "box side L"}
+      N: {type: integer, minimum: 8, multipleOf: 2, default: 64, description: "mesh points per side (even)"}
+  numerics:
+    description: "Time stepping and run control of every solve."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      stepper: {enum: [split, etdrk4], default: etdrk4, description: "time stepper"}
+      dt: {type: number, exclusiveMinimum: 0, default: 0.1, description: "time step"}
+      t_end: {type: number, exclusiveMinimum: 0, default: 300.0, description: "final time (unless steady earlier)"}
+      steady_tol:
+        description: "stop once ||d_t psi||/||psi|| < steady_tol for steady_window; null: run to t_end"
+        type: [number, "null"]
+        exclusiveMinimum: 0
+        default: 1.0e-4
+      steady_window: {type: number, exclusiveMinimum: 0, default: 30.0, description: "time the steady criterion must hold"}
+      diag_every: {type: number, exclusiveMinimum: 0, default: 1.0, description: "time between diagnostics samples"}
+      max_amplitude: {type: number, exclusiveMinimum: 0, default: 1000.0, description: "|psi| above this is a blow-up (the point is marked failed)"}
+  initial:
+    description: "Settings of the initial conditions named in grid.init."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      noise: {type: number, minimum: 0, default: 0.01, description: "amplitude of the seeded noise"}
+      sign: {enum: [1, -1], default: 1, description: "sign of the flat state +-sqrt(s-1)"}
+      radius: {type: number, exclusiveMinimum: 0, default: 10.0, description: "spot radius"}
+      hex_k: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "hexagon wavenumber (null: most unstable)"}
+  classifier:
+    description: "Overrides of pglsolver.classify.ClassifierSettings (name: value); changing them reruns only classify, merge and plot."
+    type: object
+    default: {}
+  theory:
+    description: "Theory lines drawn over the phase diagram."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      omega_points: {type: integer, minimum: 2, default: 301, description: "omega samples of each line"}
+  cube:
+    description: "Contents of the result cube."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      fields: {type: boolean, default: true, description: "store the final psi_re, psi_im of every point (needed by the gallery)"}
+  plot:
+    description: "Figures."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dpi: {type: integer, minimum: 20, default: 150, description: "resolution of the PNG figures"}
+  resources:
+    description: "Threads and resources of the jobs (per rule group)."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      solve:
+        $ref: "#/$defs/resources"
+        description: "the solve jobs"
+        default: {}
+      other:
+        $ref: "#/$defs/resources"
+        description: "classify, theory, merge and plot jobs"
+        default: {}

@@ -1,0 +1,5 @@
+# Snakemake adapter of rule merge: every point's files -> cube.nc.
+from pglsolver.pipeline import log_to, merge_study
+
+with log_to(snakemake.log[0]):
+    merge_study(snakemake.config, snakemake.output[0])
