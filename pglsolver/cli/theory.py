@@ -83,7 +83,7 @@ def _plot(iface, path: str) -> None:
 
     from pglsolver.theory.interface import adjoint_mode, transverse_spectrum
 
-    k = np.linspace(0.0, 1.0, 41)
+    k = np.linspace(0.0, 1.0, 21)
     lam = transverse_spectrum(k, iface)
     ap, bp = adjoint_mode(iface)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))

@@ -401,11 +401,13 @@ def drift(iface: Interface) -> Drift:
     return Drift(alpha, p0, p0r, phi, c, sn)
 
 
-def line7(omega, b: float, gamma_max: float | None = None, n_scan: int = 12) -> np.ndarray:
+def line7(
+    omega, b: float, gamma_max: float | None = None, n_scan: int = 12, min_decay: float = 0.1
+) -> np.ndarray:
     """Line 7: gamma where the surface tension vanishes, sigma(omega, gamma, b) = 0 (coef3).
 
     Interfaces are unstable (sigma < 0) below it. For each omega the search runs over gamma from
-    just above max(line 2, line 3) (where the flat state decays spatially at rate >= 0.1) to
+    just above max(line 2, line 3) (where the flat state decays spatially at rate >= min_decay) to
     ``gamma_max`` (default: that lower end + 4); it starts at the previous omega's root
     (continuation) and uses brentq. NaN where sigma does not change sign in that range.
     """
@@ -417,7 +419,7 @@ def line7(omega, b: float, gamma_max: float | None = None, n_scan: int = 12) -> 
     cache: dict = {}
     for i, w in enumerate(flat):
         w = float(w)
-        lo = _gamma_low(w, b)
+        lo = _gamma_low(w, b, min_decay)
         g_hi = lo + 4.0 if (gamma_max is None and lo is not None) else gamma_max
         if lo is None or lo >= g_hi:
             continue
@@ -461,13 +463,13 @@ def _bracket(vals: dict[float, float]) -> tuple[float, float] | None:
     return None
 
 
-def _gamma_low(omega, b):
-    """Lowest gamma at which the flat state decays spatially at rate >= 0.1 (above lines 2, 3)."""
+def _gamma_low(omega, b, min_decay=0.1):
+    """Lowest gamma where the flat state decays spatially at rate >= min_decay (above 2 and 3)."""
     g3 = float(line3(omega, b))
     g = max(float(line2(omega, b)), g3 if np.isfinite(g3) else 0.0)
 
     def f(gg):
-        return decay_rate(omega, gg, b)[0] - 0.1
+        return decay_rate(omega, gg, b)[0] - min_decay
 
     g = g * (1 + 1e-9) + 1e-9
     hi = g + 0.05
