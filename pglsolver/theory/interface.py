@@ -197,17 +197,18 @@ def _continuation_values(b):
 # --------------------------------------------------------------------------- finite differences
 def _d2_full(n_int, h):
     """4th-order d^2/dx^2 on interior nodes, acting on all n_int + 2 nodes (2nd order at ends)."""
-    rows, cols, vals = [], [], []
-    for i in range(1, n_int + 1):
-        if i == 1 or i == n_int:
-            st = [(-1, 1.0), (0, -2.0), (1, 1.0)]
-        else:
-            st = [(-2, -1 / 12), (-1, 16 / 12), (0, -30 / 12), (1, 16 / 12), (2, -1 / 12)]
-        for off, c in st:
-            rows.append(i - 1)
-            cols.append(i + off)
-            vals.append(c / (h * h))
-    return sp.csr_matrix((vals, (rows, cols)), shape=(n_int, n_int + 2))
+    m = n_int + 2
+    c5 = np.array([-1.0, 16.0, -30.0, 16.0, -1.0]) / (12.0 * h * h)
+    full = sp.diags(
+        [np.full(m - abs(o), c) for o, c in zip(range(-2, 3), c5, strict=True)],
+        list(range(-2, 3)),
+        shape=(m, m),
+        format="lil",
+    )
+    for i in (1, n_int):  # 3-point stencil next to the boundary nodes
+        full[i, :] = 0.0
+        full[i, i - 1 : i + 2] = np.array([1.0, -2.0, 1.0]) / (h * h)
+    return full.tocsr()[1:-1, :]
 
 
 def _d1(f, h):
@@ -230,6 +231,17 @@ class _FD:
         a = np.sqrt(s - 1.0)
         self.bcA = self.bc @ np.array([-a, a])
         self.eye = sp.identity(self.n, format="csc")
+        n, d2, eye = self.n, self.D2, self.eye
+        self._static = sp.bmat(
+            [
+                [d2 + (s - 1.0) * eye, -2.0 * omega * eye - b * d2],
+                [b * d2, d2 - (s + 1.0) * eye],
+            ],
+            format="csc",
+        )
+        i = np.arange(n)
+        self._rows = np.concatenate([i, i, i + n, i + n])
+        self._cols = np.concatenate([i, i + n, i, i + n])
 
     def residual(self, A, B):
         om, b, s = self.omega, self.b, self.s
@@ -242,13 +254,10 @@ class _FD:
 
     def operator(self, A, B):
         """Sparse matrix of L (eq L) linearised about (A, B) on the interior nodes."""
-        om, b, s = self.omega, self.b, self.s
-        d = sp.diags
-        l11 = d((s - 1.0) - 3 * A * A - B * B) + self.D2
-        l12 = d(-2.0 * om - 2 * A * B) - b * self.D2
-        l21 = d(-2 * A * B) + b * self.D2
-        l22 = d(-(s + 1.0) - A * A - 3 * B * B) + self.D2
-        return sp.bmat([[l11, l12], [l21, l22]], format="csc")
+        ab = -2.0 * A * B
+        data = np.concatenate([-3 * A * A - B * B, ab, ab, -A * A - 3 * B * B])
+        var = sp.csc_matrix((data, (self._rows, self._cols)), shape=self._static.shape)
+        return (self._static + var).tocsc()
 
     def k_matrix(self):
         """The matrix [[1, -b], [b, 1]] multiplying k^2 (corrected eq16)."""
@@ -357,8 +366,12 @@ def adjoint_mode(iface: Interface) -> tuple[np.ndarray, np.ndarray]:
     """
     fd = _fd_of(iface)
     op = fd.operator(iface.A[1:-1], iface.B[1:-1])
-    _, vec = eigs(op.T.tocsc(), k=1, sigma=0.0, which="LM")
-    v = vec[:, 0].real
+    # inverse iteration on L^T: its null mode dominates (L has an O(h^4) eigenvalue there)
+    lu = splu(op.T.tocsc())
+    v = np.concatenate([_d1(iface.A, iface.h)[1:-1], _d1(iface.B, iface.h)[1:-1]])
+    for _ in range(3):
+        v = lu.solve(v)
+        v /= np.max(abs(v))
     n = fd.n
     ap = np.concatenate([[0.0], v[:n], [0.0]])
     bp = np.concatenate([[0.0], v[n:], [0.0]])
