@@ -1,0 +1,45 @@
+"""Measured order of accuracy in dt against a fine-dt run from the same initial state.
+
+A wrong φ-function still gives plausible fields, so the order itself is asserted: ≈ 2 for the
+Strang split-step, ≈ 4 for ETDRK4 (the nonlinear labyrinth regime of eq1, ω = 2, b = 4,
+γ = 2.9, and with subharmonic forcing and the non-local term switched on).
+"""
+
+import numpy as np
+import pytest
+
+from pglsolver.params import RunSpec
+from pglsolver.solver import run
+
+BASE = dict(
+    omega=2.0,
+    gamma=2.9,
+    b=4.0,
+    L=20.0,
+    N=32,
+    t_end=2.0,
+    init="noise",
+    seed=3,
+    noise=0.5,
+    diag_every=2.0,
+)
+
+
+def final(stepper, dt, **extra):
+    ds = run(RunSpec.from_dict({**BASE, **extra, "stepper": stepper, "dt": dt}))
+    return ds.psi_re.values + 1j * ds.psi_im.values
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [{}, {"q": 0.05, "Phi": 1.0}, {"eps": 0.02, "r0": 3.0, "w_norm": "none"}],
+    ids=["eq1", "eq_11", "w"],
+)
+@pytest.mark.parametrize(("stepper", "order"), [("split", 2), ("etdrk4", 4)])
+def test_order_in_dt(stepper, order, extra):
+    ref = final("etdrk4", 0.001, **extra)
+    dts = [0.05, 0.025, 0.0125]
+    err = [np.linalg.norm(final(stepper, dt, **extra) - ref) / np.linalg.norm(ref) for dt in dts]
+    orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
+    assert err[-1] > 1e-11  # still above round-off, so the orders mean something
+    assert orders == pytest.approx([order, order], abs=0.3)
