@@ -36,6 +36,7 @@ from pglsolver.theory.linear import (
     s_c,
     trivial_growth_rate,
 )
+from pglsolver.theory.lines import phase_lines, write_phase_lines
 
 __all__ = [
     "Drift",
@@ -59,9 +60,11 @@ __all__ = [
     "line5",
     "line6",
     "line7",
+    "phase_lines",
     "rotation_angle",
     "s_c",
     "surface_tension",
     "transverse_spectrum",
     "trivial_growth_rate",
+    "write_phase_lines",
 ]

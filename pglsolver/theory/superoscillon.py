@@ -1,0 +1,181 @@
+"""Axisymmetric super-oscillon of eq1 (Fig. sup_osc) and its radial stability spectrum.
+
+Stationary axisymmetric solutions of eq2a/eq2b with ``lap = d_r^2 + (1/r) d_r``, regular at r = 0
+(A'(0) = B'(0) = 0) and on the flat state at r = R (A = sqrt(s-1), B = 0). Two discretisations:
+
+* :func:`superoscillon` - Newton's method on a cell-centred 2nd-order finite-difference grid
+  ``r_i = (i + 1/2) h`` (the ghost value at -h/2 mirrors r = h/2), from a bump on the flat state;
+* :func:`superoscillon_bvp` - ``scipy.integrate.solve_bvp`` with its singular term ``S y / r``,
+  started from the FD solution (an independent check).
+
+Perturbations ``exp(lambda t + i m theta)`` of the solution obey the linearised operator L of
+eq (L) with ``lap -> d_r^2 + (1/r) d_r - m^2/r^2``; :func:`radial_spectrum` gives its rightmost
+eigenvalues. m = 1 contains the translation modes (lambda = 0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.integrate import solve_bvp
+from scipy.sparse.linalg import eigs, splu
+
+from pglsolver.theory._common import TheoryError, finite_scalar, require_s_above_one
+
+__all__ = ["RadialSolution", "radial_spectrum", "superoscillon", "superoscillon_bvp"]
+
+
+@dataclass(frozen=True)
+class RadialSolution:
+    """Axisymmetric stationary solution A(r), B(r) of eq2a/eq2b on r (cell centres or BVP mesh)."""
+
+    omega: float
+    gamma: float
+    b: float
+    s: float
+    r: np.ndarray
+    A: np.ndarray
+    B: np.ndarray
+    method: str
+
+
+class _Radial:
+    def __init__(self, omega, gamma, b, s, radius, n):
+        self.omega, self.gamma, self.b, self.s = omega, gamma, b, s
+        h = radius / n
+        r = (np.arange(n) + 0.5) * h
+        main = np.full(n, -2.0 / h**2)
+        main[0] += 1.0 / h**2 - 1.0 / (2 * h * r[0])  # mirror ghost at -h/2
+        up = 1.0 / h**2 + 1.0 / (2 * h * r[:-1])
+        lo = 1.0 / h**2 - 1.0 / (2 * h * r[1:])
+        self.D = sp.diags([lo, main, up], [-1, 0, 1], format="csc")
+        self.bcA = np.zeros(n)
+        self.bcA[-1] = (1.0 / h**2 + 1.0 / (2 * h * r[-1])) * np.sqrt(s - 1.0)  # A(R + h/2)
+        self.r, self.n = r, n
+
+    def residual(self, A, B):
+        om, b, s = self.omega, self.b, self.s
+        r2 = A * A + B * B
+        la, lb = self.D @ A + self.bcA, self.D @ B
+        return np.concatenate(
+            [(s - 1) * A - 2 * om * B - r2 * A + la - b * lb, -(s + 1) * B - r2 * B + lb + b * la]
+        )
+
+    def operator(self, A, B, m=0):
+        om, b, s = self.omega, self.b, self.s
+        dm = self.D - sp.diags(m * m / self.r**2) if m else self.D
+        d = sp.diags
+        return sp.bmat(
+            [
+                [d(s - 1 - 3 * A * A - B * B) + dm, d(-2 * om - 2 * A * B) - b * dm],
+                [d(-2 * A * B) + b * dm, d(-(s + 1) - A * A - 3 * B * B) + dm],
+            ],
+            format="csc",
+        )
+
+    def newton(self, A, B, tol=1e-10, maxit=60):
+        n = self.n
+        for _ in range(maxit):
+            res = self.residual(A, B)
+            nr = np.max(abs(res))
+            if nr < tol:
+                return A, B, True
+            step = splu(self.operator(A, B)).solve(-res)
+            t = 1.0
+            while t > 1e-4:
+                An, Bn = A + t * step[:n], B + t * step[n:]
+                if np.max(abs(self.residual(An, Bn))) < nr:
+                    break
+                t /= 2
+            A, B = An, Bn
+        return A, B, False
+
+
+_GUESSES = ((2.0, 6.0), (2.0, 8.0), (2.5, 6.0), (1.5, 5.0), (3.0, 8.0))
+
+
+def superoscillon(
+    omega: float = 1.0,
+    gamma: float = 1.8,
+    b: float = 4.0,
+    radius: float = 60.0,
+    n: int = 1200,
+    depth: float | None = None,
+    width: float | None = None,
+) -> RadialSolution:
+    """Axisymmetric localised solution of eq1 on the flat state (Fig. sup_osc), by FD Newton.
+
+    Initial guess ``A = a (1 - depth exp(-r^2/width^2))``, ``B = 0``, a = sqrt(s-1); by default a
+    short list of (depth, width) is tried until Newton converges to a non-flat solution whose
+    core reaches the opposite phase (A(0) < -a/2). Raises :class:`TheoryError` otherwise.
+    """
+    omega = finite_scalar("omega", omega)
+    gamma = finite_scalar("gamma", gamma)
+    b = finite_scalar("b", b)
+    s = require_s_above_one(omega, gamma)
+    a = np.sqrt(s - 1.0)
+    grid = _Radial(omega, gamma, b, s, finite_scalar("radius", radius), int(n))
+    tries = [(depth, width)] if depth is not None and width is not None else _GUESSES
+    for dep, wid in tries:
+        A0 = a * (1.0 - dep * np.exp(-(grid.r**2) / wid**2))
+        A, B, ok = grid.newton(A0, np.zeros_like(A0))
+        if ok and A[0] < -0.5 * a:
+            return RadialSolution(omega, gamma, b, s, grid.r, A, B, "finite differences")
+    raise TheoryError(
+        f"gamma={gamma!r}: no super-oscillon found at omega={omega!r}, b={b!r} (Newton from "
+        f"bumps (depth, width) in {tries} did not converge to a localised state)"
+    )
+
+
+def superoscillon_bvp(sol: RadialSolution, tol: float = 1e-8) -> RadialSolution:
+    """Re-solve the radial problem with ``solve_bvp`` from ``sol`` (regular singular point r = 0).
+
+    ``y = (A, A', B, B')``; ``y' = S y / r + f`` with S = diag(0, -1, 0, -1) carrying the
+    ``(1/r) d_r`` of the Laplacian; boundary conditions A'(0) = B'(0) = 0 (implied by S) and
+    A(R) = sqrt(s-1), B(R) = 0 at R = last r + h/2.
+    """
+    om, b, s = sol.omega, sol.b, sol.s
+    a = np.sqrt(s - 1.0)
+    h = sol.r[1] - sol.r[0]
+    x = np.concatenate([[0.0], sol.r, [sol.r[-1] + h / 2]])
+    A = np.concatenate([[sol.A[0]], sol.A, [a]])
+    B = np.concatenate([[sol.B[0]], sol.B, [0.0]])
+    y0 = np.vstack([A, np.gradient(A, x), B, np.gradient(B, x)])
+    y0[1, 0] = y0[3, 0] = 0.0
+    smat = np.diag([0.0, -1.0, 0.0, -1.0])
+    den = 1.0 + b * b
+
+    def fun(_r, y):
+        aa, _, bb, _ = y
+        r2 = aa * aa + bb * bb
+        f = (s - 1) * aa - 2 * om * bb - r2 * aa
+        g = -(s + 1) * bb - r2 * bb
+        return np.vstack([y[1], -(f + b * g) / den, y[3], (b * f - g) / den])
+
+    def bc(ya, yb):
+        return np.array([ya[1], ya[3], yb[0] - a, yb[2]])
+
+    res = solve_bvp(fun, bc, x, y0, S=smat, tol=tol, max_nodes=200000)
+    if not res.success:
+        raise TheoryError(
+            f"gamma={sol.gamma!r}: solve_bvp did not converge for the super-oscillon at "
+            f"omega={om!r}, b={b!r} ({res.message})"
+        )
+    yy = res.sol(sol.r)
+    return RadialSolution(sol.omega, sol.gamma, b, s, sol.r, yy[0], yy[2], "solve_bvp")
+
+
+def radial_spectrum(sol: RadialSolution, m: int = 0, n_eig: int = 6) -> np.ndarray:
+    """Rightmost eigenvalues of L (eq L) about ``sol`` for azimuthal number m, sorted by real part.
+
+    Shift-invert near 0; on an FD grid ``sol`` (from :func:`superoscillon`). Returns complex
+    eigenvalues, largest real part first.
+    """
+    if sol.method != "finite differences":
+        raise TheoryError(f"sol.method={sol.method!r}: radial_spectrum needs the FD solution")
+    h = sol.r[1] - sol.r[0]
+    grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+    w = eigs(grid.operator(sol.A, sol.B, int(m)), k=n_eig, sigma=0.02, return_eigenvectors=False)
+    return w[np.argsort(-w.real)]
