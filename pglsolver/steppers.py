@@ -49,6 +49,14 @@ class BlockOperator:
                 continue
             i, j = idx
             t0, t1 = tmp[0], tmp[1]
+            if out is x and not accumulate:  # in place: 6 passes, no copy back
+                np.multiply(C[0, 1], x[j], out=t0)
+                np.multiply(C[1, 0], x[i], out=t1)
+                x[i] *= C[0, 0]
+                x[i] += t0
+                x[j] *= C[1, 1]
+                x[j] += t1
+                continue
             np.multiply(C[0, 0], x[i], out=t0)
             np.multiply(C[0, 1], x[j], out=t1)
             t0 += t1

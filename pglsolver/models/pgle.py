@@ -37,6 +37,7 @@ class PGLE(Model):
         super().__init__(params, grid, threads, planner)
         p = params
         self._kernel = None
+        self._buf = np.empty(grid.shape)
         if p.eps != 0.0:
             norm = p.eps / grid.area if p.w_norm == "area" else p.eps
             self._kernel = norm * np.pi * p.r0**2 * np.exp(-grid.k2 * p.r0**2 / 4)
@@ -86,16 +87,14 @@ class PGLE(Model):
             np.multiply(-r, X[1], out=out[1])
         return out
 
-    @staticmethod
-    def _cubic_flow(X: np.ndarray, h: float) -> None:
+    def _cubic_flow(self, X: np.ndarray, h: float) -> None:
         """Exact solution of ∂tψ = −|ψ|²ψ: ψ(h) = ψ / sqrt(1 + 2h|ψ|²)."""
-        t = X[0] * X[0]
-        t += X[1] * X[1]
+        t = np.einsum("ijk,ijk->jk", X, X, out=self._buf)
         t *= 2 * h
         t += 1.0
         np.sqrt(t, out=t)
-        X[0] /= t
-        X[1] /= t
+        np.reciprocal(t, out=t)
+        X *= t
 
     @staticmethod
     def _w_flow(X: np.ndarray, w: np.ndarray, h: float) -> None:

@@ -1,0 +1,224 @@
+"""Solver speed: work–precision, ms per step, baselines, start-up and memory.
+
+    python benchmarks/bench_solver.py [--quick] [--long] [--out benchmarks/results]
+
+All timings are medians of ``--repeats`` runs; ratios are against baselines measured in the
+same process: the "FFT floor" (one forward + one inverse transform of the (Re ψ, Im ψ) pair,
+what one split step needs at least) and a plain numpy.fft Strang split-step of eq1 at
+dt = 0.05 (two half linear steps per step, each a pair of rfft2/irfft2 per component).
+Set-up (ω = 2, b = 4, γ = 2.9, L = 100, N = 256, to t = 50) follows issue 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pglsolver._fft import RealFFT2
+from pglsolver.domain import Grid
+from pglsolver.initial import make_initial
+from pglsolver.matfuncs import expm_direct
+from pglsolver.models import build_model
+from pglsolver.params import RunSpec
+from pglsolver.steppers import build_stepper
+
+P = {"omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 100.0, "N": 256, "seed": 1, "noise": 0.01}
+T_END = 50.0
+
+
+def spec(N: int = 256, dt: float = 0.05, t_end: float = T_END, **kw) -> RunSpec:
+    return RunSpec.from_dict({**P, "N": N, "dt": dt, "t_end": t_end, **kw})
+
+
+def median_time(fn, repeats: int) -> float:
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return float(np.median(ts))
+
+
+def initial_state(N: int) -> np.ndarray:
+    s = spec(N)
+    return make_initial(s, Grid(s.domain))
+
+
+def solve(stepper: str, dt: float, N: int = 256, t_end: float = T_END) -> np.ndarray:
+    """Final field of the stepper alone (no diagnostics), from the fixed initial state."""
+    s = spec(N, dt, t_end)
+    grid = Grid(s.domain)
+    model = build_model("pgle", s.params, grid)
+    st = build_stepper(stepper, model, dt)
+    X = initial_state(N)
+    st.advance(X, round(t_end / dt))
+    return X
+
+
+def numpy_split(dt: float, N: int = 256, t_end: float = T_END) -> np.ndarray:
+    """Baseline: textbook Strang split-step of eq1 with numpy.fft (L/2, N, L/2 every step)."""
+    s = spec(N, dt, t_end)
+    grid = Grid(s.domain)
+    p = s.params
+    k2 = grid.k2
+    M = np.empty((*k2.shape, 2, 2))
+    M[..., 0, 0] = p.gamma - 1 - k2
+    M[..., 0, 1] = -p.omega + p.b * k2
+    M[..., 1, 0] = p.omega - p.b * k2
+    M[..., 1, 1] = -p.gamma - 1 - k2
+    E = expm_direct((dt / 2 * M).reshape(-1, 2, 2)).reshape(M.shape)
+    u, v = initial_state(N)
+
+    def half(u, v):
+        uh, vh = np.fft.rfft2(u), np.fft.rfft2(v)
+        uh, vh = E[..., 0, 0] * uh + E[..., 0, 1] * vh, E[..., 1, 0] * uh + E[..., 1, 1] * vh
+        return np.fft.irfft2(uh, s=u.shape), np.fft.irfft2(vh, s=v.shape)
+
+    for _ in range(round(t_end / dt)):
+        u, v = half(u, v)
+        f = 1 / np.sqrt(1 + 2 * dt * (u * u + v * v))
+        u, v = u * f, v * f
+        u, v = half(u, v)
+    return np.array([u, v])
+
+
+def rel_err(X: np.ndarray, ref: np.ndarray) -> float:
+    return float(np.linalg.norm(X - ref) / np.linalg.norm(ref))
+
+
+def ms_per_step(N: int, repeats: int, steps: int = 40) -> dict[str, float]:
+    X0 = initial_state(N)
+    grid = Grid(spec(N).domain)
+    f = RealFFT2(grid.shape, 2)
+    f.real[...] = X0
+
+    def floor():
+        for _ in range(steps):
+            f.forward()
+            f.backward()
+            f.real[...] = X0
+
+    out = {"fft_floor": median_time(floor, repeats) / steps * 1e3}
+    for name, dt in (("split", 0.05), ("etdrk4", 0.25)):
+        model = build_model("pgle", spec(N).params, grid)
+        st = build_stepper(name, model, dt)
+        X = X0.copy()
+        st.advance(X, 2)
+        out[name] = median_time(lambda st=st, X=X: st.advance(X, steps), repeats) / steps * 1e3
+    out["numpy_split"] = (
+        median_time(lambda: numpy_split(0.05, N, steps * 0.05), repeats) / steps * 1e3
+    )
+    return out
+
+
+def startup_and_memory() -> dict[str, float]:
+    """Wall time of imports + planning (fresh interpreter) and peak RSS of an N = 256 run."""
+    code = (
+        "import time; t=time.perf_counter();"
+        "from pglsolver.params import RunSpec; from pglsolver.solver import run;"
+        f"s=RunSpec.from_dict({dict(P, dt=0.25, t_end=0.25, stepper='etdrk4')!r});"
+        "run(s); print(time.perf_counter()-t)"
+    )
+    ts = [float(subprocess.check_output([sys.executable, "-c", code], text=True)) for _ in range(3)]
+    code_mem = (
+        "import resource; from pglsolver.params import RunSpec; from pglsolver.solver import run;"
+        f"run(RunSpec.from_dict({dict(P, dt=0.05, t_end=20, snapshot_every=5)!r}));"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+    )
+    rss = float(subprocess.check_output([sys.executable, "-c", code_mem], text=True)) / 1024
+    return {"startup_s": float(np.median(ts)), "peak_rss_MB_N256": rss}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="N = 128 and fewer points")
+    ap.add_argument("--long", action="store_true", help="also time t = 2000 at the labyrinth point")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--out", type=Path, default=Path("benchmarks/results"))
+    a = ap.parse_args()
+    a.out.mkdir(parents=True, exist_ok=True)
+    N = 128 if a.quick else 256
+    results: dict = {"N": N, "t_end": T_END}
+
+    ref = solve("etdrk4", 0.01, N)
+    table = []
+    dts = {"split": [0.1, 0.05, 0.025, 0.0125], "etdrk4": [1.0, 0.5, 0.25, 0.125, 0.0625]}
+    for name, dlist in dts.items():
+        for dt in dlist:
+            X = solve(name, dt, N)
+            wall = median_time(lambda name=name, dt=dt: solve(name, dt, N), a.repeats)
+            table.append({"stepper": name, "dt": dt, "wall_s": wall, "rel_err": rel_err(X, ref)})
+    Xb = numpy_split(0.05, N)
+    wall_b = median_time(lambda: numpy_split(0.05, N), a.repeats)
+    table.append(
+        {"stepper": "numpy_split", "dt": 0.05, "wall_s": wall_b, "rel_err": rel_err(Xb, ref)}
+    )
+    for row in table:
+        row["wall_vs_numpy_split"] = row["wall_s"] / wall_b
+    results["work_precision"] = table
+    results["ms_per_step"] = {
+        n: ms_per_step(n, a.repeats) for n in ((64, 128) if a.quick else (128, 256, 512))
+    }
+    results.update(startup_and_memory())
+    if a.long:
+        t = time.perf_counter()
+        solve("etdrk4", 0.25, 256, 2000.0)
+        results["labyrinth_t2000_etdrk4_dt0.25_s"] = time.perf_counter() - t
+        t = time.perf_counter()
+        solve("split", 0.05, 256, 2000.0)
+        results["labyrinth_t2000_split_dt0.05_s"] = time.perf_counter() - t
+
+    print(f"work-precision, N={N}, t={T_END} (error vs ETDRK4 dt=0.01):")
+    print(f"{'stepper':12s} {'dt':>7s} {'wall s':>8s} {'rel err':>10s} {'/numpy':>7s}")
+    for r in table:
+        print(
+            f"{r['stepper']:12s} {r['dt']:7.4g} {r['wall_s']:8.3f} {r['rel_err']:10.2e} "
+            f"{r['wall_vs_numpy_split']:7.2f}"
+        )
+    print("ms per step (median):")
+    for n, d in results["ms_per_step"].items():
+        print(
+            f"  N={n}: "
+            + ", ".join(f"{k}={v:.3f}" for k, v in d.items())
+            + f"; split/floor={d['split'] / d['fft_floor']:.2f}"
+        )
+    print(
+        f"start-up {results['startup_s']:.2f} s, peak RSS (N=256 run) "
+        f"{results['peak_rss_MB_N256']:.0f} MB"
+    )
+    for k in ("labyrinth_t2000_etdrk4_dt0.25_s", "labyrinth_t2000_split_dt0.05_s"):
+        if k in results:
+            print(f"{k}: {results[k]:.1f}")
+    (a.out / "solver.json").write_text(json.dumps(results, indent=1))
+    _plot(table, a.out / "work_precision.png")
+
+
+def _plot(table: list[dict], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for name, marker in (("split", "o-"), ("etdrk4", "s-"), ("numpy_split", "k*")):
+        rows = [r for r in table if r["stepper"] == name]
+        ax.loglog([r["wall_s"] for r in rows], [r["rel_err"] for r in rows], marker, label=name)
+        for r in rows:
+            ax.annotate(f"{r['dt']:g}", (r["wall_s"], r["rel_err"]), fontsize=7)
+    ax.axhline(2e-4, color="grey", lw=0.5, ls="--")
+    ax.set_xlabel("wall time to t = 50 [s]")
+    ax.set_ylabel("relative L2 error of the final field")
+    ax.set_title("eq1, ω=2, b=4, γ=2.9, L=100")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+
+
+if __name__ == "__main__":
+    main()
