@@ -6,8 +6,31 @@ give identical results bit for bit; ``measure``/``patient`` planning is opt-in.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
-import pyfftw
+
+
+def _import_pyfftw():
+    """Import pyfftw without its scipy/dask interface modules (half a second of start-up).
+
+    ``pyfftw/__init__`` imports ``pyfftw.interfaces``, which imports scipy.fftpack and
+    dask.array when present; this module needs only the FFTW class. Those optional imports are
+    guarded by ``try/except ImportError`` in pyfftw, so they are masked while pyfftw loads and
+    unmasked right after (modules already imported are left alone).
+    """
+    masked = [m for m in ("scipy.fftpack", "scipy.fft", "dask.array.fft") if m not in sys.modules]
+    for m in masked:
+        sys.modules[m] = None  # type: ignore[assignment]
+    try:
+        import pyfftw
+    finally:
+        for m in masked:
+            sys.modules.pop(m, None)
+    return pyfftw
+
+
+pyfftw = _import_pyfftw()
 
 _FLAGS = {"estimate": "FFTW_ESTIMATE", "measure": "FFTW_MEASURE", "patient": "FFTW_PATIENT"}
 

@@ -64,13 +64,22 @@ def _contour(lam: np.ndarray, npts: int) -> tuple[np.ndarray, np.ndarray]:
     return z, w
 
 
-def block_functions(Z: np.ndarray, funcs: Sequence[ScalarFunc], npts: int = 32) -> list[np.ndarray]:
+def block_functions(
+    Z: np.ndarray, funcs: Sequence[ScalarFunc], npts: int = 32, chunk: int = 512
+) -> list[np.ndarray]:
     """Evaluate each f in ``funcs`` at every matrix of the stack ``Z`` (K, m, m), m ∈ {1, 2}.
 
     Returns real arrays of shape (K, m, m). ``npts`` nodes per circle; 32 reach round-off for
-    the φ-functions of ETDRK4.
+    the φ-functions of ETDRK4. The stack is processed ``chunk`` matrices at a time, which bounds
+    the memory of the quadrature temporaries.
     """
     Z = np.asarray(Z, dtype=float)
+    if Z.shape[0] > chunk:
+        parts = [
+            block_functions(Z[i : i + chunk], funcs, npts, chunk)
+            for i in range(0, Z.shape[0], chunk)
+        ]
+        return [np.concatenate([p[n] for p in parts]) for n in range(len(funcs))]
     m = Z.shape[-1]
     z, w = _contour(_eigvals(Z), npts)
     if m == 1:
