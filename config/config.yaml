@@ -19,7 +19,7 @@ mesh:
 numerics:
   stepper: etdrk4
   dt: 0.1
-  t_end: 300.0
+  t_end: 400.0
   steady_tol: 1.0e-4
   steady_window: 30.0
 classifier: {}

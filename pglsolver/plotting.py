@@ -45,6 +45,24 @@ _LINE_STYLES = {
     6: (0, (3, 1, 1, 1, 1, 1)),
     7: (0, (8, 2)),
 }
+_LINE_COLORS = {
+    1: "k",
+    2: "#1f3a93",
+    3: "#2ca02c",
+    4: "#8c564b",
+    5: "#9467bd",
+    6: "#17becf",
+    7: "#d62728",
+}
+_LINE_NAMES = {
+    1: "onset (eq. cond1)",
+    2: "s = 1",
+    3: "s = s_c",
+    4: "s_c - eps_R",
+    5: "s_c - eps_B",
+    6: "s_c - eps_A",
+    7: "sigma = 0",
+}
 _OTHER_AXES = ("b", "q", "Phi", "init", "seed")
 _FAILED = 2  # status flag of a failed solve (pglsolver.cube.STATUS_FLAGS)
 
@@ -77,12 +95,9 @@ def _title(sel: Mapping[str, Any], ds: xr.Dataset) -> str:
 
 def _theory_lines(b_values: Sequence[float], omega: np.ndarray) -> dict[float, xr.Dataset]:
     """Lines 1–7 from pglsolver.theory (used when no theory files are given)."""
-    try:
-        from pglsolver.theory import phase_lines
-    except ImportError:  # pragma: no cover - theory package incomplete
-        log.warning("pglsolver.theory.phase_lines unavailable: no theory lines drawn")
-        return {}
-    return {float(b): phase_lines(omega, float(b)) for b in b_values}
+    from pglsolver.pipeline import sampled_phase_lines
+
+    return {float(b): sampled_phase_lines(omega, float(b)) for b in b_values}
 
 
 def phase_diagram(
@@ -169,7 +184,7 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
             & (omega >= xlim[0])
             & (omega <= xlim[1])
         )
-        ax.plot(omega, g, color="k", ls=_LINE_STYLES.get(int(k), "-"), lw=1.2)
+        ax.plot(omega, g, color=_LINE_COLORS[int(k)], ls=_LINE_STYLES.get(int(k), "-"), lw=1.4)
         if vis.any():
             i = np.flatnonzero(vis)[-1]
             ax.annotate(
@@ -180,7 +195,13 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
                 fontsize=9,
                 fontweight="bold",
                 va="center",
-                bbox={"boxstyle": "circle,pad=0.15", "fc": "w", "ec": "k", "lw": 0.6},
+                color=_LINE_COLORS.get(int(k), "k"),
+                bbox={
+                    "boxstyle": "circle,pad=0.15",
+                    "fc": "w",
+                    "ec": _LINE_COLORS.get(int(k), "k"),
+                    "lw": 0.6,
+                },
             )
 
 

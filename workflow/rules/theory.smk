@@ -7,6 +7,7 @@ rule theory:
         f"{LOGS}/theory/b~{{b}}.log",
     params:
         omega=theory_omega(config).tolist(),
+        line7_points=config["theory"]["line7_points"],
     threads: RESOURCES["other"]["threads"]
     resources:
         mem_mb=RESOURCES["other"]["mem_mb"],

@@ -154,7 +154,8 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      omega_points: {type: integer, minimum: 2, default: 301, description: "omega samples of each line"}
+      omega_points: {type: integer, minimum: 2, default: 301, description: "omega samples of lines 1-6"}
+      line7_points: {type: integer, minimum: 2, default: 9, description: "omega samples of line 7 (one interface BVP each), interpolated"}
   cube:
     description: "Contents of the result cube."
     type: object

@@ -2,4 +2,5 @@
 from pglsolver.pipeline import log_to, theory_file
 
 with log_to(snakemake.log[0]):
-    theory_file(snakemake.params.omega, float(snakemake.wildcards.b), snakemake.output[0])
+    p = snakemake.params
+    theory_file(p.omega, float(snakemake.wildcards.b), snakemake.output[0], p.line7_points)

@@ -1,0 +1,60 @@
+"""A sweep killed with SIGKILL mid-way resumes without corrupt files or repeated solves."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import time
+
+import xarray as xr
+
+import pglsolver
+from pglsolver.cube import STATUS_FLAGS
+
+from .conftest import TINY, file_ids, job_counts, run_snakemake, snakemake_cmd, write_config
+
+#: 8 points, each solve a little longer than the tiny study's.
+SWEEP = {
+    **TINY,
+    "study": "sweep",
+    "grid": {"omega": [0.5, 0.75, 1.0, 1.25], "gamma": [2.0, 2.5], "init": ["noise"],
+             "seed": [1]},
+    "mesh": {"L": 20.0, "N": 32},
+    "numerics": {"stepper": "etdrk4", "dt": 0.1, "t_end": 30.0, "steady_tol": None},
+}  # fmt: skip
+
+
+def test_killed_sweep_resumes(tmp_path):
+    cfg = write_config(tmp_path / "sweep.yaml", SWEEP)
+    runs = tmp_path / "results" / "sweep" / "runs"
+    with open(tmp_path / "first.log", "w") as log:
+        proc = subprocess.Popen(snakemake_cmd(tmp_path, cfg), stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)  # fmt: skip
+    try:
+        deadline = time.monotonic() + 240
+        while time.monotonic() < deadline and len(list(runs.glob("**/label.nc"))) < 2:
+            time.sleep(0.05)
+        # a label exists only once its point's solve has finished and been recorded
+        finished = [p.with_name("state.nc") for p in runs.glob("**/label.nc")]
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    assert 2 <= len(finished) < 8, "the sweep was not caught mid-way"
+    assert not (tmp_path / "results" / "sweep" / "cube.nc").exists()
+    before = file_ids(finished)
+
+    run_snakemake(tmp_path, cfg, "--unlock")
+    proc = run_snakemake(tmp_path, cfg, "--rerun-incomplete")
+    counts = job_counts(proc.stdout)
+    assert counts["solve"] <= 8 - len(finished)
+    assert file_ids(finished) == before  # finished points were not recomputed
+    states = sorted(runs.glob("**/state.nc"))
+    assert len(states) == 8
+    for p in states:  # every file complete and readable
+        with xr.open_dataset(p) as ds:
+            assert ds.attrs["status"] in ("ok", "not_converged")
+            assert ds["psi_re"].shape == (32, 32)
+    with pglsolver.open_cube(tmp_path / "results" / "sweep" / "cube.nc") as ds:
+        assert int((ds["status"] == STATUS_FLAGS["ok"]).sum()) == 8
+    assert (tmp_path / "results" / "sweep" / "phase_diagram.png").stat().st_size > 1000
