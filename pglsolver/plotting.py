@@ -159,7 +159,14 @@ def phase_diagram(
         handles.append(plt.Line2D([], [], color="k", marker="x", ls="", label="failed solve"))
     if theory:
         handles += [
-            plt.Line2D([], [], color="k", ls=_LINE_STYLES[k], lw=1.2, label=f"line {k}")
+            plt.Line2D(
+                [],
+                [],
+                color=_LINE_COLORS[k],
+                ls=_LINE_STYLES[k],
+                lw=1.4,
+                label=f"{k}: {_LINE_NAMES[k]}",
+            )
             for k in range(1, 8)
         ]
     fig.legend(
@@ -173,36 +180,37 @@ def phase_diagram(
 
 
 def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
-    """Theory lines with their number written where each leaves the visible window."""
+    """Theory lines, each numbered where it leaves the window (numbers kept apart)."""
     omega = t["omega"].values
+    anchors = []
     for k in t["line"].values:
+        k = int(k)
         g = t["gamma"].sel(line=k).values
-        vis = (
-            np.isfinite(g)
-            & (g >= ylim[0])
-            & (g <= ylim[1])
-            & (omega >= xlim[0])
-            & (omega <= xlim[1])
+        ax.plot(omega, g, color=_LINE_COLORS.get(k, "k"), ls=_LINE_STYLES.get(k, "-"), lw=1.4)
+        inside = np.isfinite(g) & (g >= ylim[0]) & (g <= ylim[1])
+        inside &= (omega >= xlim[0]) & (omega <= xlim[1])
+        if inside.any():
+            i = np.flatnonzero(inside)[-1]
+            anchors.append([float(g[i]), float(omega[i]), k])
+    # spread the numbers vertically so that close lines stay readable
+    gap = 0.045 * (ylim[1] - ylim[0])
+    anchors.sort()
+    for j in range(1, len(anchors)):
+        anchors[j][0] = max(anchors[j][0], anchors[j - 1][0] + gap)
+    for y, x, k in anchors:
+        c = _LINE_COLORS.get(k, "k")
+        ax.annotate(
+            str(k),
+            (x, min(y, ylim[1])),
+            xytext=(4, 0),
+            textcoords="offset points",
+            fontsize=8,
+            fontweight="bold",
+            va="center",
+            color=c,
+            annotation_clip=False,
+            bbox={"boxstyle": "circle,pad=0.12", "fc": "w", "ec": c, "lw": 0.6},
         )
-        ax.plot(omega, g, color=_LINE_COLORS[int(k)], ls=_LINE_STYLES.get(int(k), "-"), lw=1.4)
-        if vis.any():
-            i = np.flatnonzero(vis)[-1]
-            ax.annotate(
-                str(int(k)),
-                (omega[i], g[i]),
-                xytext=(3, 0),
-                textcoords="offset points",
-                fontsize=9,
-                fontweight="bold",
-                va="center",
-                color=_LINE_COLORS.get(int(k), "k"),
-                bbox={
-                    "boxstyle": "circle,pad=0.15",
-                    "fc": "w",
-                    "ec": _LINE_COLORS.get(int(k), "k"),
-                    "lw": 0.6,
-                },
-            )
 
 
 def gallery(ds: xr.Dataset, out: str | os.PathLike, *, dpi: int = 150) -> plt.Figure:
