@@ -71,6 +71,25 @@ class RealFFT2:
             threads=threads,
         )
         self.scale = 1.0 / (nx * ny)
+        self._flag, self._threads = flag, threads
+
+    def spectrum_buffer(self) -> np.ndarray:
+        """A new aligned array of the spectrum's shape (for :meth:`forward_plan`)."""
+        out = pyfftw.empty_aligned(self.spec.shape, dtype="complex128")
+        out[...] = 0.0
+        return out
+
+    def forward_plan(self, out: np.ndarray):
+        """A callable computing FFT(``real``) into ``out`` (a :meth:`spectrum_buffer`)."""
+        plan = pyfftw.FFTW(
+            self.real,
+            out,
+            axes=(1, 2),
+            direction="FFTW_FORWARD",
+            flags=(self._flag,),
+            threads=self._threads,
+        )
+        return plan.execute
 
     def forward(self) -> np.ndarray:
         """``spec`` ← FFT(``real``); returns ``spec``."""

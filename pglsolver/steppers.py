@@ -192,66 +192,75 @@ def _etd_f3(z):
 
 
 class ETDRK4(Stepper):
-    """ETDRK4 (Cox & Matthews 2002) with matrix φ-functions by contour integrals (4th order)."""
+    """ETDRK4 (Cox & Matthews 2002) with matrix φ-functions by contour integrals (4th order).
+
+    Spectra of the state are kept normalised (FFT/(Nx·Ny)), so an inverse transform gives the
+    field directly; spectra of N are raw FFTs, and the 1/(Nx·Ny) is folded into Q, f1, f2, f3.
+    Each N evaluation transforms in place and writes its forward transform straight into its
+    own buffer (one FFTW plan per buffer), so no spectrum is copied that need not be.
+    """
 
     name = "etdrk4"
     order = 4
 
     def __init__(self, model: Model, dt: float, **kw) -> None:
         super().__init__(model, dt, **kw)
-        h = dt
+        s = self.fft.scale
         self.E, self.E2 = self._functions([np.exp, lambda z: np.exp(z / 2)])
         self.Q, self.f1, self.f2, self.f3 = self._functions(
-            [lambda z: np.expm1(z / 2) / z, _etd_f1, _etd_f2, _etd_f3], scale=h
+            [lambda z: np.expm1(z / 2) / z, _etd_f1, _etd_f2, _etd_f3], scale=dt * s
         )
         shape = (model.ncomp, *model.grid.spectral_shape)
-        self._v, self._a, self._b, self._c, self._e2v = (np.empty(shape, complex) for _ in range(5))
-        self._Nv, self._Na, self._Nb, self._Nc = (np.empty(shape, complex) for _ in range(4))
-        self._xr = np.empty((model.ncomp, *model.grid.shape))
-        self._F0 = self.forcing * model.grid.npoints  # forcing in unnormalised-spectrum units
+        self._v, self._a, self._e2v = (np.empty(shape, complex) for _ in range(3))
+        self._Nv, self._Na, self._Nb, self._Nc = (self.fft.spectrum_buffer() for _ in range(4))
+        self._fwd = {
+            id(b): self.fft.forward_plan(b) for b in (self._Nv, self._Na, self._Nb, self._Nc)
+        }
+        self._F0 = self.forcing * model.grid.npoints  # forcing in raw-spectrum units
         self._forced = bool(np.any(self.forcing))
 
-    def _N(self, vhat: np.ndarray, out: np.ndarray) -> None:
-        """out ← FFT(N(IFFT(vhat)) + F)."""
+    def _N(self, out: np.ndarray) -> None:
+        """out ← FFT(N(x) + F) where x = inverse FFT of ``fft.spec`` (which is destroyed)."""
         f = self.fft
-        f.spec[...] = vhat
-        f.backward()
-        np.multiply(f.real, f.scale, out=self._xr)
-        self.model.nonlinear(self._xr, f.real)
-        out[...] = f.forward()
+        x = f.backward()
+        self.model.nonlinear(x, x)
+        self._fwd[id(out)]()
         if self._forced:
             out[:, 0, 0] += self._F0
 
     def advance(self, X: np.ndarray, nsteps: int) -> None:
         """ETDRK4 steps in spectral space; one transform pair at each end of the chunk."""
         fv, tmp = self.fview, self._tmp
-        v, a, b, c, e2v = self._v, self._a, self._b, self._c, self._e2v
+        v, a, e2v = self._v, self._a, self._e2v
         Nv, Na, Nb, Nc = self._Nv, self._Na, self._Nb, self._Nc
         f = self.fft
+        spec = f.spec
         f.real[...] = X
-        v[...] = f.forward()
+        np.multiply(f.forward(), f.scale, out=v)
         for _ in range(nsteps):
-            self._N(v, Nv)
+            spec[...] = v
+            self._N(Nv)
             self.E2.apply(fv(v), fv(e2v), tmp)
             a[...] = e2v
             self.Q.apply(fv(Nv), fv(a), tmp, accumulate=True)
-            self._N(a, Na)
-            b[...] = e2v
-            self.Q.apply(fv(Na), fv(b), tmp, accumulate=True)
-            self._N(b, Nb)
-            self.E2.apply(fv(a), fv(c), tmp)
-            Nc[...] = 2 * Nb - Nv  # Nc is free until _N(c) below
-            self.Q.apply(fv(Nc), fv(c), tmp, accumulate=True)
-            self._N(c, Nc)
+            spec[...] = a
+            self._N(Na)
+            spec[...] = e2v
+            self.Q.apply(fv(Na), fv(spec), tmp, accumulate=True)
+            self._N(Nb)
+            self.E2.apply(fv(a), fv(spec), tmp)
+            np.multiply(Nb, 2, out=Nc)  # Nc is free until N(c) below
+            Nc -= Nv
+            self.Q.apply(fv(Nc), fv(spec), tmp, accumulate=True)
+            self._N(Nc)
             self.E.apply(fv(v), fv(v), tmp)
             self.f1.apply(fv(Nv), fv(v), tmp, accumulate=True)
             Na += Nb
             Na *= 2
             self.f2.apply(fv(Na), fv(v), tmp, accumulate=True)
             self.f3.apply(fv(Nc), fv(v), tmp, accumulate=True)
-        f.spec[...] = v
-        f.backward()
-        np.multiply(f.real, f.scale, out=X)
+        spec[...] = v
+        X[...] = f.backward()
 
 
 @dataclass(frozen=True)

@@ -58,7 +58,11 @@ class Model:
         return np.zeros(self.ncomp)
 
     def nonlinear(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
-        """N(X) (without the constant forcing) into ``out``; both (ncomp, Ny, Nx)."""
+        """N(X) (without the constant forcing) into ``out``; both (ncomp, Ny, Nx).
+
+        ``out`` may be ``X`` itself (ETDRK4 evaluates N in place): implementations read every
+        component they need before overwriting it.
+        """
         raise NotImplementedError
 
     def nonlinear_flow(self, X: np.ndarray, h: float) -> None:
