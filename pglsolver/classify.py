@@ -40,8 +40,10 @@ class ClassifierSettings:
     min_periods: float = 2.5
     #: orientational order psi_n needed for an n-fold pattern
     order_min: float = 0.6
-    #: disordered stripes: local coherence of grad A at least this
-    coherence_min: float = 0.45
+    #: disordered stripes: local coherence of grad A at least this (below: labyrinth) ...
+    coherence_min: float = 0.72
+    #: ... cells (hexagons/squares) at most this
+    cell_coherence_max: float = 0.15
     #: mixed: area fraction with a local fold other than the main one
     mixed_fraction: float = 0.2
     #: two phases: minority area fraction at least this
@@ -50,10 +52,12 @@ class ClassifierSettings:
     plateau_min: float = 0.5
     #: super-oscillons: spots covering at most this area fraction
     spot_area_max: float = 0.25
-    #: labyrinth: interface / coarse-grained interface length at least this
-    labyrinth_ratio: float = 2.6
-    #: decorated interface: length ratio at least this
-    decorated_ratio: float = 1.18
+    #: labyrinth: mean |A/a_sat| after coarse-graining below this (domains narrower than it)
+    labyrinth_contrast: float = 0.35
+    #: decorated interface: length ratio at least this ...
+    decorated_ratio: float = 1.06
+    #: ... and undulation amplitude at least this (length)
+    decorated_amplitude: float = 1.2
     # feature extraction
     smooth_length: float = 0.5
     coarse_length: float = 6.0
@@ -128,11 +132,15 @@ def decide(f: dict[str, float], box: tuple[float, float], st: ClassifierSettings
        another local number of wave directions, else stripes / squares / hexagons by ψ2, ψ4, ψ6.
     3. One phase (minority area < minor_fraction): ``super_oscillons`` if there are localised
        spots, ``flat`` if unmodulated, else a disordered cellular pattern (best order).
-    4. Two phases with plateaus (a domain pattern): ``labyrinth`` if the interface is much
-       longer than its coarse-grained line, ``super_oscillons`` if spots sit next to the
-       interface, ``decorated_interface`` if the length ratio is ≥ decorated_ratio, else
+    4. Two phases with plateaus (a domain pattern): ``labyrinth`` if the domains vanish under
+       coarse-graining (coarse contrast < labyrinth_contrast), ``super_oscillons`` if spots sit
+       next to the
+       interface, ``decorated_interface`` if the length ratio is ≥ decorated_ratio and the
+       undulations ≥ decorated_amplitude, else
        ``interface``.
-    5. Two phases without plateaus: disordered stripes / squares / hexagons (best order).
+    5. Two phases without plateaus, not periodic: ``stripes`` if locally parallel (coherence of
+       ∇A ≥ coherence_min), cells (hexagons/squares) if ≤ cell_coherence_max, else
+       ``labyrinth`` (bent walls without orientational order).
     """
     conf: list[float] = []
 
@@ -181,23 +189,35 @@ def decide(f: dict[str, float], box: tuple[float, float], st: ClassifierSettings
     conf.append(_ramp(f["frac_minor"], st.minor_fraction, 0.02))
     if f["plateau_fraction"] < st.plateau_min:
         conf.append(_ramp(f["plateau_fraction"], st.plateau_min, 0.1, False))
-        name, c = _fold(f, st, local=True)
-        conf.append(c)
-        return done(name, f"two phases without plateaus: a disordered wave pattern ({desc})")
+        c = f["stripe_coherence"]
+        if c >= st.coherence_min:
+            conf.append(_ramp(c, st.coherence_min, 0.15))
+            return done("stripes", f"two phases, disordered but locally parallel ({desc})")
+        if c <= st.cell_coherence_max:
+            name = "hexagons" if f["psi6"] >= f["psi4"] else "squares"
+            conf.append(min(_ramp(c, st.cell_coherence_max, 0.15, False), 0.5))
+            return done(name, f"two phases, disordered cells ({desc})")
+        conf.append(min(_ramp(c, st.coherence_min, 0.15, False),
+                        _ramp(c, st.cell_coherence_max, 0.15)))  # fmt: skip
+        return done("labyrinth", f"two phases, bent walls without orientational order"
+                    f" (coherence {c:.2f}; {desc})")  # fmt: skip
     conf.append(_ramp(f["plateau_fraction"], st.plateau_min, 0.1))
-    ratio = f["length_ratio"]
-    if ratio >= st.labyrinth_ratio:
-        conf.append(_ramp(ratio, st.labyrinth_ratio, 1.0))
-        return done("labyrinth", f"flat domains, interface {ratio:.2f} times its coarse line")
-    conf.append(_ramp(ratio, st.labyrinth_ratio, 1.0, False))
+    ratio, contrast = f["length_ratio"], f["coarse_contrast"]
+    if contrast < st.labyrinth_contrast:
+        conf.append(_ramp(contrast, st.labyrinth_contrast, 0.2, False))
+        return done("labyrinth", f"flat domains narrower than the coarse-graining length"
+                    f" (coarse contrast {contrast:.2f})")  # fmt: skip
+    conf.append(_ramp(contrast, st.labyrinth_contrast, 0.2))
     if spots:
         conf.append(_ramp(f["spot_area"], st.spot_area_max, 0.1, False))
         return done("super_oscillons", f"{int(f['n_spots'])} localised spots next to an interface")
-    if ratio >= st.decorated_ratio:
-        conf.append(_ramp(ratio, st.decorated_ratio, 0.1))
+    if ratio >= st.decorated_ratio and f["undulation_amp"] >= st.decorated_amplitude:
+        conf.append(_ramp(ratio, st.decorated_ratio, 0.05))
+        conf.append(_ramp(f["undulation_amp"], st.decorated_amplitude, 0.5))
         return done("decorated_interface", f"flat domains, undulations {f['undulation_amp']:.2f},"
                     f" length ratio {ratio:.2f}")  # fmt: skip
-    conf.append(_ramp(ratio, st.decorated_ratio, 0.1, False))
+    conf.append(max(_ramp(ratio, st.decorated_ratio, 0.05, False),
+                    _ramp(f["undulation_amp"], st.decorated_amplitude, 0.5, False)))  # fmt: skip
     return done("interface", f"flat domains, smooth boundary (length ratio {ratio:.2f})")
 
 

@@ -15,6 +15,7 @@ not depend on the mesh, on a translation or on the sign of ψ:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.fft as sfft
@@ -47,6 +48,7 @@ FEATURE_INFO: dict[str, tuple[str, str]] = {
     "wall_width": ("width of the walls: area with |A| < a_sat/2 per interface length", "length"),
     "plateau_fraction": ("area fraction where |A| > 0.8 a_sat", "1"),
     "undulation_amp": ("rms distance of the interface from its coarse-grained line", "length"),
+    "coarse_contrast": ("mean |A/a_sat| after coarse-graining: large domains keep it near 1", "1"),
     "length_ratio": ("interface length / coarse-grained interface length", "1"),
     "n_spots": ("localised spots deviating from the background, on the torus", "1"),
     "spot_area": ("area fraction of the spots", "1"),
@@ -62,12 +64,23 @@ FEATURE_INFO: dict[str, tuple[str, str]] = {
 # basic periodic operations
 
 
+@lru_cache(maxsize=16)
+def _kgrid(shape: tuple[int, int], box: tuple[float, float], real: bool) -> tuple[np.ndarray, ...]:
+    ny, nx = shape
+    kx = 2 * np.pi * (sfft.rfftfreq(nx, d=box[0] / nx) if real else sfft.fftfreq(nx, d=box[0] / nx))
+    ky = 2 * np.pi * sfft.fftfreq(ny, d=box[1] / ny)
+    KX, KY = np.meshgrid(kx, ky)
+    K2 = KX**2 + KY**2
+    for arr in (KX, KY, K2):
+        arr.flags.writeable = False
+    return KX, KY, K2
+
+
 def wavenumbers(shape: tuple[int, int], box: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """Wavenumber grids ``(kx, ky)`` of ``fft2`` on a (Ny, Nx) mesh of a Lx × Ly box."""
-    Ny, Nx = shape
-    kx = 2 * np.pi * sfft.fftfreq(Nx, d=box[0] / Nx)
-    ky = 2 * np.pi * sfft.fftfreq(Ny, d=box[1] / Ny)
-    return np.meshgrid(kx, ky)
+    """Wavenumber grids ``(kx, ky)`` of ``fft2`` on a (Ny, Nx) mesh of a Lx × Ly box (cached,
+    read-only)."""
+    kx, ky, _ = _kgrid(tuple(shape), (float(box[0]), float(box[1])), False)
+    return kx, ky
 
 
 def smooth_periodic(
@@ -75,19 +88,25 @@ def smooth_periodic(
 ) -> np.ndarray:
     """Periodic Gaussian smoothing with standard deviation ``sigma`` (physical length).
 
-    ``spectrum`` may pass the precomputed ``fft2(field)`` to save a transform.
+    ``spectrum`` may pass the precomputed ``fft2(field)`` (complex field) or ``rfft2(field)``
+    (real field) to save a transform.
     """
-    kx, ky = wavenumbers(field.shape, box)
+    real = not np.iscomplexobj(field)
+    _, _, k2 = _kgrid(field.shape, (float(box[0]), float(box[1])), real)
+    if real:
+        f = sfft.rfft2(field) if spectrum is None else spectrum
+        return sfft.irfft2(f * np.exp(-0.5 * sigma**2 * k2), s=field.shape)
     f = sfft.fft2(field) if spectrum is None else spectrum
-    out = sfft.ifft2(f * np.exp(-0.5 * sigma**2 * (kx**2 + ky**2)))
-    return out if np.iscomplexobj(field) else out.real
+    return sfft.ifft2(f * np.exp(-0.5 * sigma**2 * k2))
 
 
-def gradient_periodic(field: np.ndarray, box: tuple[float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """Spectral gradient ``(∂x f, ∂y f)`` of a real periodic field."""
-    kx, ky = wavenumbers(field.shape, box)
-    f = sfft.fft2(field)
-    return sfft.ifft2(1j * kx * f).real, sfft.ifft2(1j * ky * f).real
+def gradient_periodic(
+    field: np.ndarray, box: tuple[float, float], *, spectrum: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Spectral gradient ``(∂x f, ∂y f)`` of a real periodic field (``spectrum``: its rfft2)."""
+    kx, ky, _ = _kgrid(field.shape, (float(box[0]), float(box[1])), True)
+    f = sfft.rfft2(field) if spectrum is None else spectrum
+    return sfft.irfft2(1j * kx * f, s=field.shape), sfft.irfft2(1j * ky * f, s=field.shape)
 
 
 def estimate_theta(psi: np.ndarray) -> tuple[float, float]:
@@ -112,9 +131,16 @@ def phase_locked(psi: np.ndarray, theta: float) -> np.ndarray:
 # structure factor
 
 
-def structure_factor(psi: np.ndarray) -> np.ndarray:
-    """``|FFT(ψ - <ψ>)|²`` with ``norm="ortho"``, symmetrised under k → -k (unshifted layout)."""
-    f = sfft.fft2(psi - psi.mean(), norm="ortho")
+def structure_factor(psi: np.ndarray, *, spectrum: np.ndarray | None = None) -> np.ndarray:
+    """``|FFT(ψ - <ψ>)|²`` with ``norm="ortho"``, symmetrised under k → -k (unshifted layout).
+
+    ``spectrum`` may pass ``fft2(psi)`` (default normalisation) to save the transform.
+    """
+    if spectrum is None:
+        f = sfft.fft2(psi - psi.mean(), norm="ortho")
+    else:
+        f = spectrum / np.sqrt(psi.size)
+        f[0, 0] = 0.0
     s = np.abs(f) ** 2
     s_neg = np.roll(np.flip(s, axis=(0, 1)), shift=(1, 1), axis=(0, 1))  # S(-k)
     return 0.5 * (s + s_neg)
@@ -240,16 +266,26 @@ def euler_number(mask: np.ndarray) -> int:
 # interfaces
 
 
-def interface_length(
-    a: np.ndarray, box: tuple[float, float], scale: float, grad: tuple[np.ndarray, np.ndarray]
-) -> float:
-    """Length of the ``a = 0`` line per area by the coarea formula ∫ δ_ε(a) |∇a| dA / S.
+def interface_length(a: np.ndarray, box: tuple[float, float]) -> float:
+    """Length of the ``a = 0`` line per area, by the Cauchy–Crofton formula on the torus.
 
-    ``δ_ε`` is a Gaussian of width ``scale`` in the values of ``a``; ``grad`` its gradient.
+    Sign changes between neighbouring cells count the line's crossings with the mesh lines in
+    4 directions (rows, columns, both diagonals; 2 if the cells are not square):
+    ``length = π / (2 m) · Σ_j N_j h_j`` with ``h_j`` the spacing of family j. Only signs are
+    used, so the estimate does not depend on how well the walls are resolved.
     """
-    g = np.hypot(*grad)
-    delta = np.exp(-0.5 * (a / scale) ** 2) / (np.sqrt(2 * np.pi) * scale)
-    return float(np.mean(delta * g))
+    ny, nx = a.shape
+    dx, dy = box[0] / nx, box[1] / ny
+    p = a > 0
+    terms = [
+        float((p != np.roll(p, 1, axis=1)).sum()) * dy,
+        float((p != np.roll(p, 1, axis=0)).sum()) * dx,
+    ]
+    if np.isclose(dx, dy):
+        h = dx / np.sqrt(2.0)
+        terms.append(float((p != np.roll(p, (1, 1), axis=(0, 1))).sum()) * h)
+        terms.append(float((p != np.roll(p, (1, -1), axis=(0, 1))).sum()) * h)
+    return float(np.pi / (2 * len(terms)) * sum(terms) / (box[0] * box[1]))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -267,7 +303,7 @@ def _peak_angles(kvec: np.ndarray) -> tuple[float, float]:
 
 
 def _local_fold(
-    psi_s: np.ndarray, box: tuple[float, float], kvec: np.ndarray, k_dom: float, active: float
+    f: np.ndarray, box: tuple[float, float], kvec: np.ndarray, k_dom: float, active: float
 ) -> tuple[float, float]:
     """Local number of active wave directions (stripes 1, squares 2, hexagons 3).
 
@@ -285,8 +321,9 @@ def _local_fold(
             break
     if not dirs:
         return 0.0, 0.0
-    kx, ky = wavenumbers(psi_s.shape, box)
-    f = sfft.fft2(psi_s - psi_s.mean())
+    kx, ky = wavenumbers(f.shape, box)
+    f = f.copy()
+    f[0, 0] = 0.0
     width = k_dom / 4.0
     envs = []
     for d in dirs:
@@ -352,8 +389,9 @@ def extract_features(
     feats["theta"] = th
     feats["axis_coherence"] = coh
 
-    fpsi = sfft.fft2(psi)
-    psi_s = smooth_periodic(psi, box, smooth_length, spectrum=fpsi)
+    _, _, k2 = _kgrid(psi.shape, (float(box[0]), float(box[1])), False)
+    fpsi_s = sfft.fft2(psi) * np.exp(-0.5 * smooth_length**2 * k2)
+    psi_s = sfft.ifft2(fpsi_s)
     a = phase_locked(psi_s, th)
     a_sat = float(np.percentile(np.abs(a), 99))
     feats["a_sat"] = a_sat
@@ -361,7 +399,7 @@ def extract_features(
     feats["modulation"] = float(a.std() / scale)
 
     # structure factor of the (smoothed) field: noise above the smoothing scale is filtered
-    s = structure_factor(psi_s)
+    s = structure_factor(psi_s, spectrum=fpsi_s)
     pk = spectral_peaks(s, box, ring_width=ring_width, peak_rel=peak_rel)
     order = orientational_order(s, box, pk.ring)
     angle, sep = _peak_angles(pk.kvec)
@@ -390,21 +428,27 @@ def extract_features(
 
     # interfaces: normalised A, length, wall width, undulations against a coarse-grained line
     an = np.clip(a / scale, -1.0, 1.0)
-    grad = gradient_periodic(an, box)
-    length = interface_length(an, box, 0.25, grad)
+    fan = sfft.rfft2(an)
+    grad = gradient_periodic(an, box, spectrum=fan)
+    length = interface_length(an, box)
     feats["interface_length"] = length
     walls = float((np.abs(an) < 0.5).mean())
     feats["wall_width"] = walls / length if length > 1e-12 else 0.0
     feats["plateau_fraction"] = float((np.abs(an) > 0.8).mean())
-    ac = smooth_periodic(an, box, coarse_length)
-    gcx, gcy = gradient_periodic(ac, box)
+    _, _, k2r = _kgrid(psi.shape, (float(box[0]), float(box[1])), True)
+    fac = fan * np.exp(-0.5 * coarse_length**2 * k2r)
+    ac = sfft.irfft2(fac, s=an.shape)
+    feats["coarse_contrast"] = float(np.abs(ac).mean())
+    # the coarse line is the level of ac that keeps the phase areas (a smoothed disk shrinks)
+    ac = ac - float(np.quantile(ac, 1.0 - fp))
+    gcx, gcy = gradient_periodic(ac, box, spectrum=fac)
     gc = np.hypot(gcx, gcy)
     w = np.exp(-0.5 * (an / 0.25) ** 2) * np.hypot(*grad)
     wsum = float(w.sum())
     if wsum > 1e-12 and length * area > 1e-9:
         dist = np.minimum(np.abs(ac) / np.maximum(gc, 1e-12), 3 * coarse_length)
         feats["undulation_amp"] = float(np.sqrt((w * dist**2).sum() / wsum))
-        lc = interface_length(ac / max(float(np.abs(ac).max()), 1e-12), box, 0.25, (gcx, gcy))
+        lc = interface_length(ac, box)
         feats["length_ratio"] = length / lc if lc > 1e-12 else 10.0
     else:
         feats["undulation_amp"] = 0.0
@@ -429,18 +473,14 @@ def extract_features(
     # local stripe coherence: structure tensor of ∇A, averaged over half a wavelength
     if pk.k_dom > 0:
         sig = np.pi / pk.k_dom
-        jxx = smooth_periodic(grad[0] ** 2, box, sig)
-        jyy = smooth_periodic(grad[1] ** 2, box, sig)
-        jxy = smooth_periodic(grad[0] * grad[1], box, sig)
-        tr = jxx + jyy
-        coh_map = np.hypot(jxx - jyy, 2 * jxy) / np.maximum(
-            tr, 1e-12 * max(float(tr.max()), 1e-300)
-        )
+        z = smooth_periodic((grad[0] + 1j * grad[1]) ** 2, box, sig)  # (Jxx - Jyy) + 2i Jxy
+        tr = smooth_periodic(grad[0] ** 2 + grad[1] ** 2, box, sig)
+        coh_map = np.abs(z) / np.maximum(tr, 1e-12 * max(float(tr.max()), 1e-300))
         feats["stripe_coherence"] = float((coh_map * tr).sum() / max(float(tr.sum()), 1e-300))
     else:
         feats["stripe_coherence"] = 0.0
 
-    main, other = _local_fold(psi_s, box, pk.kvec, pk.k_dom, active_level)
+    main, other = _local_fold(fpsi_s, box, pk.kvec, pk.k_dom, active_level)
     feats["local_fold_main"] = main
     feats["local_fold_other"] = other
     return feats

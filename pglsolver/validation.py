@@ -191,7 +191,7 @@ def synthetic(kind: str, t: Transform | None = None, seed: int = 0) -> tuple[np.
         X, Y = _quarter_turns(X, Y, t)
         lam = rng.uniform(10.0, 18.0)
         g = _random_field(X, Y, 2 * np.pi / lam, np.random.default_rng(seed + 1000), L)
-        A = amp * np.tanh(g / (0.25 * g.std()))
+        A = amp * np.tanh(g / (rng.uniform(0.25, 1.0) * g.std()))
     elif kind == "super_oscillons":
         X, Y = _quarter_turns(X, Y, t)
         nspot = int(rng.integers(1, 5))

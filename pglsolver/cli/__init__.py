@@ -11,7 +11,7 @@ from pglsolver import __version__
 from pglsolver.errors import PglError
 
 #: Subcommand modules inside this package, in the order ``pgl --help`` lists them.
-SUBCOMMANDS = ["run", "merge", "query", "plot", "theory", "drift", "refine"]
+SUBCOMMANDS = ["run", "merge", "query", "plot", "theory", "classify", "drift", "refine"]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,72 @@
+"""``pgl classify``: label the final pattern of run files, or evaluate the classifier."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from pglsolver.errors import RunFileError
+
+
+def _print_label(label, out=sys.stdout) -> None:
+    print(f"pattern: {label.pattern}", file=out)
+    print(f"confidence: {label.confidence:.3f}", file=out)
+    if label.features.get("converged", 1.0) == 0.0:
+        print("converged: no (status = not_converged; label is provisional)", file=out)
+    print(f"reason: {label.reason}", file=out)
+    for k, v in label.features.items():
+        print(f"  {k} = {v:.6g}", file=out)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from pglsolver.classify import ClassifierSettings, classify_file, label_path
+
+    overrides = {}
+    for item in args.set or []:
+        key, _, value = item.partition("=")
+        overrides[key] = value
+    try:
+        settings = ClassifierSettings(**overrides)
+    except ValueError as exc:
+        raise RunFileError(f"--set: {exc}") from None
+    if args.evaluate:
+        from pglsolver.validation import evaluate, validation_members
+
+        ev = evaluate(validation_members(n_synthetic=args.n_synthetic), settings)
+        n = int(ev.matrix.sum())
+        print(f"accuracy: {ev.accuracy:.4f} on {n} members "
+              "(held-out synthetic seed 1, solver runs and their invariance copies)")  # fmt: skip
+        print(ev.table())
+        for name, true, pred in ev.wrong:
+            print(f"  wrong: {name}: {true} -> {pred}")
+        return 0
+    if not args.files:
+        raise RunFileError("give run files to classify, or --evaluate")
+    if args.out and len(args.files) > 1:
+        raise RunFileError("--out needs exactly one run file")
+    for i, path in enumerate(args.files):
+        label = classify_file(path, out=args.out, settings=settings)
+        if i:
+            print()
+        _print_label(label)
+        print(f"label file: {args.out or label_path(path)}")
+    return 0
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    """Register ``pgl classify``."""
+    p = subparsers.add_parser(
+        "classify",
+        help="label the final pattern of run files",
+        description="Label the final pattern of run files (writes RUN.label.nc next to each).",
+    )
+    p.add_argument("files", nargs="*", help="run files or plain psi files (psi_re, psi_im on y, x)")
+    p.add_argument("-o", "--out", help="label file (one run file only)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="override a ClassifierSettings threshold (repeatable)")  # fmt: skip
+    p.add_argument("--evaluate", action="store_true",
+                   help="print accuracy and confusion matrix on the validation set")  # fmt: skip
+    p.add_argument("--n-synthetic", type=int, default=10,
+                   help="synthetic members per class in --evaluate (default 10)")  # fmt: skip
+    p.set_defaults(func=_run)
+    return p
