@@ -454,8 +454,8 @@ def extract_features(
         feats["undulation_amp"] = 0.0
         feats["length_ratio"] = 1.0
 
-    # localised spots: deviation from the background (the median of A relative to its sign)
-    bg = float(np.median(a))
+    # localised spots: deviation from the background (median of A over the majority phase)
+    bg = float(np.median(a[~minor])) if (~minor).any() else 0.0  # majority phase's level
     dev = np.abs(a - bg) > spot_threshold * scale
     lab_s, n_s = periodic_label(dev)
     if n_s:

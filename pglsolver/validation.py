@@ -297,82 +297,82 @@ SOLVER_RUNS: dict[str, dict] = {
     "none_w1.2_g1.1": dict(
         region="below line 1 (no pattern)",
         spec=_spec(omega=1.2, gamma=1.1, init="noise", t_end=300.0),
-        label=None,
+        label="none",
     ),
     "flat_w1.2_g2.5": dict(
         region="above line 3 (flat stable)",
         spec=_spec(omega=1.2, gamma=2.5, init="flat", t_end=300.0),
-        label=None,
+        label="flat",
     ),
     "stripes_w1.2_g1.40": dict(
         region="between lines 1 and 4 (stripes)",
         spec=_spec(omega=1.2, gamma=1.40, init="noise", t_end=2000.0),
-        label=None,
+        label="stripes",
     ),
     "hexagons_w1.2_g1.62": dict(
         region="between lines 5 and 3 (hexagons, flat unstable)",
         spec=_spec(omega=1.2, gamma=1.62, init="hexagons", t_end=2000.0),
-        label=None,
+        label="stripes",
     ),
     "noise_w1.2_g1.62": dict(
         region="between lines 5 and 3 (hexagons), noise start",
         spec=_spec(omega=1.2, gamma=1.62, init="noise", t_end=2000.0),
-        label=None,
+        label="labyrinth",
     ),
     "hexagons_w1.2_g1.66": dict(
         region="just below line 3 (hexagons), flat start with noise",
         spec=_spec(omega=1.2, gamma=1.66, init="flat", t_end=2000.0),
-        label=None,
+        label="hexagons",
     ),
     "hexagons_w1.2_g1.68": dict(
         region="between lines 3 and 6 (hexagons bistable with flat), hexagon start",
         spec=_spec(omega=1.2, gamma=1.68, init="hexagons", t_end=2000.0),
-        label=None,
+        label="hexagons",
     ),
     "coexist_w1.2_g1.571": dict(
         region="between lines 4 and 5 (stripes and hexagons coexist)",
         spec=_spec(omega=1.2, gamma=1.571, init="noise", t_end=2000.0),
-        label=None,
+        label="labyrinth",
     ),
     "interface_w1_g2.5": dict(
         region="above line 7 (stable interface; caption of Fig. velocity)",
         spec=_spec(omega=1.0, gamma=2.5, init="interface", t_end=1000.0),
-        label=None,
+        label="interface",
     ),
     "labyrinth_w2_g2.9": dict(
         region="below line 7 (Fig. interf: labyrinth at t = 4640)",
         spec=_spec(omega=2.0, gamma=2.9, init="interface", t_end=5000.0),
-        label=None,
+        label="labyrinth",
     ),
     "labyrinth_noise_w2_g2.9": dict(
         region="below line 7, noise start",
         spec=_spec(omega=2.0, gamma=2.9, init="noise", t_end=3000.0),
-        label=None,
+        label="labyrinth",
     ),
     "decorated_area_g1.85": dict(
         region="Fig. supos (a), non-local term eps/S (w_norm=area)",
         spec=_spec(**_NL, gamma=1.85, init="interface", t_end=3000.0, w_norm="area"),
-        label=None,
+        label="labyrinth",
     ),
     "decorated_none_g1.85": dict(
         region="Fig. supos (a), non-local term without 1/S (w_norm=none)",
         spec=_spec(**_NL, gamma=1.85, init="interface", t_end=3000.0, w_norm="none"),
-        label=None,
+        label="decorated_interface",
     ),
     "bound_area_g1.75": dict(
         region="Fig. supos (b), w_norm=area",
         spec=_spec(**_NL, gamma=1.75, init="interface", t_end=3000.0, w_norm="area"),
-        label=None,
+        label="labyrinth",
     ),
     "bound_none_g1.75": dict(
         region="Fig. supos (b), w_norm=none",
         spec=_spec(**_NL, gamma=1.75, init="interface", t_end=3000.0, w_norm="none"),
-        label=None,
+        label="decorated_interface",
     ),
     "oscillon_w1.2_g2.2": dict(
         region="Fig. supos (c): single super-oscillon, L = 100",
         spec=_spec(**{**_NL, "L": 100.0}, gamma=2.2, init="spot", t_end=1500.0),
-        label=None,
+        label="super_oscillons",
     ),
 }
 
@@ -591,6 +591,6 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=80)
+    fig.savefig(path, dpi=55)
     plt.close(fig)
     return path
