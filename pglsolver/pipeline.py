@@ -8,6 +8,15 @@ no file or a complete one.
 
 from __future__ import annotations
 
+import sys
+
+if __name__ == "__main__":
+    # Job entry of the per-point rules (see main): those jobs hold small in-memory arrays only.
+    # Without dask, xarray's duck-array probe on the first DataArray does not import it: about
+    # 0.5 s less per job. (None in sys.modules makes ``import dask`` fail, and xarray then
+    # treats dask as not installed; this has to happen before xarray is imported.)
+    sys.modules.setdefault("dask", None)
+
 import contextlib
 import logging
 import os
@@ -279,3 +288,36 @@ def plot_study(
     phase_diagram(ds, outs, theory=lines, dpi=dpi)
     if gallery_png is not None:
         gallery(ds, gallery_png, dpi=dpi)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Job entry of the per-point rules (``python -m pglsolver.pipeline solve|classify ...``).
+
+    The rules that run once per grid point call this through ``shell:`` rather than a
+    ``script:`` adapter: it spares each job the import of Snakemake itself (about 0.2 s).
+    """
+    import argparse
+    import json
+
+    ap = argparse.ArgumentParser(prog="python -m pglsolver.pipeline")
+    sub = ap.add_subparsers(dest="stage", required=True)
+    s = sub.add_parser("solve", help="solve one grid point")
+    s.add_argument("--params", required=True, help="the RunSpec mapping as JSON")
+    s.add_argument("--out", required=True)
+    s.add_argument("--log", required=True)
+    c = sub.add_parser("classify", help="classify one state file")
+    c.add_argument("state")
+    c.add_argument("out")
+    c.add_argument("--settings", default="{}", help="classifier overrides as JSON")
+    c.add_argument("--log", required=True)
+    args = ap.parse_args(argv)
+    with log_to(args.log):
+        if args.stage == "solve":
+            solve_point(json.loads(args.params), args.out)
+        else:
+            classify_point(args.state, args.out, json.loads(args.settings))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -37,8 +37,10 @@ def write_config(path: Path, cfg: dict) -> Path:
 
 def snakemake_cmd(workdir: Path, configfile: Path, *args: str) -> list[str]:
     """The command line of a Snakemake run of this repository's workflow in ``workdir``."""
-    return [SNAKEMAKE, "-s", str(SNAKEFILE), "-d", str(workdir), "--configfile",
-            str(configfile), "--cores", "2", "--keep-going", *args]  # fmt: skip
+    return [
+        *(SNAKEMAKE, "-s", str(SNAKEFILE), "-d", str(workdir), "--configfile", str(configfile)),
+        *("--cores", "2", "--keep-going", "--scheduler", "greedy", *args),
+    ]
 
 
 def run_snakemake(workdir: Path, configfile: Path, *args: str, check: bool = True):

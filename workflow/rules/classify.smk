@@ -9,12 +9,13 @@ rule classify:
     log:
         f"{LOGS}/classify/{POINT}.log",
     params:
-        settings=config["classifier"],
+        settings=json.dumps(config["classifier"], sort_keys=True),
     threads: RESOURCES["other"]["threads"]
     resources:
         mem_mb=RESOURCES["other"]["mem_mb"],
         runtime=RESOURCES["other"]["runtime"],
     conda:
         "../envs/pglsolver.yaml"
-    script:
-        "../scripts/classify.py"
+    shell:
+        "python -m pglsolver.pipeline classify {input:q} {output:q}"
+        " --settings {params.settings:q} --log {log:q}"

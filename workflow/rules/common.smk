@@ -1,5 +1,7 @@
 # Common helpers: validate the config (pglsolver.studyconfig, the same code the CLI and tests
 # use), expand the grid into a Paramspace and name the study's files.
+import json
+
 import pglsolver
 from snakemake.utils import Paramspace
 from pglsolver.pipeline import theory_omega
@@ -34,5 +36,5 @@ def point_files(name):
 
 
 def solve_params(wildcards):
-    """The RunSpec mapping of the point named by the wildcards."""
-    return run_params(config, PARAMSPACE.instance(wildcards))
+    """The RunSpec mapping of the point named by the wildcards, as JSON."""
+    return json.dumps(run_params(config, PARAMSPACE.instance(wildcards)), sort_keys=True)

@@ -1,7 +1,8 @@
 # Solve one grid point with pglsolver.pipeline.solve_point. A blow-up or bad parameters leave a
 # failure record (status="failed" and the reason) as state.nc, so the point is marked failed in
 # the cube and the other jobs go on. numerics_version: a bump of pglsolver's numerics reruns
-# every solve, and nothing else does.
+# every solve, and nothing else does. (shell: rather than script: spares each of these many
+# small jobs the import of Snakemake.)
 rule solve:
     output:
         f"{RUN}/state.nc",
@@ -16,5 +17,6 @@ rule solve:
         runtime=RESOURCES["solve"]["runtime"],
     conda:
         "../envs/pglsolver.yaml"
-    script:
-        "../scripts/solve.py"
+    shell:
+        "python -m pglsolver.pipeline solve --params {params.run:q} --out {output:q}"
+        " --log {log:q}"
