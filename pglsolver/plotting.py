@@ -32,7 +32,7 @@ PATTERN_COLORS: dict[str, str] = {
     "squares": "#bcbddc",
     "interface": "#3182bd",
     "decorated_interface": "#e377c2",
-    "labyrinth": "#fd8d3c",
+    "labyrinth": "#ffd92f",
     "super_oscillons": "#d62728",
     "mixed": "#8c6d31",
 }
