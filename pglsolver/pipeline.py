@@ -60,6 +60,20 @@ def log_to(path: str | os.PathLike) -> Iterator[logging.Logger]:
         handler.close()
 
 
+def remove_stale_temporaries(out: str | os.PathLike) -> list[Path]:
+    """Delete what a killed earlier attempt at writing ``out`` left (``.<name>.*.tmp``).
+
+    :func:`pglsolver.io.write_atomic` writes through such a file; SIGKILL in mid-write leaves it
+    behind (never a partial ``out``). Only the job that owns ``out`` calls this.
+    """
+    out = Path(out)
+    stale = list(out.parent.glob(f".{out.name}.*.tmp")) if out.parent.is_dir() else []
+    for p in stale:
+        with contextlib.suppress(FileNotFoundError):
+            p.unlink()
+    return stale
+
+
 def failure_record(params: Mapping[str, Any], exc: BaseException, wall_time: float) -> xr.Dataset:
     """The small file a failed solve leaves in place of its state: no fields, the reason."""
     ds = xr.Dataset()
@@ -92,6 +106,7 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     from pglsolver.params import RunSpec
     from pglsolver.solver import run
 
+    remove_stale_temporaries(out)
     t0 = time.perf_counter()
     try:
         spec = RunSpec.from_dict(params)
@@ -157,6 +172,7 @@ def classify_point(
 
     A failure record gets a ``not_run`` label without calling the classifier.
     """
+    remove_stale_temporaries(out)
     st = read_status(state)
     if st["status"] == "failed":
         write_atomic(

@@ -55,6 +55,7 @@ def test_killed_sweep_resumes(tmp_path):
         with xr.open_dataset(p) as ds:
             assert ds.attrs["status"] in ("ok", "not_converged")
             assert ds["psi_re"].shape == (32, 32)
+    assert not list(runs.rglob("*.tmp"))  # no half-written leftovers of the killed jobs
     with pglsolver.open_cube(tmp_path / "results" / "sweep" / "cube.nc") as ds:
         assert int((ds["status"] == STATUS_FLAGS["ok"]).sum()) == 8
     assert (tmp_path / "results" / "sweep" / "phase_diagram.png").stat().st_size > 1000

@@ -183,3 +183,14 @@ def test_query_cli(tiny_study):
     bad = subprocess.run([*pgl, "query", cube, "--omega", "9"], capture_output=True, text=True)
     assert bad.returncode == 2
     assert "omega=9.0: outside the cube's range" in bad.stderr
+
+
+def test_classifier_change_reruns_no_solve(tiny_copy):
+    states = file_ids(_runs(tiny_copy).glob("**/state.nc"))
+    cfg = {**TINY, "classifier": {"min_periods": 2.0}}
+    proc = run_snakemake(tiny_copy, write_config(tiny_copy / "cls.yaml", cfg))
+    counts = job_counts(proc.stdout)
+    assert "solve" not in counts
+    assert counts.get("classify") == 4
+    assert counts.get("merge") == 1
+    assert file_ids(_runs(tiny_copy).glob("**/state.nc")) == states
