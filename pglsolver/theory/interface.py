@@ -437,14 +437,15 @@ def line7(
         if lo is None or lo >= g_hi:
             continue
 
-        def sig(g, w=w):
-            guess = cache.get("last")
-            try:
-                iface = interface_fd(w, g, b, guess=guess)
-            except TheoryError:
-                return np.nan
-            cache["last"] = iface
-            return surface_tension(iface)
+        memo: dict[float, float] = {}
+
+        def sig(g, w=w, memo=memo):
+            # Memoised: the interface continues from the last solution, so a re-evaluation at a
+            # bracket end could land on another value; brentq must see the bracketing values.
+            g = float(g)
+            if g not in memo:
+                memo[g] = _sigma_at(w, g, b, cache)
+            return memo[g]
 
         root = None
         if prev_root is not None and lo < prev_root < g_hi:
@@ -456,8 +457,15 @@ def line7(
                 if root:
                     break
         if root is None:
+            # The global scan solves each point afresh: continuing across the coarse scan can
+            # land on another branch of int_s and fake a sign change (seen at omega=1.25, b=4).
             grid = lo + (g_hi - lo) * np.linspace(0.0, 1.0, n_scan) ** 2
-            root = _bracket({float(g): sig(g) for g in grid})
+            fresh = {float(g): _sigma_at(w, float(g), b, {}) for g in grid}
+            root = _bracket(fresh)
+            if root is not None:
+                memo.clear()
+                memo.update({k: fresh[k] for k in root})
+                cache.clear()
         if root is None:
             prev_root = None
             continue
@@ -465,6 +473,16 @@ def line7(
         out[i] = g
         prev_root = g
     return out.reshape(om.shape) if om.ndim else out[0]
+
+
+def _sigma_at(w: float, g: float, b: float, cache: dict) -> float:
+    """σ at (w, g, b), continuing from the last interface in ``cache``; NaN where FD fails."""
+    try:
+        iface = interface_fd(w, g, b, guess=cache.get("last"))
+    except TheoryError:
+        return np.nan
+    cache["last"] = iface
+    return surface_tension(iface)
 
 
 def _bracket(vals: dict[float, float]) -> tuple[float, float] | None:
