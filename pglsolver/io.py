@@ -67,6 +67,12 @@ def history_line(what: str) -> str:
     return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | None = None) -> Path:
     """Write ``ds`` to netCDF4 at ``path`` through a temporary file and ``os.replace``.
 
@@ -88,6 +94,7 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | No
         ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
         with open(tmp, "rb") as f:
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; results are shared files
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

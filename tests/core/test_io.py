@@ -26,6 +26,17 @@ def test_interrupted_write_keeps_previous_file(tmp_path, monkeypatch):
     assert [p.name for p in tmp_path.iterdir()] == ["r.nc"]  # no temporary left behind
 
 
+def test_written_file_permissions_follow_umask(tmp_path):
+    import os
+
+    old = os.umask(0o022)
+    try:
+        path = write_atomic(xr.Dataset({"a": ("x", np.arange(3.0))}), tmp_path / "p.nc")
+    finally:
+        os.umask(old)
+    assert path.stat().st_mode & 0o777 == 0o644
+
+
 def test_run_file_contents(tmp_path):
     spec = RunSpec.from_dict(
         dict(
