@@ -25,6 +25,7 @@ from pglsolver.domain import Grid
 from pglsolver.initial import make_initial
 from pglsolver.matfuncs import expm_direct
 from pglsolver.models import build_model
+from pglsolver.models.pgle import pgle_symbol
 from pglsolver.params import RunSpec
 from pglsolver.steppers import build_stepper
 
@@ -65,13 +66,7 @@ def numpy_split(dt: float, N: int = 256, t_end: float = T_END) -> np.ndarray:
     """Baseline: textbook Strang split-step of eq1 with numpy.fft (L/2, N, L/2 every step)."""
     s = spec(N, dt, t_end)
     grid = Grid(s.domain)
-    p = s.params
-    k2 = grid.k2
-    M = np.empty((*k2.shape, 2, 2))
-    M[..., 0, 0] = p.gamma - 1 - k2
-    M[..., 0, 1] = -p.omega + p.b * k2
-    M[..., 1, 0] = p.omega - p.b * k2
-    M[..., 1, 1] = -p.gamma - 1 - k2
+    M = pgle_symbol(s.params, grid.k2)
     E = expm_direct((dt / 2 * M).reshape(-1, 2, 2)).reshape(M.shape)
     u, v = initial_state(N)
 

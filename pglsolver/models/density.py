@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from pglsolver.models.base import Block, Model
+from pglsolver.models.pgle import pgle_symbol
 from pglsolver.params import DensityParams
 
 
@@ -28,13 +29,8 @@ class DensityModel(Model):
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """The 2×2 PGLE block for ψ and −β k² for ρ."""
-        p = self.params
-        M = np.empty((k2.size, 2, 2))
-        M[:, 0, 0] = p.gamma - 1 - k2
-        M[:, 0, 1] = -p.omega + p.b * k2
-        M[:, 1, 0] = p.omega - p.b * k2
-        M[:, 1, 1] = -p.gamma - 1 - k2
-        return [((0, 1), M), ((2,), (-p.beta * k2)[:, None, None])]
+        M = pgle_symbol(self.params, k2)
+        return [((0, 1), M), ((2,), (-self.params.beta * k2)[:, None, None])]
 
     def nonlinear(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
         """N = (−(|ψ|² + ρ)ψ, ζ ∇·(ρ ∇|ψ|²))."""

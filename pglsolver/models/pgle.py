@@ -8,6 +8,20 @@ from pglsolver.models.base import Block, Model
 from pglsolver.params import PGLEParams
 
 
+def pgle_symbol(p, k2: np.ndarray) -> np.ndarray:
+    """Linear symbol of eq1 in (Re ψ, Im ψ) at wavenumbers² k2 (K,) → (K, 2, 2).
+
+    ``p`` has attributes omega, gamma, b: [[γ − 1 − k², −ω + b k²], [ω − b k², −γ − 1 − k²]].
+    """
+    k2 = np.asarray(k2, dtype=float)
+    M = np.empty((*k2.shape, 2, 2))
+    M[..., 0, 0] = p.gamma - 1 - k2
+    M[..., 0, 1] = -p.omega + p.b * k2
+    M[..., 1, 0] = p.omega - p.b * k2
+    M[..., 1, 1] = -p.gamma - 1 - k2
+    return M
+
+
 class PGLE(Model):
     r"""PGLE in the original ψ variables, state X = (Re ψ, Im ψ):
 
@@ -45,13 +59,7 @@ class PGLE(Model):
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """The 2×2 symbol of eq1 at each k² (K,) → (K, 2, 2)."""
-        p = self.params
-        M = np.empty((k2.size, 2, 2))
-        M[:, 0, 0] = p.gamma - 1 - k2
-        M[:, 0, 1] = -p.omega + p.b * k2
-        M[:, 1, 0] = p.omega - p.b * k2
-        M[:, 1, 1] = -p.gamma - 1 - k2
-        return [((0, 1), M)]
+        return [((0, 1), pgle_symbol(self.params, k2))]
 
     def forcing(self) -> np.ndarray:
         """q e^{iΦ} of eq_11 as (q cos Φ, q sin Φ)."""
