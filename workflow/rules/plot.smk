@@ -5,9 +5,9 @@ rule phase_diagram:
         cube=CUBE,
         theory=THEORY,
     output:
-        png=FIGURES[0],
+        png=report(FIGURES[0], caption="../report/phase_diagram.rst", category="Phase diagram"),
         svg=FIGURES[1],
-        gallery=FIGURES[2],
+        gallery=report(FIGURES[2], caption="../report/gallery.rst", category="Gallery"),
     log:
         f"{LOGS}/phase_diagram.log",
     params:
