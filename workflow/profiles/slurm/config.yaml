@@ -1,10 +1,33 @@
-# Cluster runs through snakemake-executor-plugin-slurm:
-#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/<study>.yaml \
-#       --default-resources slurm_account=<account> slurm_partition=<partition>
-# Each job asks for the threads, mem_mb and runtime (minutes) of its rule, taken from the
-# study config's resources: section.
+# Cluster runs through snakemake-executor-plugin-slurm (docs/cluster.md):
+#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/<study>.yaml
+# Site settings (account, partition, QoS) belong in your own global profile, e.g.
+# ~/.config/snakemake/<site>/config.yaml with
+#   default-resources: {slurm_account: <account>, slurm_partition: <partition>}
+# and `--profile <site>`. This workflow profile sets no default-resources, so the global
+# profile's pass through (a default-resources key here would replace them all).
+# Each job asks SLURM for the threads (--cpus-per-task), mem_mb (--mem) and runtime (--time,
+# minutes) its rule declares; the solve rule's come from pglsolver.resources (N, t_end, dt,
+# stepper). Override one rule with --set-resources solve:runtime=120 or set-resources below.
 executor: slurm
 jobs: 200
 keep-going: true
 rerun-incomplete: true
+scheduler: greedy
 latency-wait: 60
+retries: 1
+max-jobs-per-second: 5
+max-status-checks-per-second: 1
+# A study's solve and classify jobs of one point form the group "points" (workflow/rules):
+# bundle 8 points into one SLURM job, so a 1000-point study makes 125 submissions of
+# seconds-long jobs rather than 2000. Snakemake runs a bundle's points side by side: the job
+# asks for the sum of their threads and mem_mb (8 CPUs, 8 x mem_mb) and the runtime of one
+# point's solve + classify (measured with the local-cluster profile, docs/cluster.md).
+group-components:
+  points: 8
+# Per-rule overrides, e.g. a larger merge for a study with many fields:
+# set-resources:
+#   merge:
+#     mem_mb: 16000
+#     runtime: 60
+# set-threads:
+#   solve: 1
