@@ -12,15 +12,19 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/solve.smk"
+include: "workflow/rules/batch.smk"
 include: "workflow/rules/classify.smk"
 include: "workflow/rules/theory.smk"
 include: "workflow/rules/cube.smk"
 include: "workflow/rules/plot.smk"
+include: "workflow/rules/studies.smk"
 
 
-# The result cube and the figures of the configured study.
+# The result cube (grid and point-indexed) and the figures of the configured study.
 rule all:
     input:
         CUBE,
+        POINTS,
         FIGURES,
+        EXTRA_FIGURES,
     default_target: True

@@ -24,7 +24,7 @@ from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver.errors import PglError
 from pglsolver.io import clean_attrs, history_line, write_atomic
 from pglsolver.patterns import PATTERN_FLAGS, flag_attrs, pattern_code, pattern_name
-from pglsolver.studyconfig import AXES, FLOAT_AXES, point_path
+from pglsolver.studyconfig import AXES, FLOAT_AXES, SWEEP, SWEEPS, point_path
 
 #: Solve status -> int8 flag value; ``not_run``: no state file (yet).
 STATUS_FLAGS: dict[str, int] = {"not_run": -1, "ok": 0, "not_converged": 1, "failed": 2}
@@ -40,13 +40,29 @@ AXIS_ATTRS: dict[str, dict[str, str]] = {
     "Phi": {"long_name": "subharmonic forcing phase Phi", "units": "radian"},
     "init": {"long_name": "initial condition"},
     "seed": {"long_name": "random seed of the initial condition"},
+    SWEEP: {"long_name": "direction of the continuation sweep (hysteresis study)"},
 }
 _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     "confidence": {"long_name": "classifier confidence", "units": "1"},
     "t_reached": {"long_name": "time reached by the solve", "units": "1"},
     "wall_time": {"long_name": "wall-clock time of the solve", "units": "s"},
     "failure_reason": {"long_name": "why the solve failed (empty when it did not)"},
+    "v": {
+        "long_name": "velocity along +x of the interface rising from -sqrt(s-1) to +sqrt(s-1)",
+        "units": "1",
+        "comment": "pglsolver.drift.interface_velocity; NaN where not measured",
+    },
+    "v_stderr": {
+        "long_name": "least-squares standard error of the interface velocity v",
+        "units": "1",
+    },
+    "drift_reason": {"long_name": "why no interface velocity was measured (empty when it was)"},
 }
+
+
+def cube_axes(ds: xr.Dataset) -> list[str]:
+    """The point dims of a cube: :data:`AXES`, plus ``sweep`` in a hysteresis cube."""
+    return [a for a in (*AXES, SWEEP) if a in ds.dims]
 
 
 # label-file variables that are not features (status covers "converged")
@@ -69,6 +85,17 @@ def status_attrs() -> dict[str, Any]:
         "flag_values": np.array(list(STATUS_FLAGS.values()), dtype=np.int8),
         "flag_meanings": " ".join(STATUS_FLAGS),
     }
+
+
+def _read_drift(path: Path) -> tuple[float, float, str]:
+    if not path.is_file():
+        return np.nan, np.nan, "not measured (no drift file)"
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return (
+            float(ds["v"].values),
+            float(ds["v_stderr"].values),
+            str(ds.attrs.get("drift_reason", "")),
+        )
 
 
 def _read_point(state: Path, label: Path, fields: bool) -> dict[str, Any]:
@@ -119,18 +146,26 @@ def merge(
     *,
     fields: bool = True,
     attrs: Mapping[str, Any] | None = None,
+    drift: bool = False,
+    points_out: str | os.PathLike | None = None,
 ) -> xr.Dataset:
-    """Build the cube of ``points`` (columns :data:`AXES`) from ``runs_dir/<point>/``.
+    """Build the cube of ``points`` (columns :data:`AXES`, ``sweep``) from ``runs_dir/<point>/``.
 
     Per point the state file gives status, times and fields, the label file the class and
-    features. The records are stacked along ``point``, indexed by the axes and unstacked into
-    the grid. Written atomically to ``out`` when given.
+    features (and with ``drift`` the drift file ``v``, ``v_stderr``). The records are stacked
+    along ``point``, indexed by the axes and unstacked into the grid (cells of the product of
+    the axes that are not among ``points`` — an irregular, refined grid — are ``not_run``).
+    Written atomically to ``out`` when given; ``points_out`` gets the point-indexed form
+    (:func:`point_form`).
     """
     runs_dir = Path(runs_dir)
+    axes = [a for a in (*AXES, SWEEP) if a in points.columns]
     recs = []
     for row in points.to_dict("records"):
         d = runs_dir / point_path(row)
         recs.append(_read_point(d / "state.nc", d / "label.nc", fields))
+        if drift:
+            recs[-1]["drift"] = _read_drift(d / "drift.nc")
     n = len(recs)
     feature_names = sorted({k for r in recs for k in r["features"]})
     feature_attrs: dict[str, dict] = {}
@@ -169,6 +204,11 @@ def merge(
             _SCALAR_ATTRS["wall_time"],
         ),
     }
+    if drift:
+        for k, name in enumerate(("v", "v_stderr", "drift_reason")):
+            vals = [r["drift"][k] for r in recs]
+            arr = np.array(vals, dtype=object if k == 2 else float)
+            data[name] = ("point", arr, _SCALAR_ATTRS[name])
     for name in feature_names:
         fa = {"units": "1", **feature_attrs.get(name, {})}
         if _cf_units(str(fa["units"])) != fa["units"]:
@@ -177,7 +217,7 @@ def merge(
         fa.setdefault("long_name", f"classifier feature {name}")
         vals = np.array([r["features"].get(name, np.nan) for r in recs], dtype=float)
         data[name] = ("point", vals, fa)
-    coords: dict[str, Any] = {a: ("point", points[a].to_numpy()) for a in AXES}
+    coords: dict[str, Any] = {a: ("point", points[a].to_numpy()) for a in axes}
     coords["seed"] = ("point", points["seed"].to_numpy().astype(np.int32))
     with_psi = [r for r in recs if r["psi"] is not None]
     if fields and with_psi:
@@ -204,14 +244,18 @@ def merge(
             y,
             {"long_name": "y position (cell centres, periodic)", "units": "1"},
         )
-    ds = xr.Dataset(data, coords=coords)
-    ds = ds.set_index(point=list(AXES)).unstack(
+    flat = xr.Dataset(data, coords=coords)
+    ds = flat.set_index(point=axes).unstack(
         "point", fill_value={"pattern": pattern_code("not_run"), "status": STATUS_FLAGS["not_run"]}
     )
-    ds = ds.transpose(*AXES, ...)
-    for a in AXES:
+    if SWEEP in axes:  # unstack sorts: put the up-sweep first
+        ds = ds.reindex({SWEEP: [v for v in SWEEPS if v in set(ds[SWEEP].values)]})
+    # and the initial conditions in the order of the config (panels follow it)
+    ds = ds.reindex(init=list(dict.fromkeys(points["init"].astype(str))))
+    ds = ds.transpose(*axes, ...)
+    for a in axes:
         ds[a].attrs = AXIS_ATTRS[a]
-    counts = {k: int((ds["status"] == v).sum()) for k, v in STATUS_FLAGS.items()}
+    counts = {k: int((flat["status"] == v).sum()) for k, v in STATUS_FLAGS.items()}
     ds.attrs = clean_attrs(
         {
             "Conventions": CUBE_CONVENTIONS,
@@ -229,13 +273,61 @@ def merge(
     )
     if out is not None:
         write_atomic(ds, out, encoding=cube_encoding(ds))
+    if points_out is not None:
+        pts = flat.assign_coords(point=np.arange(n, dtype=np.int32))
+        pts["point"].attrs = {"long_name": "index of the point in the study's point list"}
+        for a in axes:
+            pts[a].attrs = AXIS_ATTRS[a]
+        pts.attrs = {
+            **ds.attrs,
+            "title": "pglsolver result points: the study's points in a list (irregular grids)",
+            "comment": ds.attrs["comment"] + "; one entry per point of the study, in grid order",
+        }
+        write_atomic(pts, points_out, encoding=_points_encoding(pts))
     return ds
+
+
+def _points_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
+    enc: dict[str, dict[str, Any]] = {}
+    for name, var in ds.variables.items():
+        if name in ds.coords and var.dtype.kind != "O":
+            enc[name] = {"_FillValue": None}
+        elif name in ("pattern", "status"):
+            enc[name] = {"dtype": "int8", "_FillValue": None}
+        elif var.dtype.kind == "f" and name not in ds.coords:
+            enc[name] = {"zlib": True, "complevel": 4}
+    return enc
+
+
+def point_form(cube: xr.Dataset, *, solved_only: bool = False) -> xr.Dataset:
+    """A cube as a list of points: dim ``point``, the axes (omega, gamma, …) as coordinates.
+
+    Every cell of the cube becomes a point (an irregular grid's filler cells are ``not_run``);
+    ``solved_only`` keeps the points with a state file (status other than ``not_run``). The
+    study's own point list, without filler cells, is ``points.nc`` (:func:`open_points`).
+    """
+    axes = cube_axes(cube)
+    flat = cube.stack(point=axes).reset_index("point")
+    flat = flat.assign_coords(point=np.arange(flat.sizes["point"], dtype=np.int32))
+    if solved_only:
+        flat = flat.isel(point=np.flatnonzero(flat["status"].values != STATUS_FLAGS["not_run"]))
+    return flat
+
+
+def open_points(path: str | os.PathLike) -> xr.Dataset:
+    """Open ``points.nc`` (written by :func:`merge` with ``points_out``), loaded."""
+    path = Path(path)
+    if not path.is_file():
+        raise QueryError(f"{path}: no such points file")
+    with xr.open_dataset(path, engine="netcdf4") as ds:
+        return ds.load()
 
 
 def cube_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
     """netCDF encodings: zlib, no _FillValue on flags and coordinates, one chunk per field."""
     enc: dict[str, dict[str, Any]] = {}
-    grid_shape = tuple(ds.sizes[a] for a in AXES)
+    axes = cube_axes(ds)
+    grid_shape = tuple(ds.sizes[a] for a in axes)
     for name, var in ds.variables.items():
         e: dict[str, Any] = {}
         if name in ds.coords:
@@ -246,7 +338,7 @@ def cube_encoding(ds: xr.Dataset) -> dict[str, dict[str, Any]]:
         elif var.dtype.kind == "f":
             e.update(zlib=True, complevel=4)
             if var.dims[-2:] == ("y", "x"):
-                e["chunksizes"] = (1,) * len(AXES) + tuple(var.shape[-2:])
+                e["chunksizes"] = (1,) * len(axes) + tuple(var.shape[-2:])
             else:
                 e["chunksizes"] = grid_shape
         enc[name] = e
@@ -265,8 +357,7 @@ def _match(ds: xr.Dataset, name: str, value: Any, nearest: bool) -> Any:
     """The coordinate value of axis ``name`` that ``value`` selects (QueryError otherwise)."""
     if name not in ds.dims:
         raise QueryError(
-            f"{name}={value!r}: the cube has no axis {name!r} (axes: "
-            f"{', '.join(a for a in AXES if a in ds.dims)})"
+            f"{name}={value!r}: the cube has no axis {name!r} (axes: {', '.join(cube_axes(ds))})"
         )
     coord = ds[name].values
     if name not in FLOAT_AXES and name != "seed":
@@ -315,7 +406,8 @@ def query(
     one class/status.
     """
     sub = select(ds, sel or {}, nearest=nearest)
-    scalars = [n for n, v in sub.data_vars.items() if set(v.dims) <= set(AXES)]
+    axes = cube_axes(sub)
+    scalars = [n for n, v in sub.data_vars.items() if set(v.dims) <= set(axes)]
     df = sub[scalars].to_dataframe().reset_index()
     df["pattern"] = [pattern_name(c) for c in df["pattern"]]
     inv = {v: k for k, v in STATUS_FLAGS.items()}
@@ -330,5 +422,5 @@ def query(
         if status not in STATUS_FLAGS:
             raise QueryError(f"status={status!r}: unknown; one of {', '.join(STATUS_FLAGS)}")
         df = df[df["status"] == status]
-    lead = [*AXES, "pattern", "confidence", "status"]
+    lead = [*axes, "pattern", "confidence", "status"]
     return df[lead + [c for c in df.columns if c not in lead]].reset_index(drop=True)

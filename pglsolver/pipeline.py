@@ -38,6 +38,7 @@ log = logging.getLogger(__name__)
 #: Names of the per-point files inside ``runs/<point>/``.
 STATE_FILE = "state.nc"
 LABEL_FILE = "label.nc"
+DRIFT_FILE = "drift.nc"
 
 
 @contextlib.contextmanager
@@ -126,6 +127,85 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
         "solve %s: t_reached=%s wall_time=%s", info["status"], info["t_reached"], info["wall_time"]
     )
     return info
+
+
+def solve_batch(
+    runs: Sequence[Mapping[str, Any]], outs: Sequence[str | os.PathLike]
+) -> list[dict[str, Any]]:
+    """:func:`solve_point` for each (params, out) pair in one process (imports made once)."""
+    if len(runs) != len(outs):
+        raise ValueError(f"{len(runs)} parameter sets for {len(outs)} outputs")
+    infos = []
+    for params, out in zip(runs, outs, strict=True):
+        log.info("batch: solving %s", out)
+        infos.append(solve_point(params, out))
+    return infos
+
+
+def classify_batch(
+    states: Sequence[str | os.PathLike],
+    outs: Sequence[str | os.PathLike],
+    settings: Mapping[str, Any] | None = None,
+) -> list[str]:
+    """:func:`classify_point` for each (state, out) pair in one process."""
+    if len(states) != len(outs):
+        raise ValueError(f"{len(states)} state files for {len(outs)} outputs")
+    return [classify_point(s, o, settings) for s, o in zip(states, outs, strict=True)]
+
+
+def drift_point(state: str | os.PathLike, out: str | os.PathLike) -> float:
+    """Measure the interface velocity of a run (:func:`pglsolver.drift.interface_velocity`).
+
+    ``out`` holds scalars ``v`` and ``v_stderr``; where the run cannot give a velocity (a failure
+    record, not two straight interfaces, ...) both are NaN and the attribute ``drift_reason``
+    says why. Returns v.
+    """
+    from pglsolver.drift import DriftDataError, interface_velocity
+
+    remove_stale_temporaries(out)
+    reason = ""
+    v = se = float("nan")
+    st = read_status(state)
+    if st["status"] == "failed":
+        reason = f"no run: {st['failure_reason']}"
+    else:
+        try:
+            v, se = interface_velocity(state)
+        except DriftDataError as exc:
+            reason = str(exc)
+    if reason:
+        log.warning("no drift velocity for %s: %s", state, reason)
+    else:
+        log.info("drift velocity of %s: v = %.6g +- %.2g", state, v, se)
+    ds = xr.Dataset(
+        {
+            "v": xr.DataArray(np.float64(v), attrs=_V_ATTRS["v"]),
+            "v_stderr": xr.DataArray(np.float64(se), attrs=_V_ATTRS["v_stderr"]),
+        }
+    )
+    ds.attrs = clean_attrs(
+        {
+            "Conventions": CONVENTIONS,
+            "title": "pglsolver interface drift velocity of one run",
+            "drift_reason": reason,
+            "pglsolver_version": __version__,
+            "history": history_line("pglsolver.pipeline.drift_point"),
+        }
+    )
+    write_atomic(ds, out)
+    return float(v)
+
+
+_V_ATTRS = {
+    "v": {
+        "long_name": "velocity along +x of the interface rising from -sqrt(s-1) to +sqrt(s-1)",
+        "units": "1",
+    },
+    "v_stderr": {
+        "long_name": "least-squares standard error of the interface velocity v",
+        "units": "1",
+    },
+}
 
 
 def read_status(path: str | os.PathLike) -> dict[str, Any]:
@@ -253,8 +333,16 @@ def point_files(config: Mapping[str, Any], name: str) -> list[Path]:
     return [base / point_path(row) / name for row in grid(config).to_dict("records")]
 
 
-def merge_study(config: Mapping[str, Any], out: str | os.PathLike) -> xr.Dataset:
-    """Merge every point's state and label file of a study into the cube ``out``."""
+def merge_study(
+    config: Mapping[str, Any],
+    out: str | os.PathLike,
+    points_out: str | os.PathLike | None = None,
+) -> xr.Dataset:
+    """Merge every point's state and label file of a study into the cube ``out``.
+
+    ``points_out``: also the point-indexed form (see :func:`pglsolver.cube.merge`). With
+    ``analysis.drift`` the drift files give ``v`` and ``v_stderr``.
+    """
     import yaml
 
     from pglsolver.cube import merge
@@ -277,7 +365,33 @@ def merge_study(config: Mapping[str, Any], out: str | os.PathLike) -> xr.Dataset
         **config["numerics"],
         "study_config": yaml.safe_dump(dict(config), sort_keys=False),
     }
-    return merge(grid(config), runs, out, fields=config["cube"]["fields"], attrs=attrs)
+    return merge(
+        grid(config),
+        runs,
+        out,
+        fields=config["cube"]["fields"],
+        attrs=attrs,
+        drift=config["analysis"]["drift"],
+        points_out=points_out,
+    )
+
+
+def plot_hysteresis_file(
+    cube: str | os.PathLike, out: str | os.PathLike, axis: str = "gamma", dpi: int = 150
+) -> None:
+    """hysteresis.png of a hysteresis cube (see :func:`pglsolver.plotting.hysteresis_plot`)."""
+    from pglsolver.plotting import hysteresis_plot
+
+    with xr.open_dataset(cube, engine="netcdf4") as ds:  # not open_cube: a job runs without dask
+        hysteresis_plot(ds.load(), out, axis=axis, dpi=dpi)
+
+
+def plot_drift_file(cube: str | os.PathLike, out: str | os.PathLike, dpi: int = 150) -> None:
+    """drift.png of a drift study (see :func:`pglsolver.plotting.drift_figure`)."""
+    from pglsolver.plotting import drift_figure
+
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        drift_figure(ds.load(), out, dpi=dpi)
 
 
 def plot_study(
@@ -326,12 +440,42 @@ def main(argv: Sequence[str] | None = None) -> int:
     c.add_argument("out")
     c.add_argument("--settings", default="{}", help="classifier overrides as JSON")
     c.add_argument("--log", required=True)
+    sb = sub.add_parser("solve-batch", help="solve several points (RunSpec mappings on stdin)")
+    sb.add_argument("--out", nargs="+", required=True, help="one state file per point")
+    sb.add_argument("--log", required=True)
+    cb = sub.add_parser("classify-batch", help="classify several state files")
+    cb.add_argument("--states", nargs="+", required=True)
+    cb.add_argument("--out", nargs="+", required=True)
+    cb.add_argument("--settings", default="{}", help="classifier overrides as JSON")
+    cb.add_argument("--log", required=True)
+    d = sub.add_parser("drift", help="interface velocity of one run")
+    d.add_argument("state")
+    d.add_argument("out")
+    d.add_argument("--log", required=True)
+    for name in ("plot-hysteresis", "plot-drift"):
+        pp = sub.add_parser(name, help=f"{name[5:]}.png of a cube")
+        pp.add_argument("cube")
+        pp.add_argument("out")
+        pp.add_argument("--dpi", type=int, default=150)
+        pp.add_argument("--log", required=True)
+        if name == "plot-hysteresis":
+            pp.add_argument("--axis", default="gamma")
     args = ap.parse_args(argv)
     with log_to(args.log):
         if args.stage == "solve":
             solve_point(json.loads(args.params), args.out)
-        else:
+        elif args.stage == "classify":
             classify_point(args.state, args.out, json.loads(args.settings))
+        elif args.stage == "solve-batch":
+            solve_batch(json.loads(sys.stdin.read()), args.out)
+        elif args.stage == "classify-batch":
+            classify_batch(args.states, args.out, json.loads(args.settings))
+        elif args.stage == "drift":
+            drift_point(args.state, args.out)
+        elif args.stage == "plot-hysteresis":
+            plot_hysteresis_file(args.cube, args.out, axis=args.axis, dpi=args.dpi)
+        else:
+            plot_drift_file(args.cube, args.out, dpi=args.dpi)
     return 0
 
 

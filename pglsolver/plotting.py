@@ -22,19 +22,21 @@ from pglsolver.patterns import PATTERN_FLAGS
 
 log = logging.getLogger(__name__)
 
-#: One colour per pattern class (same order as PATTERN_FLAGS).
+#: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
+#: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
+#: tab10's red, brown and purple; "none" white and "not_run" light grey stand apart.
 PATTERN_COLORS: dict[str, str] = {
-    "not_run": "#d9d9d9",
-    "none": "#ffffff",
-    "flat": "#9ecae1",
-    "stripes": "#fdae6b",
-    "hexagons": "#74c476",
-    "squares": "#bcbddc",
-    "interface": "#3182bd",
-    "decorated_interface": "#e377c2",
-    "labyrinth": "#ffd92f",
-    "super_oscillons": "#d62728",
-    "mixed": "#8c6d31",
+    "not_run": "#d9d9d9",  # light grey
+    "none": "#ffffff",  # white
+    "flat": "#56b4e9",  # sky blue
+    "stripes": "#e69f00",  # orange
+    "hexagons": "#009e73",  # bluish green
+    "squares": "#cc79a7",  # reddish purple
+    "interface": "#0072b2",  # blue
+    "decorated_interface": "#f0e442",  # yellow
+    "labyrinth": "#8c564b",  # brown
+    "super_oscillons": "#d62728",  # red
+    "mixed": "#6a3d9a",  # dark purple
 }
 _LINE_STYLES = {
     1: "-",
@@ -63,7 +65,7 @@ _LINE_NAMES = {
     6: "s_c - eps_A",
     7: "sigma = 0",
 }
-_OTHER_AXES = ("b", "q", "Phi", "init", "seed")
+_OTHER_AXES = ("b", "q", "Phi", "init", "seed", "sweep")
 _FAILED = 2  # status flag of a failed solve (pglsolver.cube.STATUS_FLAGS)
 
 
@@ -86,7 +88,7 @@ def panels(ds: xr.Dataset) -> list[dict[str, Any]]:
 
 def _title(sel: Mapping[str, Any], ds: xr.Dataset) -> str:
     parts = [f"b = {float(sel['b']):g}"]
-    for a in ("q", "Phi", "init", "seed"):
+    for a in ("q", "Phi", "init", "seed", "sweep"):
         if a in sel and ds.sizes.get(a, 1) > 1:
             v = sel[a]
             parts.append(f"{a} = {v:g}" if isinstance(v, (float, np.floating)) else f"{a} = {v}")
@@ -249,9 +251,128 @@ def gallery(ds: xr.Dataset, out: str | os.PathLike, *, dpi: int = 150) -> plt.Fi
                 ax.set_ylabel(f"γ={float(ga[i]):g}", fontsize=7)
             if i == 0:
                 ax.set_xlabel(f"ω={float(om[j]):g}", fontsize=7)
-        sf.suptitle(f"Re ψ at the end of each run — {_title(sel, ds)}", fontsize=10)
+        sf.suptitle(f"Re ψ at the end of each run\n{_title(sel, ds)}", fontsize=9)
     if im is not None:
-        fig.colorbar(im, ax=fig.axes, shrink=0.6, label=r"Re $\psi$")
+        last = subfigs[-1]  # a colorbar's parents must share one (sub)figure
+        last.colorbar(im, ax=last.axes, shrink=0.6, label=r"Re $\psi$")
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    return fig
+
+
+def hysteresis_plot(
+    ds: xr.Dataset, out: str | os.PathLike, *, axis: str = "gamma", dpi: int = 150
+) -> plt.Figure:
+    """Classes of the up- and down-sweep of a hysteresis cube along the swept ``axis``.
+
+    One pair of rows (up, down) per combination of the other axes; the cells where the two
+    branches differ are outlined in black and listed in the title of their pair. With
+    ``axis = gamma`` the theory lines 3–6 at the pair's (ω, b) are drawn as vertical lines.
+    """
+    if "sweep" not in ds.dims:
+        raise ValueError("hysteresis_plot: the cube has no sweep dim (not a hysteresis study)")
+    others = [a for a in ("omega", "gamma", "b", "q", "Phi", "init", "seed") if a != axis]
+    combos = list(itertools.product(*(ds[a].values for a in others)))
+    x = ds[axis].values.astype(float)
+    xe = _edges(x)
+    names = list(PATTERN_FLAGS)
+    codes = np.array(list(PATTERN_FLAGS.values()))
+    cmap = ListedColormap([PATTERN_COLORS[n] for n in names])
+    norm = BoundaryNorm(np.append(codes - 0.5, codes[-1] + 0.5), cmap.N)
+    fig, axs = plt.subplots(
+        len(combos), 1, figsize=(8.5, 1.7 * len(combos) + 1.2), squeeze=False,
+        constrained_layout=True,
+    )  # fmt: skip
+    present: set[int] = set()
+    for ax, combo in zip(axs[:, 0], combos, strict=True):
+        sel = dict(zip(others, combo, strict=True))
+        sub = ds.sel(sel).sel(sweep=["up", "down"])
+        pat = sub["pattern"].transpose("sweep", axis).values.astype(int)
+        present |= set(np.unique(pat).tolist())
+        ax.pcolormesh(xe, [0, 1, 2], pat, cmap=cmap, norm=norm, edgecolors="0.6", lw=0.5)
+        differ = np.flatnonzero(pat[0] != pat[1])
+        for i in differ:
+            ax.add_patch(
+                plt.Rectangle((xe[i], 0), xe[i + 1] - xe[i], 2, fill=False, ec="k", lw=2.0)
+            )
+        for k in range(2):
+            for i in range(len(x)):
+                ax.text(x[i], k + 0.5 + (0.25 if k == 0 else -0.25),
+                        names[list(codes).index(pat[k, i])].replace("_", "\n"),
+                        ha="center", va="center", fontsize=7)  # fmt: skip
+        if axis == "gamma":
+            _hysteresis_theory(ax, float(sel["omega"]), float(sel["b"]), (xe[0], xe[-1]))
+        ax.set_yticks([0.5, 1.5], ["up", "down"])
+        ax.set_xlim(xe[0], xe[-1])
+        ax.set_ylim(0, 2)
+        label = ", ".join(
+            f"{a} = {v:g}" if isinstance(v, (float, np.floating)) else f"{a} = {v}"
+            for a, v in sel.items()
+            if ds.sizes[a] > 1 or a in ("omega", "b")
+        )
+        diff = ", ".join(f"{x[i]:g}" for i in differ) or "none"
+        ax.set_title(f"{label} — branches differ at {axis} = {diff}", fontsize=9)
+    axs[-1, 0].set_xlabel(axis)
+    handles = [
+        Patch(facecolor=PATTERN_COLORS[n], edgecolor="0.5", label=n.replace("_", " "))
+        for n, c in PATTERN_FLAGS.items()
+        if c in present
+    ]
+    handles.append(Patch(facecolor="none", edgecolor="k", lw=2, label="branches differ"))
+    fig.legend(handles=handles, loc="outside right center", fontsize="small")
+    fig.suptitle(
+        f"Hysteresis: up-sweep (from the grid's init) and down-sweep, each point started from "
+        f"the previous one's final state{' — ' + ds.attrs['study'] if 'study' in ds.attrs else ''}",
+        fontsize=9,
+    )
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    return fig
+
+
+def _hysteresis_theory(ax: plt.Axes, omega: float, b: float, xlim: tuple) -> None:
+    """Lines 3–6 of the phase diagram at (ω, b) as vertical lines on a γ axis."""
+    from pglsolver.theory import line3, line4, line5, line6
+
+    for k, fn in ((3, line3), (4, line4), (5, line5), (6, line6)):
+        try:
+            g = float(np.asarray(fn(omega, b)).ravel()[0])
+        except (ArithmeticError, ValueError, RuntimeError):  # pragma: no cover - no such line
+            continue
+        if np.isfinite(g) and xlim[0] <= g <= xlim[1]:
+            ax.axvline(g, color=_LINE_COLORS[k], ls=_LINE_STYLES[k], lw=1.4)
+            ax.text(g, 1.0, str(k), color=_LINE_COLORS[k], fontsize=8, ha="center", va="center",
+                    fontweight="bold", bbox={"boxstyle": "circle,pad=0.12", "fc": "w",
+                    "ec": _LINE_COLORS[k], "lw": 0.6})  # fmt: skip
+
+
+def drift_figure(ds: xr.Dataset, out: str | os.PathLike, *, dpi: int = 150) -> plt.Figure:
+    """drift.png of a drift cube: v vs q and vs Φ with the theory q α sin(Φ − Φ0).
+
+    Drawn by :func:`pglsolver.drift_plots.plot_velocity` for one (ω, γ, b, init, seed): the
+    first combination with the most measured velocities (the others are logged).
+    """
+    from pglsolver.drift_plots import plot_velocity
+
+    if "v" not in ds:
+        raise ValueError("drift_figure: the cube has no variable v (analysis.drift is off)")
+    others = [a for a in ("omega", "gamma", "b", "init", "seed", "sweep") if a in ds.dims]
+    best, best_n = None, -1
+    for combo in itertools.product(*(ds[a].values for a in others)):
+        sel = dict(zip(others, combo, strict=True))
+        n = int(np.isfinite(ds["v"].sel(sel).values).sum())
+        if n > best_n:
+            best, best_n = sel, n
+    if best_n <= 0:
+        raise ValueError("drift_figure: no point of the cube has a measured velocity")
+    if len(list(itertools.product(*(ds[a].values for a in others)))) > 1:
+        log.info("drift.png shows %s (%d velocities); other combinations left out", best, best_n)
+    sub = ds.sel(best)
+    data = xr.Dataset(
+        {"v": sub["v"].transpose("q", "Phi"), "stderr": sub["v_stderr"].transpose("q", "Phi")},
+        attrs={k: float(best[k]) for k in ("omega", "gamma", "b")},
+    )
+    fig = plot_velocity(data)
     fig.savefig(out, dpi=dpi)
     plt.close(fig)
     return fig

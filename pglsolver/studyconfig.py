@@ -26,6 +26,10 @@ from pglsolver.errors import ParameterError
 AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi", "init", "seed")
 FLOAT_AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi")
 
+#: The extra axis of a hysteresis study (``hysteresis.enabled``): the direction of the sweep.
+SWEEP = "sweep"
+SWEEPS: tuple[str, ...] = ("up", "down")
+
 #: The JSON Schema of a study config (YAML), shipped with the workflow.
 SCHEMA_PATH = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
 
@@ -49,10 +53,12 @@ _FIELD_PATHS = {
     },
     **{k: f"initial.{k}" for k in ("noise", "sign", "radius", "hex_k")},
     **{k: f"model.{k}" for k in ("eps", "r0", "w_norm", "zeta", "beta", "rho0")},
-    "Lx": "mesh.L",
-    "Ly": "mesh.L",
-    "Nx": "mesh.N",
-    "Ny": "mesh.N",
+    "Lx": "mesh.Lx",
+    "Ly": "mesh.Ly",
+    "Nx": "mesh.Nx",
+    "Ny": "mesh.Ny",
+    "L": "mesh.L",
+    "N": "mesh.N",
 }
 
 
@@ -173,6 +179,7 @@ def load_config(source: str | os.PathLike | Mapping[str, Any]) -> dict[str, Any]
     cfg = _validate_schema(cfg)
     for name in AXES:
         axis_values(cfg, name)
+    _check_points(cfg)
     _check_classifier(cfg["classifier"])
     # cross-field checks (dt <= t_end, ...) through the same object a solve builds
     first = {name: axis_values(cfg, name)[0] for name in AXES}
@@ -201,20 +208,104 @@ def _check_classifier(overrides: Mapping[str, Any]) -> None:
             raise ParameterError(f"classifier.{key}", value, str(exc)) from None
 
 
-def grid(config: Mapping[str, Any]) -> pd.DataFrame:
-    """All grid points of a validated config: one row per point, columns :data:`AXES`.
+def _check_points(cfg: Mapping[str, Any]) -> None:
+    """``point_files`` must be readable fragments; hysteresis takes no extra points."""
+    extra = extra_points(cfg)
+    if cfg["hysteresis"]["enabled"] and len(extra):
+        raise ParameterError(
+            "points", f"{len(extra)} points", "a hysteresis study takes no extra points"
+        )
 
-    Rows follow the Cartesian product in axis order (omega slowest, seed fastest).
+
+def extra_points(config: Mapping[str, Any]) -> pd.DataFrame:
+    """The points of ``points:`` and of every ``point_files`` fragment (columns :data:`AXES`)."""
+    frames = []
+    if config.get("points"):
+        frames.append(pd.DataFrame([{a: p[a] for a in AXES} for p in config["points"]]))
+    for path in config.get("point_files", []):
+        from pglsolver.refine import RefineError, read_fragment
+
+        try:
+            frames.append(read_fragment(path))
+        except RefineError as exc:
+            raise ParameterError("point_files", str(path), str(exc)) from None
+    if not frames:
+        return _typed(pd.DataFrame(columns=list(AXES)))
+    return _typed(pd.concat(frames, ignore_index=True))
+
+
+def _typed(df: pd.DataFrame) -> pd.DataFrame:
+    return df.astype({**dict.fromkeys(FLOAT_AXES, "float64"), "init": "object", "seed": "int64"})
+
+
+def study_axes(config: Mapping[str, Any]) -> tuple[str, ...]:
+    """The dims of a study's points: :data:`AXES`, and ``sweep`` first in a hysteresis study."""
+    return (SWEEP, *AXES) if config["hysteresis"]["enabled"] else AXES
+
+
+def grid(config: Mapping[str, Any]) -> pd.DataFrame:
+    """All points of a validated config: one row per point, columns :func:`study_axes`.
+
+    Rows follow the Cartesian product in axis order (omega slowest, seed fastest), then the
+    extra points of ``points:``/``point_files`` that are not on it (deduplicated, in the order
+    given; numbers rounded like the axis they join, see :func:`canonical`). A hysteresis study
+    holds each point twice, ``sweep`` = ``up`` and ``down``.
     """
     values = [axis_values(config, name) for name in AXES]
-    df = pd.DataFrame(list(itertools.product(*values)), columns=list(AXES))
-    df = df.astype({**dict.fromkeys(FLOAT_AXES, "float64"), "init": "object", "seed": "int64"})
+    df = _typed(pd.DataFrame(list(itertools.product(*values)), columns=list(AXES)))
+    extra = extra_points(config)
+    if len(extra):
+        for a in FLOAT_AXES:
+            extra[a] = _round_like(extra[a].to_numpy(), df[a].to_numpy())
+        df = _typed(pd.concat([df, extra], ignore_index=True))
+        df = df.drop_duplicates(subset=list(AXES), keep="first").reset_index(drop=True)
+    if config["hysteresis"]["enabled"]:
+        df = pd.concat([df.assign(**{SWEEP: s}) for s in SWEEPS], ignore_index=True)[[SWEEP, *AXES]]
     return df
 
 
+def _round_like(values: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Round extra values with the decimals :func:`canonical` used for ``axis`` (and -0 -> 0)."""
+    scale = float(np.max(np.abs(np.concatenate([axis, values])))) if values.size else 0.0
+    if scale == 0.0:
+        return np.zeros_like(values, dtype=float)
+    decimals = CANONICAL_DIGITS - 1 - math.floor(math.log10(scale))
+    return np.round(values.astype(float), decimals) + 0.0
+
+
 def point_path(point: Mapping[str, Any]) -> str:
-    """``omega~1.2/gamma~2.0/.../seed~1``: the same string as Paramspace's instance pattern."""
-    return "/".join(f"{name}~{_fmt(point[name])}" for name in AXES)
+    """``omega~1.2/gamma~2.0/.../seed~1``: the same string as Paramspace's instance pattern.
+
+    A hysteresis point starts with ``sweep~up/`` (or ``sweep~down/``).
+    """
+    names = (SWEEP, *AXES) if SWEEP in point else AXES
+    return "/".join(f"{name}~{_fmt(point[name])}" for name in names)
+
+
+def chain_previous(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The point whose final state starts ``point`` in a hysteresis study (None: a fresh start).
+
+    Up-sweep: the previous value of ``hysteresis.axis``; its first point starts from the grid's
+    init. Down-sweep: the next larger value; its first (largest) point starts from the up-sweep's
+    last state when ``down_start`` is ``continue``, otherwise from the init kind ``down_start``.
+    """
+    hyst = config["hysteresis"]
+    axis = hyst["axis"]
+    vals = sorted(axis_values(config, axis))
+    v = float(point[axis])
+    i = int(np.argmin(np.abs(np.asarray(vals) - v)))
+    prev = dict(point)
+    if point[SWEEP] == "up":
+        if i == 0:
+            return None
+        prev[axis] = vals[i - 1]
+    elif i == len(vals) - 1:
+        if hyst["down_start"] != "continue":
+            return None
+        prev[SWEEP] = "up"
+    else:
+        prev[axis] = vals[i + 1]
+    return prev
 
 
 def _fmt(v: Any) -> str:
@@ -231,14 +322,16 @@ def parse_point_path(path: str | os.PathLike) -> dict[str, Any]:
     for part in Path(path).parts:
         if "~" in part:
             name, _, value = part.partition("~")
-            if name in AXES:
+            if name == SWEEP:
+                found[name] = value
+            elif name in AXES:
                 found[name] = (
                     float(value) if name in FLOAT_AXES else int(value) if name == "seed" else value
                 )
     missing = [a for a in AXES if a not in found]
     if missing:
         raise ParameterError("path", str(path), f"lacks the axes {', '.join(missing)}")
-    return {a: found[a] for a in AXES}
+    return {a: found[a] for a in ((SWEEP, *AXES) if SWEEP in found else AXES)}
 
 
 def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
@@ -251,8 +344,12 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
         d.pop("q")
         d.pop("Phi")
     d.update({k: config["model"][k] for k in _MODEL_KEYS[model]})
-    d["L"] = config["mesh"]["L"]
-    d["N"] = config["mesh"]["N"]
+    mesh = config["mesh"]
+    d["L"] = mesh["L"]
+    d["N"] = mesh["N"]
+    d.update({k: mesh[k] for k in ("Lx", "Ly", "Nx", "Ny") if mesh.get(k) is not None})
+    if SWEEP in point and chain_previous(config, point) is None and point[SWEEP] == "down":
+        d["init"] = config["hysteresis"]["down_start"]
     d.update(config["numerics"])
     d.update(config["initial"])
     d["threads"] = config["resources"]["solve"]["threads"]

@@ -5,29 +5,49 @@ import json
 import pglsolver
 from snakemake.utils import Paramspace
 from pglsolver.pipeline import theory_omega
-from pglsolver.studyconfig import AXES, axis_values, grid, load_config, run_params, study_dir
+from pglsolver.studyconfig import (
+    AXES,
+    SWEEP,
+    axis_values,
+    chain_previous,
+    grid,
+    load_config,
+    point_path,
+    run_params,
+    study_dir,
+)
 
 # A wrong key, type or value stops here, before any job, naming the key path and the value.
 config.update(load_config(config))
 
 STUDY = str(study_dir(config))
-PARAMSPACE = Paramspace(grid(config), filename_params=None)
+GRID = grid(config)
+PARAMSPACE = Paramspace(GRID, filename_params=None)
 POINT = PARAMSPACE.wildcard_pattern
 RUN = f"{STUDY}/runs/{POINT}"
 LOGS = f"{STUDY}/logs"
 B_VALUES = axis_values(config, "b")
 CUBE = f"{STUDY}/cube.nc"
+POINTS = f"{STUDY}/points.nc"
+HYSTERESIS = config["hysteresis"]["enabled"]
+DRIFT = config["analysis"]["drift"]
 FIGURES = [
     f"{STUDY}/phase_diagram.png",
     f"{STUDY}/phase_diagram.svg",
     f"{STUDY}/gallery.png",
 ]
+EXTRA_FIGURES = [f"{STUDY}/hysteresis.png"] * HYSTERESIS + [f"{STUDY}/drift.png"] * DRIFT
 THEORY = expand(f"{STUDY}/theory/b~{{b}}.nc", b=B_VALUES)
 RESOURCES = config["resources"]
+# batch_size > 1: one solve and one classify job per BATCH_SIZE points (workflow/rules/batch.smk)
+BATCH_SIZE = 1 if HYSTERESIS else RESOURCES["batch_size"]
+# solve and classify jobs of one point form a group: on a cluster `--group-components
+# points=50` submits 50 points' jobs as one cluster job (docs/workflow.md)
+GROUP = "points"
 
 
 wildcard_constraints:
-    **{axis: "[^/]+" for axis in AXES},
+    **{axis: "[^/]+" for axis in (SWEEP, *AXES)},
 
 
 def point_files(name):
@@ -35,6 +55,18 @@ def point_files(name):
     return expand(f"{STUDY}/runs/{{point}}/{name}", point=PARAMSPACE.instance_patterns)
 
 
-def solve_params(wildcards):
-    """The RunSpec mapping of the point named by the wildcards, as JSON."""
-    return json.dumps(run_params(config, PARAMSPACE.instance(wildcards)), sort_keys=True)
+def previous_state(wildcards):
+    """Hysteresis: the state file of the previous point of the sweep (none at a fresh start)."""
+    if not HYSTERESIS:
+        return []
+    prev = chain_previous(config, PARAMSPACE.instance(wildcards))
+    return [] if prev is None else [f"{STUDY}/runs/{point_path(prev)}/state.nc"]
+
+
+def solve_params(wildcards, input):
+    """The RunSpec mapping of the point named by the wildcards, as JSON (a chained point's
+    init is the previous point's state file)."""
+    d = run_params(config, PARAMSPACE.instance(wildcards))
+    if input.get("init"):
+        d["init"] = str(input.init)
+    return json.dumps(d, sort_keys=True)

@@ -41,6 +41,19 @@ $defs:
       mem_mb: {type: integer, minimum: 1, default: 1000, description: "memory of each job (MB)"}
       runtime: {type: integer, minimum: 1, default: 30, description: "wall-time limit of each job (minutes)"}
     default: {}
+  point:
+    description: "One grid point (the form `pgl refine` writes): every axis, one value each."
+    type: object
+    additionalProperties: false
+    required: [omega, gamma, b, q, Phi, init, seed]
+    properties:
+      omega: {type: number}
+      gamma: {type: number, minimum: 0}
+      b: {type: number}
+      q: {type: number, minimum: 0}
+      Phi: {type: number}
+      init: {enum: [noise, flat, interface, spot, hexagons]}
+      seed: {type: integer, minimum: 0}
 
 properties:
   study:
@@ -93,6 +106,46 @@ properties:
             items: {type: integer, minimum: 0}
           - $ref: "#/$defs/range"
         default: [1]
+  points:
+    description: >-
+      Extra points appended to the grid (deduplicated), e.g. a refinement round written by
+      `pgl refine cube.nc -o refine.yaml` and passed as a second --configfile.
+    type: array
+    items: {$ref: "#/$defs/point"}
+    default: []
+  point_files:
+    description: >-
+      Fragment files of `pgl refine` (paths relative to the working directory) whose points are
+      appended to the grid: one file per refinement round (Snakemake's config merge replaces
+      lists, so successive rounds are listed here rather than as several `points:` lists).
+    type: array
+    items: {type: string, minLength: 1}
+    default: []
+  hysteresis:
+    description: >-
+      Continuation sweeps: the grid's `axis` is stepped up (from its first value, started from
+      the grid's init) and then down (from its last value), each point started from the final
+      state of the previous one; the cube gets a dim `sweep` = up, down.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: "run the study as up and down sweeps"}
+      axis: {enum: [omega, gamma, b, q, Phi], default: gamma, description: "the stepped axis"}
+      down_start:
+        description: "initial state of the down-sweep's first point: an init kind, or `continue` (the up-sweep's last final state)"
+        enum: [continue, noise, flat, interface, spot, hexagons]
+        default: flat
+  analysis:
+    description: "Measurements made from each run besides the pattern class."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      drift:
+        description: "measure the interface velocity (pglsolver.drift.interface_velocity) of every point: cube variables v, v_stderr and the figure drift.png (for init: interface runs in quasi-1D boxes)"
+        type: boolean
+        default: false
   model:
     description: "The equation and its parameters that do not vary over the grid."
     type: object
@@ -110,13 +163,17 @@ properties:
       beta: {type: number, exclusiveMinimum: 0, default: 1.0, description: "diffusion beta of rho (density)"}
       rho0: {type: number, default: 0.0, description: "mean rho0 of rho (density)"}
   mesh:
-    description: "Square periodic box L x L on an N x N mesh."
+    description: "Periodic box L x L on an N x N mesh; Lx, Ly, Nx, Ny override one side (quasi-1D boxes)."
     type: object
     additionalProperties: false
     default: {}
     properties:
       L: {type: number, exclusiveMinimum: 0, default: 50.0, description: "box side L"}
       N: {type: integer, minimum: 8, multipleOf: 2, default: 64, description: "mesh points per side (even)"}
+      Lx: {type: number, exclusiveMinimum: 0, description: "box length along x (default: L)"}
+      Ly: {type: number, exclusiveMinimum: 0, description: "box length along y (default: L)"}
+      Nx: {type: integer, minimum: 8, multipleOf: 2, description: "mesh points along x (default: N)"}
+      Ny: {type: integer, minimum: 8, multipleOf: 2, description: "mesh points along y (default: N)"}
   numerics:
     description: "Time stepping and run control of every solve."
     type: object
@@ -176,6 +233,14 @@ properties:
     additionalProperties: false
     default: {}
     properties:
+      batch_size:
+        description: >-
+          Grid points solved (and classified) per job: 1 gives one job per point and stage;
+          k > 1 gives one solve job and one classify job per k points (one process, imports and
+          FFT plans reused), for studies of many short solves. Not used by hysteresis sweeps.
+        type: integer
+        minimum: 1
+        default: 1
       solve:
         $ref: "#/$defs/resources"
         description: "the solve jobs"

@@ -1,0 +1,120 @@
+"""Hysteresis (continuation) sweeps through Snakemake, and init as an ordinary grid axis.
+
+Sweep at omega = 1, b = 4 over gamma = 1.36 ... 1.54, chosen with pglsolver.theory: line 5
+(1.417) and line 4 (1.425) lie inside, line 3 (1.489) between the last two points, line 6
+(1.516) below the top. Up-sweep from noise, down-sweep from the flat state at the top; each
+point's solve takes the previous point's state.nc as its init (chained jobs).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pglsolver.plotting import panels
+from pglsolver.studyconfig import chain_previous, grid, load_config, point_path
+from pglsolver.theory import line3, line4, line5, line6
+
+from .conftest import job_counts, run_snakemake, write_config
+
+GAMMAS = [1.36, 1.42, 1.48, 1.54]
+HYST: dict = {
+    "study": "hyst",
+    "grid": {"omega": [1.0], "gamma": GAMMAS, "b": [4.0], "init": ["noise"], "seed": [1]},
+    "hysteresis": {"enabled": True, "axis": "gamma", "down_start": "flat"},
+    "mesh": {"L": 50.0, "N": 64},
+    "numerics": {"stepper": "etdrk4", "dt": 0.1, "t_end": 400.0, "steady_tol": 1.0e-4},
+    "theory": {"omega_points": 21, "line7_points": 2},
+    "plot": {"dpi": 60},
+}
+
+
+@pytest.fixture(scope="module")
+def hyst_study(tmp_path_factory):
+    work = tmp_path_factory.mktemp("hyst")
+    proc = run_snakemake(work, write_config(work / "hyst.yaml", HYST))
+    return work, proc.stdout
+
+
+def test_gamma_range_brackets_the_coexistence_lines():
+    g3, g4, g5, g6 = (float(np.ravel(f(1.0, 4.0))[0]) for f in (line3, line4, line5, line6))
+    assert GAMMAS[0] < g5 < g4 < g3 < g6 < GAMMAS[-1]
+
+
+def test_chain_order():
+    cfg = load_config(HYST)
+    pts = {(r["sweep"], r["gamma"]): r for r in grid(cfg).to_dict("records")}
+    assert len(pts) == 2 * len(GAMMAS)
+    assert chain_previous(cfg, pts["up", 1.36]) is None
+    assert chain_previous(cfg, pts["up", 1.42])["gamma"] == 1.36
+    assert chain_previous(cfg, pts["down", 1.54]) is None  # down_start: flat
+    prev = chain_previous(cfg, pts["down", 1.42])
+    assert (prev["sweep"], prev["gamma"]) == ("down", 1.48)
+    cont = load_config({**HYST, "hysteresis": {"enabled": True, "down_start": "continue"}})
+    prev = chain_previous(cont, pts["down", 1.54])
+    assert (prev["sweep"], prev["gamma"]) == ("up", 1.54)
+
+
+def test_each_run_starts_from_the_previous_final_state(hyst_study):
+    work, out = hyst_study
+    cfg = load_config(HYST)
+    runs = work / "results" / "hyst" / "runs"
+    assert job_counts(out)["solve"] == 2 * len(GAMMAS)
+    for row in grid(cfg).to_dict("records"):
+        with xr.open_dataset(runs / point_path(row) / "state.nc") as ds:
+            init = ds.attrs["init"]
+            m0 = float(ds["mean_abs2"].isel(time=0))
+        prev = chain_previous(cfg, row)
+        if prev is None:
+            assert init == ("noise" if row["sweep"] == "up" else "flat")
+            continue
+        prev_file = runs / point_path(prev) / "state.nc"
+        assert Path(work / init).resolve() == prev_file.resolve()
+        with xr.open_dataset(prev_file) as p:
+            final = float((p["psi_re"] ** 2 + p["psi_im"] ** 2).mean())
+        assert m0 == pytest.approx(final, rel=1e-12)
+
+
+def test_branches_differ_below_line3(hyst_study):
+    work, _ = hyst_study
+    with xr.open_dataset(work / "results" / "hyst" / "cube.nc") as ds:
+        ds = ds.load()
+    assert list(ds["sweep"].values) == ["up", "down"]
+    from pglsolver.patterns import pattern_name
+
+    pat = ds["pattern"].squeeze(["omega", "b", "q", "Phi", "init", "seed"])
+    up = [pattern_name(int(c)) for c in pat.sel(sweep="up").values]
+    down = [pattern_name(int(c)) for c in pat.sel(sweep="down").values]
+    g3 = float(np.ravel(line3(1.0, 4.0))[0])
+    below = [i for i, g in enumerate(GAMMAS) if g < g3]
+    assert up[0] in ("stripes", "labyrinth")  # stripe patterns from noise
+    assert down[-1] == "flat"  # from the flat state, above line 6
+    assert any(up[i] != down[i] for i in below), (up, down)
+    assert (work / "results" / "hyst" / "hysteresis.png").stat().st_size > 0
+
+
+INIT_AXIS: dict = {
+    "study": "inits",
+    "grid": {
+        "omega": [0.5, 1.0],
+        "gamma": [2.5],
+        "init": ["noise", "hexagons", "interface"],
+        "seed": [1],
+    },
+    "mesh": {"L": 20.0, "N": 16},
+    "numerics": {"stepper": "etdrk4", "dt": 0.25, "t_end": 5.0, "steady_tol": None},
+    "theory": {"omega_points": 21, "line7_points": 2},
+    "plot": {"dpi": 50},
+}
+
+
+def test_init_axis_compares_starts_at_every_point(tmp_path):
+    run_snakemake(tmp_path, write_config(tmp_path / "inits.yaml", INIT_AXIS))
+    with xr.open_dataset(tmp_path / "results" / "inits" / "cube.nc") as ds:
+        ds = ds.load()
+    assert list(ds["init"].values) == ["noise", "hexagons", "interface"]
+    assert (ds["status"] != -1).all()  # every (point, init) ran
+    assert [p["init"] for p in panels(ds)] == ["noise", "hexagons", "interface"]

@@ -1,0 +1,39 @@
+# Figures of the special studies, drawn from the cube alone:
+#   hysteresis.png  (hysteresis.enabled) class of the up- and down-sweep along the swept axis,
+#                   one row per combination of the other axes, cells where the branches differ
+#                   marked (pglsolver.plotting.hysteresis_plot)
+#   drift.png       (analysis.drift) v vs q and vs Phi with the theory q alpha sin(Phi - Phi0)
+#                   (pglsolver.drift_plots.plot_velocity)
+rule hysteresis_plot:
+    input:
+        CUBE,
+    output:
+        f"{STUDY}/hysteresis.png",
+    log:
+        f"{LOGS}/hysteresis_plot.log",
+    params:
+        axis=config["hysteresis"]["axis"],
+        dpi=config["plot"]["dpi"],
+    threads: RESOURCES["other"]["threads"]
+    conda:
+        "../envs/pglsolver.yaml"
+    shell:
+        "python -m pglsolver.pipeline plot-hysteresis {input:q} {output:q}"
+        " --axis {params.axis} --dpi {params.dpi} --log {log:q}"
+
+
+rule drift_plot:
+    input:
+        CUBE,
+    output:
+        f"{STUDY}/drift.png",
+    log:
+        f"{LOGS}/drift_plot.log",
+    params:
+        dpi=config["plot"]["dpi"],
+    threads: RESOURCES["other"]["threads"]
+    conda:
+        "../envs/pglsolver.yaml"
+    shell:
+        "python -m pglsolver.pipeline plot-drift {input:q} {output:q}"
+        " --dpi {params.dpi} --log {log:q}"
