@@ -297,7 +297,7 @@ def hysteresis_plot(
             )
         for k in range(2):
             for i in range(len(x)):
-                ax.text(x[i], k + 0.5 + (0.25 if k == 0 else -0.25),
+                ax.text(x[i], k + 0.5,
                         names[list(codes).index(pat[k, i])].replace("_", "\n"),
                         ha="center", va="center", fontsize=7)  # fmt: skip
         if axis == "gamma":
@@ -319,6 +319,13 @@ def hysteresis_plot(
         if c in present
     ]
     handles.append(Patch(facecolor="none", edgecolor="k", lw=2, label="branches differ"))
+    if axis == "gamma":
+        handles += [
+            plt.Line2D(
+                [], [], color=_LINE_COLORS[k], ls=_LINE_STYLES[k], lw=1.4, label=f"{k}: {name}"
+            )
+            for k, name in ((k, _LINE_NAMES[k]) for k in (3, 4, 5, 6))
+        ]
     fig.legend(handles=handles, loc="outside right center", fontsize="small")
     fig.suptitle(
         f"Hysteresis: up-sweep (from the grid's init) and down-sweep, each point started from "
