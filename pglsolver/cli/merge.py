@@ -16,6 +16,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     p.add_argument("config", help="study config (YAML), e.g. config/config.yaml")
     p.add_argument("-o", "--output", help="cube path (default: <results>/<study>/cube.nc)")
+    p.add_argument(
+        "--points",
+        help="point-indexed file (default: points.nc next to the cube; 'none' to skip)",
+    )
     p.set_defaults(func=run)
     return p
 
@@ -27,6 +31,7 @@ def run(args: argparse.Namespace) -> int:
 
     cfg = load_config(args.config)
     out = Path(args.output) if args.output else study_dir(cfg) / "cube.nc"
-    ds = merge_study(cfg, out)
+    pts = None if args.points == "none" else Path(args.points or out.with_name("points.nc"))
+    ds = merge_study(cfg, out, points_out=pts)
     print(f"{out}: {ds.attrs['comment']}")
     return 0

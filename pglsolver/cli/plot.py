@@ -30,6 +30,25 @@ def run(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     paths = [out / "phase_diagram.png", out / "phase_diagram.svg", out / "gallery.png"]
     plot_study(args.cube, args.theory, *paths, dpi=args.dpi)
+    import xarray as xr
+
+    with xr.open_dataset(args.cube, engine="netcdf4") as ds:
+        hyst, drift = "sweep" in ds.dims, "v" in ds
+    if hyst:  # a hysteresis cube: also hysteresis.png (swept axis from the study config)
+        import yaml
+
+        from pglsolver.pipeline import plot_hysteresis_file
+
+        with xr.open_dataset(args.cube, engine="netcdf4") as ds:
+            cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
+        axis = cfg.get("hysteresis", {}).get("axis", "gamma")
+        paths.append(out / "hysteresis.png")
+        plot_hysteresis_file(args.cube, paths[-1], axis=axis, dpi=args.dpi)
+    if drift:
+        from pglsolver.pipeline import plot_drift_file
+
+        paths.append(out / "drift.png")
+        plot_drift_file(args.cube, paths[-1], dpi=args.dpi)
     for p in paths:
         print(p)
     return 0
