@@ -1,13 +1,14 @@
-# Hysteresis (continuation) sweep at omega = 1, b = 4: gamma stepped up from 1.30 (started from
-# noise) and then down from 1.50 (started from the flat state), each point from the previous
-# point's final state. Theory at omega = 1, b = 4 (pglsolver.theory): line 5 gamma = 1.417,
-# line 4 1.425, line 3 1.489, line 6 1.516. The cube gets a dim sweep (up, down) and
-# hysteresis.png marks where the branches differ.
+# Hysteresis (continuation) sweep at omega = 1, b = 4: gamma stepped up from 1.38 (started from
+# noise) and then down from 1.53 (started from hexagons), each point from the previous point's
+# final state. Theory at omega = 1, b = 4 (pglsolver.theory): line 5 gamma = 1.417, line 4
+# 1.425, line 3 1.489, line 6 1.516; stripes and hexagons coexist between lines 4 and 3. The
+# cube gets a dim sweep (up, down) and hysteresis.png marks where the branches differ.
+# 2 x 6 solves of about 7 s (L = 100, N = 128; L = 50 holds too few wavelengths for hexagons):
 #   snakemake --cores 2 --configfile config/hysteresis.yaml
 study: hysteresis
 grid:
   omega: [1.0]
-  gamma: {start: 1.30, stop: 1.50, num: 5}
+  gamma: {start: 1.38, stop: 1.53, num: 6}
   b: [4.0]
   q: [0.0]
   Phi: [0.0]
@@ -16,10 +17,10 @@ grid:
 hysteresis:
   enabled: true
   axis: gamma
-  down_start: flat
+  down_start: hexagons
 mesh:
-  L: 50.0
-  N: 64
+  L: 100.0
+  N: 128
 numerics:
   stepper: etdrk4
   dt: 0.1

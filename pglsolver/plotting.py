@@ -251,7 +251,7 @@ def gallery(ds: xr.Dataset, out: str | os.PathLike, *, dpi: int = 150) -> plt.Fi
                 ax.set_ylabel(f"γ={float(ga[i]):g}", fontsize=7)
             if i == 0:
                 ax.set_xlabel(f"ω={float(om[j]):g}", fontsize=7)
-        sf.suptitle(f"Re ψ at the end of each run\n{_title(sel, ds)}", fontsize=9)
+        sf.suptitle(f"final Re ψ\n{_title(sel, ds)}", fontsize=9)
     if im is not None:
         last = subfigs[-1]  # a colorbar's parents must share one (sub)figure
         last.colorbar(im, ax=last.axes, shrink=0.6, label=r"Re $\psi$")

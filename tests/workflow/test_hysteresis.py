@@ -1,9 +1,11 @@
 """Hysteresis (continuation) sweeps through Snakemake, and init as an ordinary grid axis.
 
-Sweep at omega = 1, b = 4 over gamma = 1.36 ... 1.54, chosen with pglsolver.theory: line 5
-(1.417) and line 4 (1.425) lie inside, line 3 (1.489) between the last two points, line 6
-(1.516) below the top. Up-sweep from noise, down-sweep from the flat state at the top; each
-point's solve takes the previous point's state.nc as its init (chained jobs).
+Sweep at omega = 1, b = 4 over gamma = 1.41, 1.44, 1.47, 1.50, chosen with pglsolver.theory:
+line 5 (1.417) and line 4 (1.425) between the first two points, 1.44 and 1.47 between line 4
+and line 3 (1.489), where stripes and hexagons coexist, the top point between line 3 and line 6
+(1.516). Up-sweep from noise, down-sweep from hexagons at the top; each point's solve takes the
+previous point's state.nc as its init (chained jobs). Box L = 100, N = 128 (L = 50 holds too
+few wavelengths for hexagons).
 """
 
 from __future__ import annotations
@@ -20,12 +22,12 @@ from pglsolver.theory import line3, line4, line5, line6
 
 from .conftest import job_counts, run_snakemake, write_config
 
-GAMMAS = [1.36, 1.42, 1.48, 1.54]
+GAMMAS = [1.41, 1.44, 1.47, 1.5]
 HYST: dict = {
     "study": "hyst",
     "grid": {"omega": [1.0], "gamma": GAMMAS, "b": [4.0], "init": ["noise"], "seed": [1]},
-    "hysteresis": {"enabled": True, "axis": "gamma", "down_start": "flat"},
-    "mesh": {"L": 50.0, "N": 64},
+    "hysteresis": {"enabled": True, "axis": "gamma", "down_start": "hexagons"},
+    "mesh": {"L": 100.0, "N": 128},
     "numerics": {"stepper": "etdrk4", "dt": 0.1, "t_end": 400.0, "steady_tol": 1.0e-4},
     "theory": {"omega_points": 21, "line7_points": 2},
     "plot": {"dpi": 60},
@@ -41,21 +43,21 @@ def hyst_study(tmp_path_factory):
 
 def test_gamma_range_brackets_the_coexistence_lines():
     g3, g4, g5, g6 = (float(np.ravel(f(1.0, 4.0))[0]) for f in (line3, line4, line5, line6))
-    assert GAMMAS[0] < g5 < g4 < g3 < g6 < GAMMAS[-1]
+    assert GAMMAS[0] < g5 < g4 < GAMMAS[1] < GAMMAS[2] < g3 < GAMMAS[-1] < g6
 
 
 def test_chain_order():
     cfg = load_config(HYST)
     pts = {(r["sweep"], r["gamma"]): r for r in grid(cfg).to_dict("records")}
     assert len(pts) == 2 * len(GAMMAS)
-    assert chain_previous(cfg, pts["up", 1.36]) is None
-    assert chain_previous(cfg, pts["up", 1.42])["gamma"] == 1.36
-    assert chain_previous(cfg, pts["down", 1.54]) is None  # down_start: flat
-    prev = chain_previous(cfg, pts["down", 1.42])
-    assert (prev["sweep"], prev["gamma"]) == ("down", 1.48)
+    assert chain_previous(cfg, pts["up", 1.41]) is None
+    assert chain_previous(cfg, pts["up", 1.44])["gamma"] == 1.41
+    assert chain_previous(cfg, pts["down", 1.5]) is None  # down_start: hexagons
+    prev = chain_previous(cfg, pts["down", 1.44])
+    assert (prev["sweep"], prev["gamma"]) == ("down", 1.47)
     cont = load_config({**HYST, "hysteresis": {"enabled": True, "down_start": "continue"}})
-    prev = chain_previous(cont, pts["down", 1.54])
-    assert (prev["sweep"], prev["gamma"]) == ("up", 1.54)
+    prev = chain_previous(cont, pts["down", 1.5])
+    assert (prev["sweep"], prev["gamma"]) == ("up", 1.5)
 
 
 def test_each_run_starts_from_the_previous_final_state(hyst_study):
@@ -69,7 +71,7 @@ def test_each_run_starts_from_the_previous_final_state(hyst_study):
             m0 = float(ds["mean_abs2"].isel(time=0))
         prev = chain_previous(cfg, row)
         if prev is None:
-            assert init == ("noise" if row["sweep"] == "up" else "flat")
+            assert init == ("noise" if row["sweep"] == "up" else "hexagons")
             continue
         prev_file = runs / point_path(prev) / "state.nc"
         assert Path(work / init).resolve() == prev_file.resolve()
@@ -78,7 +80,7 @@ def test_each_run_starts_from_the_previous_final_state(hyst_study):
         assert m0 == pytest.approx(final, rel=1e-12)
 
 
-def test_branches_differ_below_line3(hyst_study):
+def test_branches_differ_where_stripes_and_hexagons_coexist(hyst_study):
     work, _ = hyst_study
     with xr.open_dataset(work / "results" / "hyst" / "cube.nc") as ds:
         ds = ds.load()
@@ -88,11 +90,14 @@ def test_branches_differ_below_line3(hyst_study):
     pat = ds["pattern"].squeeze(["omega", "b", "q", "Phi", "init", "seed"])
     up = [pattern_name(int(c)) for c in pat.sel(sweep="up").values]
     down = [pattern_name(int(c)) for c in pat.sel(sweep="down").values]
-    g3 = float(np.ravel(line3(1.0, 4.0))[0])
-    below = [i for i, g in enumerate(GAMMAS) if g < g3]
-    assert up[0] in ("stripes", "labyrinth")  # stripe patterns from noise
-    assert down[-1] == "flat"  # from the flat state, above line 6
-    assert any(up[i] != down[i] for i in below), (up, down)
+    g3, g4 = (float(np.ravel(f(1.0, 4.0))[0]) for f in (line3, line4))
+    coexist = [i for i, g in enumerate(GAMMAS) if g4 < g < g3]
+    assert coexist
+    # up from noise: stripe patterns (ordered or labyrinthine) all the way
+    assert set(up) <= {"stripes", "labyrinth"}, up
+    # down from hexagons: hexagons stay between lines 4 and 3
+    assert all(down[i] == "hexagons" for i in coexist), (up, down)
+    assert all(up[i] != down[i] for i in coexist)
     assert (work / "results" / "hyst" / "hysteresis.png").stat().st_size > 0
 
 
