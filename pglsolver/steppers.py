@@ -216,6 +216,7 @@ class ETDRK4(Stepper):
         self._fwd = {
             id(b): self.fft.forward_plan(b) for b in (self._Nv, self._Na, self._Nb, self._Nc)
         }
+        self._neg_ky = (-np.arange(model.grid.domain.Ny)) % model.grid.domain.Ny
         self._F0 = self.forcing * model.grid.npoints  # forcing in raw-spectrum units
         self._forced = bool(np.any(self.forcing))
 
@@ -227,6 +228,18 @@ class ETDRK4(Stepper):
         self._fwd[id(out)]()
         if self._forced:
             out[:, 0, 0] += self._F0
+
+    def _hermitian(self, v: np.ndarray) -> None:
+        """Restore the symmetry v(−ky) = v(ky)* of the columns kx = 0 and kx = Nx/2 in place.
+
+        The half spectrum of a real field stores those two columns in full; rounding breaks
+        their symmetry, and the inverse transform ignores the broken part, so it is never
+        saturated by N: in an unstable mode (k = 0 grows at s − 1 from ψ = 0) it grows
+        exponentially and overflows a long chunk. One projection per step keeps it at zero.
+        """
+        for col in (0, -1):
+            c = v[:, :, col]
+            c[...] = 0.5 * (c + np.conj(c[:, self._neg_ky]))
 
     def advance(self, X: np.ndarray, nsteps: int) -> None:
         """ETDRK4 steps in spectral space; one transform pair at each end of the chunk."""
@@ -259,6 +272,7 @@ class ETDRK4(Stepper):
             Na *= 2
             self.f2.apply(fv(Na), fv(v), tmp, accumulate=True)
             self.f3.apply(fv(Nc), fv(v), tmp, accumulate=True)
+            self._hermitian(v)
         spec[...] = v
         X[...] = f.backward()
 

@@ -43,3 +43,27 @@ def test_order_in_dt(stepper, order, extra):
     orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))
     assert err[-1] > 1e-11  # still above round-off, so the orders mean something
     assert orders == pytest.approx([order, order], abs=0.3)
+
+
+def test_long_etdrk4_chunk_stays_real_and_finite():
+    """One 1500-step chunk (the spectral state never leaves Fourier space) equals 30 chunks.
+
+    Regression: without restoring the Hermitian symmetry of the kx = 0 and Nyquist columns,
+    rounding seeded an invisible anti-Hermitian part there that grew like e^{(s−1)t} and
+    overflowed chunks longer than t ≈ 100 at ω = 2, γ = 2.9.
+    """
+    from pglsolver.domain import Grid
+    from pglsolver.initial import make_initial
+    from pglsolver.models import build_model
+    from pglsolver.steppers import build_stepper
+
+    spec = RunSpec.from_dict({**BASE, "dt": 0.1, "t_end": 150.0, "N": 32, "L": 30.0})
+    grid = Grid(spec.domain)
+    X0 = make_initial(spec, grid)
+    one, many = X0.copy(), X0.copy()
+    build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1).advance(one, 1500)
+    st = build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1)
+    for _ in range(30):
+        st.advance(many, 50)
+    assert np.all(np.isfinite(one))
+    assert np.abs(one - many).max() < 1e-8 * np.abs(many).max()
