@@ -61,7 +61,13 @@ def test_long_etdrk4_chunk_stays_real_and_finite():
     grid = Grid(spec.domain)
     X0 = make_initial(spec, grid)
     one, many = X0.copy(), X0.copy()
-    build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1).advance(one, 1500)
+    long = build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1)
+    long.advance(one, 1500)
+    v = long._v  # the spectral state at the end of the chunk
+    for col in (0, -1):
+        c = v[:, :, col]
+        asym = np.abs(c - np.conj(c[:, (-np.arange(c.shape[1])) % c.shape[1]])).max()
+        assert asym < 1e-12 * np.abs(v).max()
     st = build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1)
     for _ in range(30):
         st.advance(many, 50)
