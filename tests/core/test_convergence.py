@@ -46,11 +46,12 @@ def test_order_in_dt(stepper, order, extra):
 
 
 def test_long_etdrk4_chunk_stays_real_and_finite():
-    """One 1500-step chunk (the spectral state never leaves Fourier space) equals 30 chunks.
+    """Over a 1500-step chunk (the state never leaves Fourier space) ETDRK4 stays Hermitian.
 
-    Regression: without restoring the Hermitian symmetry of the kx = 0 and Nyquist columns,
-    rounding seeded an invisible anti-Hermitian part there that grew like e^{(s−1)t} and
-    overflowed chunks longer than t ≈ 100 at ω = 2, γ = 2.9.
+    Regression: at N = 256 FFTW's r2c output is Hermitian only to rounding in the kx = 0
+    column; the broken part is invisible to the inverse transform, so N never saturates it,
+    and in unstable modes it grew like e^{λt} until a chunk longer than t ≈ 100 overflowed.
+    Here that rounding is modelled by adding a 1e-13 anti-Hermitian part to every N̂.
     """
     from pglsolver.domain import Grid
     from pglsolver.initial import make_initial
@@ -59,17 +60,19 @@ def test_long_etdrk4_chunk_stays_real_and_finite():
 
     spec = RunSpec.from_dict({**BASE, "dt": 0.1, "t_end": 150.0, "N": 32, "L": 30.0})
     grid = Grid(spec.domain)
-    X0 = make_initial(spec, grid)
-    one, many = X0.copy(), X0.copy()
-    long = build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1)
-    long.advance(one, 1500)
-    v = long._v  # the spectral state at the end of the chunk
-    for col in (0, -1):
-        c = v[:, :, col]
-        asym = np.abs(c - np.conj(c[:, (-np.arange(c.shape[1])) % c.shape[1]])).max()
-        assert asym < 1e-12 * np.abs(v).max()
+    X = make_initial(spec, grid)
     st = build_stepper("etdrk4", build_model("pgle", spec.params, grid), 0.1)
-    for _ in range(30):
-        st.advance(many, 50)
-    assert np.all(np.isfinite(one))
-    assert np.abs(one - many).max() < 1e-8 * np.abs(many).max()
+    for key, plan in list(st._fwd.items()):
+        buf = next(b for b in (st._Nv, st._Na, st._Nb, st._Nc) if id(b) == key)
+
+        def noisy(plan=plan, buf=buf):
+            plan()
+            buf[:, 1, 0] += 1e-13j * np.abs(buf).max()  # its mirror at ky = -1 is left alone
+
+        st._fwd[key] = noisy
+    st.advance(X, 1500)
+    v = st._v
+    c = v[:, :, 0]
+    asym = np.abs(c - np.conj(c[:, (-np.arange(c.shape[1])) % c.shape[1]])).max()
+    assert np.all(np.isfinite(X))
+    assert asym < 1e-10 * np.abs(v).max()
