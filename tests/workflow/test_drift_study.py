@@ -77,8 +77,8 @@ def test_drift_figure_and_points_file(drift_study):
         assert np.isfinite(pts["v"]).all()
 
 
-def test_drift_off_gives_no_velocity(tmp_path):
-    """Without analysis.drift the cube has no v (and no drift job runs)."""
+def test_drift_is_off_by_default():
+    """Without analysis.drift no drift job runs (the key defaults to false)."""
     from pglsolver.studyconfig import load_config
 
     cfg = load_config({**DRIFT, "analysis": {}})
