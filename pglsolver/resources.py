@@ -142,10 +142,10 @@ def study_solve_resources(config: Mapping[str, Any], points: int = 1) -> dict[st
     ...                        "stepper": "etdrk4"}}, points=8)
     {'runtime': 68, 'mem_mb': 500}
     """
-    num = config["numerics"]
-    return solve_resources(
-        config["mesh"]["N"], num["t_end"], num["dt"], num["stepper"], points=points
-    )
+    num, mesh = config["numerics"], config["mesh"]
+    sides = [mesh.get(k) or mesh.get("N") for k in ("Nx", "Ny")]
+    N = math.sqrt(sides[0] * sides[1])  # the cost goes with the number of mesh points
+    return solve_resources(N, num["t_end"], num["dt"], num["stepper"], points=points)
 
 
 def measure(N: int, stepper: str, dt: float = 0.05, steps: int = 200) -> dict[str, float]:

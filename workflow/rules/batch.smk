@@ -22,8 +22,7 @@ if BATCH_SIZE > 1:
                 numerics_version=pglsolver.NUMERICS_VERSION,
             threads: RESOURCES["solve"]["threads"]
             resources:
-                mem_mb=RESOURCES["solve"]["mem_mb"],
-                runtime=RESOURCES["solve"]["runtime"] * len(_batch),
+                **solve_resources(len(_batch)),
             group:
                 GROUP
             conda:

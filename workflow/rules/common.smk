@@ -4,6 +4,7 @@ import json
 
 import pglsolver
 from snakemake.utils import Paramspace
+from pglsolver.resources import study_solve_resources
 from pglsolver.pipeline import theory_omega
 from pglsolver.studyconfig import (
     AXES,
@@ -70,3 +71,14 @@ def solve_params(wildcards, input):
     if input.get("init"):
         d["init"] = str(input.init)
     return json.dumps(d, sort_keys=True)
+
+
+def solve_resources(points=1):
+    """mem_mb and runtime of a job solving `points` points: the config's, else derived."""
+    res = study_solve_resources(config, points=points)
+    given = RESOURCES["solve"]
+    if given.get("mem_mb") is not None:
+        res["mem_mb"] = given["mem_mb"]
+    if given.get("runtime") is not None:
+        res["runtime"] = given["runtime"] * points
+    return res

@@ -8,13 +8,16 @@ rule hysteresis_plot:
     input:
         CUBE,
     output:
-        f"{STUDY}/hysteresis.png",
+        report(f"{STUDY}/hysteresis.png", caption="../report/hysteresis.rst", category="Hysteresis"),
     log:
         f"{LOGS}/hysteresis_plot.log",
     params:
         axis=config["hysteresis"]["axis"],
         dpi=config["plot"]["dpi"],
     threads: RESOURCES["other"]["threads"]
+    resources:
+        mem_mb=RESOURCES["other"]["mem_mb"],
+        runtime=RESOURCES["other"]["runtime"],
     conda:
         "../envs/pglsolver.yaml"
     shell:
@@ -26,12 +29,15 @@ rule drift_plot:
     input:
         CUBE,
     output:
-        f"{STUDY}/drift.png",
+        report(f"{STUDY}/drift.png", caption="../report/drift.rst", category="Drift"),
     log:
         f"{LOGS}/drift_plot.log",
     params:
         dpi=config["plot"]["dpi"],
     threads: RESOURCES["other"]["threads"]
+    resources:
+        mem_mb=RESOURCES["other"]["mem_mb"],
+        runtime=RESOURCES["other"]["runtime"],
     conda:
         "../envs/pglsolver.yaml"
     shell:

@@ -242,9 +242,24 @@ properties:
         minimum: 1
         default: 1
       solve:
-        $ref: "#/$defs/resources"
-        description: "the solve jobs"
+        description: >-
+          the solve jobs; mem_mb and runtime left null are derived from the mesh, t_end, dt and
+          the stepper (pglsolver.resources.solve_resources)
+        type: object
+        additionalProperties: false
         default: {}
+        properties:
+          threads: {type: integer, minimum: 1, default: 1, description: "threads of each solve job"}
+          mem_mb:
+            type: ["integer", "null"]
+            minimum: 1
+            default: null
+            description: "memory of each solve job (MB); null: derived from N"
+          runtime:
+            type: ["integer", "null"]
+            minimum: 1
+            default: null
+            description: "wall-time limit of each solve job (minutes); null: derived from N, t_end, dt"
       other:
         $ref: "#/$defs/resources"
         description: "classify, theory, merge and plot jobs"
