@@ -67,6 +67,26 @@ def history_line(what: str) -> str:
     return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
 
 
+def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
+    """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file."""
+    import yaml
+
+    from pglsolver.errors import ParameterError
+
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ParameterError(field, str(path), f"cannot be read ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        raise ParameterError(field, str(path), f"is not valid YAML ({exc})") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ParameterError(field, str(path), "must hold a mapping of key: value")
+    return data
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
-import yaml
 
 from pglsolver.errors import ParameterError
+from pglsolver.io import read_yaml_mapping
 
 #: Grid axes in path/dimension order; the numeric ones are rounded by :func:`canonical`.
 AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi", "init", "seed")
@@ -31,7 +31,8 @@ SWEEP = "sweep"
 SWEEPS: tuple[str, ...] = ("up", "down")
 
 #: The JSON Schema of a study config (YAML), shipped with the workflow.
-SCHEMA_PATH = Path(__file__).resolve().parents[1] / "workflow" / "schemas" / "config.schema.yaml"
+# In the package (not workflow/schemas/): the CLI and an installed wheel validate with it too.
+SCHEMA_PATH = Path(__file__).resolve().parent / "data" / "config.schema.yaml"
 
 #: Significant digits kept by :func:`canonical` (relative to the largest value of an axis).
 CANONICAL_DIGITS = 10
@@ -167,15 +168,7 @@ def load_config(source: str | os.PathLike | Mapping[str, Any]) -> dict[str, Any]
     if isinstance(source, Mapping):
         cfg = copy.deepcopy(dict(source))
     else:
-        path = Path(source)
-        try:
-            cfg = yaml.safe_load(path.read_text()) or {}
-        except OSError as exc:
-            raise ParameterError("configfile", str(path), f"cannot be read ({exc})") from None
-        except yaml.YAMLError as exc:
-            raise ParameterError("configfile", str(path), f"is not valid YAML ({exc})") from None
-        if not isinstance(cfg, dict):
-            raise ParameterError("configfile", str(path), "must hold a mapping")
+        cfg = read_yaml_mapping(source, "configfile")
     cfg = _validate_schema(cfg)
     for name in AXES:
         axis_values(cfg, name)

@@ -5,9 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import yaml
-
 from pglsolver.errors import ParameterError
+from pglsolver.io import read_yaml_mapping
 from pglsolver.params import INIT_KINDS, MODELS, STEPPERS, W_NORMS, RunSpec
 
 #: (flag, key, type, help). Every RunSpec key has a flag; the key is the YAML name too.
@@ -77,24 +76,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=main)
 
 
-def load_yaml(path: Path) -> dict:
-    """A YAML mapping of run parameters; ParameterError naming the file otherwise."""
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ParameterError("config", str(path), f"cannot be read ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        raise ParameterError("config", str(path), f"is not valid YAML ({exc})") from None
-    if not isinstance(data, dict):
-        raise ParameterError("config", str(path), "must hold a mapping of parameter: value")
-    return data
-
-
 def main(args: argparse.Namespace) -> int:
     """Run and print a one-line summary."""
     from pglsolver.solver import run
 
-    params = load_yaml(args.config) if args.config else {}
+    params = read_yaml_mapping(args.config, "config") if args.config else {}
     params.update(
         {key: getattr(args, key) for _, key, _, _ in FLAGS if getattr(args, key) is not None}
     )
