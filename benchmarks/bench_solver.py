@@ -6,7 +6,8 @@ All timings are medians of ``--repeats`` runs; ratios are against baselines meas
 same process: the "FFT floor" (one forward + one inverse transform of the (Re ψ, Im ψ) pair,
 what one split step needs at least) and a plain numpy.fft Strang split-step of eq1 at
 dt = 0.05 (two half linear steps per step, each a pair of rfft2/irfft2 per component).
-Set-up (ω = 2, b = 4, γ = 2.9, L = 100, N = 256, to t = 50) follows issue 2.
+Set-up (ω = 2, b = 4, γ = 2.9, L = 100, N = 256, to t = 50) follows issue 2; the fixed
+initial state is seeded noise evolved to t = 100 (see :func:`initial_state`).
 """
 
 from __future__ import annotations
@@ -46,9 +47,22 @@ def median_time(fn, repeats: int) -> float:
     return float(np.median(ts))
 
 
+_STATES: dict[int, np.ndarray] = {}
+
+
 def initial_state(N: int) -> np.ndarray:
-    s = spec(N)
-    return make_initial(s, Grid(s.domain))
+    """The fixed initial state: seeded noise evolved to a developed labyrinth at t = 100.
+
+    Starting from the noise itself makes t = 50 land in the labyrinth's formation, where
+    pattern "decisions" amplify any difference and no stepper converges in dt at N = 256.
+    """
+    if N not in _STATES:
+        s = spec(N)
+        grid = Grid(s.domain)
+        X = make_initial(s, grid)
+        build_stepper("etdrk4", build_model("pgle", s.params, grid), 0.1).advance(X, 1000)
+        _STATES[N] = X
+    return _STATES[N].copy()
 
 
 def solve(stepper: str, dt: float, N: int = 256, t_end: float = T_END) -> np.ndarray:
@@ -143,7 +157,7 @@ def main() -> None:
 
     ref = solve("etdrk4", 0.01, N)
     table = []
-    dts = {"split": [0.1, 0.05, 0.025, 0.0125], "etdrk4": [1.0, 0.5, 0.25, 0.125, 0.0625]}
+    dts = {"split": [0.1, 0.05, 0.025, 0.0125], "etdrk4": [0.5, 0.4, 0.3, 0.25, 0.125]}
     for name, dlist in dts.items():
         for dt in dlist:
             X = solve(name, dt, N)
