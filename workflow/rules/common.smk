@@ -1,8 +1,15 @@
 # Common helpers: validate the config (pglsolver.studyconfig, the same code the CLI and tests
 # use), expand the grid into a Paramspace and name the study's files.
 import json
+import os
+import sys
 
 import pglsolver
+
+# The jobs run `python -m pglsolver.pipeline ...`: let that be the interpreter running
+# Snakemake (the one with pglsolver installed) even when its environment is not activated,
+# e.g. `.venv/bin/snakemake`. A --use-conda environment still comes first on its jobs' PATH.
+os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
 from snakemake.utils import Paramspace
 from pglsolver.resources import study_solve_resources
 from pglsolver.pipeline import theory_omega
