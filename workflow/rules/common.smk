@@ -9,7 +9,12 @@ import pglsolver
 # The jobs run `python -m pglsolver.pipeline ...`: let that be the interpreter running
 # Snakemake (the one with pglsolver installed) even when its environment is not activated,
 # e.g. `.venv/bin/snakemake`. A --use-conda environment still comes first on its jobs' PATH.
-os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+envvars:
+    "PATH",
+
+
+_path = os.environ["PATH"]
+os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _path])
 from snakemake.utils import Paramspace
 from pglsolver.resources import study_solve_resources
 from pglsolver.pipeline import theory_omega
