@@ -46,3 +46,32 @@ def require_s_above_one(omega: float, gamma: float) -> float:
             " 1 for the flat states A = +-sqrt(s-1) (and an interface) to exist"
         )
     return s
+
+
+def damped_newton(
+    residual, operator, A, B, tol: float, maxit: int, min_step: float, accept: float | None = None
+):
+    """Newton's method with step halving for a discretised pair (A, B) of profiles.
+
+    ``residual(A, B)`` returns the stacked residual, ``operator(A, B)`` its sparse Jacobian.
+    Returns ``(A, B, converged)``: converged when the max residual fell below ``tol``, or, after
+    ``maxit`` iterations, below ``accept`` (None: not converged).
+    """
+    from scipy.sparse.linalg import splu
+
+    n = A.size
+    for _ in range(maxit):
+        res = residual(A, B)
+        nr = np.max(abs(res))
+        if nr < tol:
+            return A, B, True
+        step = splu(operator(A, B)).solve(-res)
+        t = 1.0
+        while t > min_step:
+            An, Bn = A + t * step[:n], B + t * step[n:]
+            if np.max(abs(residual(An, Bn))) < nr:
+                break
+            t /= 2
+        A, B = An, Bn
+    ok = accept is not None and np.max(abs(residual(A, B))) < accept
+    return A, B, ok

@@ -31,6 +31,7 @@ from scipy.sparse.linalg import eigs, splu
 
 from pglsolver.theory._common import (
     TheoryError,
+    damped_newton,
     finite_array,
     finite_scalar,
     require_s_above_one,
@@ -265,21 +266,7 @@ class _FD:
 
 
 def _newton(fd: _FD, A, B, tol=1e-11, maxit=30):
-    n = fd.n
-    for _ in range(maxit):
-        res = fd.residual(A, B)
-        nr = np.max(abs(res))
-        if nr < tol:
-            return A, B, True
-        step = splu(fd.operator(A, B)).solve(-res)
-        t = 1.0
-        while t > 1e-3:
-            An, Bn = A + t * step[:n], B + t * step[n:]
-            if np.max(abs(fd.residual(An, Bn))) < nr:
-                break
-            t /= 2
-        A, B = An, Bn
-    return A, B, np.max(abs(fd.residual(A, B))) < 1e-8
+    return damped_newton(fd.residual, fd.operator, A, B, tol, maxit, 1e-3, accept=1e-8)
 
 
 def interface_fd(

@@ -20,9 +20,14 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 from scipy.integrate import solve_bvp
-from scipy.sparse.linalg import eigs, splu
+from scipy.sparse.linalg import eigs
 
-from pglsolver.theory._common import TheoryError, finite_scalar, require_s_above_one
+from pglsolver.theory._common import (
+    TheoryError,
+    damped_newton,
+    finite_scalar,
+    require_s_above_one,
+)
 
 __all__ = ["RadialSolution", "radial_spectrum", "superoscillon", "superoscillon_bvp"]
 
@@ -76,21 +81,7 @@ class _Radial:
         )
 
     def newton(self, A, B, tol=1e-10, maxit=60):
-        n = self.n
-        for _ in range(maxit):
-            res = self.residual(A, B)
-            nr = np.max(abs(res))
-            if nr < tol:
-                return A, B, True
-            step = splu(self.operator(A, B)).solve(-res)
-            t = 1.0
-            while t > 1e-4:
-                An, Bn = A + t * step[:n], B + t * step[n:]
-                if np.max(abs(self.residual(An, Bn))) < nr:
-                    break
-                t /= 2
-            A, B = An, Bn
-        return A, B, False
+        return damped_newton(self.residual, self.operator, A, B, tol, maxit, 1e-4)
 
 
 _GUESSES = ((2.0, 6.0), (2.0, 8.0), (2.5, 6.0), (1.5, 5.0), (3.0, 8.0))
