@@ -58,11 +58,3 @@ class Grid:
     def mesh(self) -> tuple[np.ndarray, np.ndarray]:
         """Coordinate arrays ``X, Y`` of shape ``(Ny, Nx)``."""
         return np.meshgrid(self.x, self.y)
-
-    def hermitian_weights(self) -> np.ndarray:
-        """Weights w so that Σ w |f̂|² over the half spectrum equals Σ |f̂|² over the full one."""
-        w = np.full(self.spectral_shape, 2.0)
-        w[:, 0] = 1.0
-        if self.domain.Nx % 2 == 0:
-            w[:, -1] = 1.0
-        return w

@@ -125,29 +125,21 @@ def smooth_noise(grid: Grid, rng: np.random.Generator, kmax: float = NOISE_KMAX)
 
 
 def most_unstable_k(spec: RunSpec, kmax: float = 4.0) -> float:
-    """Wavenumber of fastest growth of the flat state (or ψ = 0 below s = 1), found numerically.
+    """Wavenumber of fastest growth of the flat state (or of ψ = 0 below s = 1).
 
-    Linearises eq1 in the rotated frame (eq2a, eq2b) about A = R, B = 0 and maximises the
-    larger real eigenvalue over k on a fine grid.
+    Maximises :func:`pglsolver.theory.linear.flat_growth_rate` (eq4), or
+    ``trivial_growth_rate`` (cond1) where there are no flat states, on a fine k grid; for sh1
+    the maximum of −2 + δk² − k⁴ is at k² = δ/2.
     """
     if spec.model == "sh":
         return math.sqrt(max(spec.params.delta, 1e-12) / 2)
+    from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
+
     p = spec.params
-    s2 = p.gamma**2 - p.omega**2
-    s = math.sqrt(s2) if s2 > 0 else 0.0
-    R2 = max(s - 1, 0.0)
     k = np.linspace(1e-3, kmax, 4000)
-    k2 = k**2
-    a11 = s - 1 - 3 * R2 - k2 if R2 > 0 else None
-    if a11 is None:  # trivial state: eigenvalues of the eq1 symbol
-        lam = -1 - k2 + np.sqrt((p.gamma**2 - (p.omega - p.b * k2) ** 2).astype(complex)).real
-    else:
-        a12 = -2 * p.omega + p.b * k2
-        a21 = -p.b * k2
-        a22 = -(s + 1) - R2 - k2
-        tr, det = a11 + a22, a11 * a22 - a12 * a21
-        lam = (tr / 2 + np.sqrt((tr**2 / 4 - det).astype(complex))).real
-    return float(k[np.argmax(lam)])
+    flat = p.gamma**2 - p.omega**2 > 1
+    rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
+    return float(k[np.argmax(rate)])
 
 
 def _hexagon_profile(spec: RunSpec, grid: Grid, X_: np.ndarray, Y_: np.ndarray) -> np.ndarray:

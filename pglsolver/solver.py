@@ -14,7 +14,7 @@ import math
 import os
 import sys
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -312,13 +312,3 @@ def run(
         if ckpt is not None and ckpt.exists():
             ckpt.unlink()
     return ds
-
-
-def run_from_dict(d: dict, **kw) -> xr.Dataset:
-    """:func:`run` on ``RunSpec.from_dict(d)``."""
-    return run(RunSpec.from_dict(d), **kw)
-
-
-def with_numerics(spec: RunSpec, **changes) -> RunSpec:
-    """Copy of ``spec`` with some numerics changed (e.g. ``dt``, ``t_end``)."""
-    return replace(spec, numerics=replace(spec.numerics, **changes))

@@ -8,7 +8,8 @@ import sys
 from pglsolver.errors import RunFileError
 
 
-def _print_label(label, out=sys.stdout) -> None:
+def _print_label(label, out=None) -> None:
+    out = sys.stdout if out is None else out  # looked up at call time (tests swap sys.stdout)
     print(f"pattern: {label.pattern}", file=out)
     print(f"confidence: {label.confidence:.3f}", file=out)
     if label.features.get("converged", 1.0) == 0.0:
