@@ -53,16 +53,13 @@ def targets(cfg: dict) -> list[str]:
 def plain_loop(cfg: dict, workdir: Path) -> float:
     """solve_point + classify_point of every point in one process (imports included)."""
     t0 = time.perf_counter()
-    from pglsolver.pipeline import classify_point, solve_point
-    from pglsolver.studyconfig import grid, load_config, point_path, run_params
+    from bench_workflow import solve_and_classify  # same folder; run as a script
+
+    from pglsolver.studyconfig import load_config
 
     os.chdir(workdir)
     c = load_config(cfg)
-    base = Path(c["results"]) / c["study"] / "runs"
-    for row in grid(c).to_dict("records"):
-        d = base / point_path(row)
-        solve_point(run_params(c, row), d / "state.nc")
-        classify_point(d / "state.nc", d / "label.nc", c["classifier"])
+    solve_and_classify(c, Path(c["results"]) / c["study"] / "runs")
     return time.perf_counter() - t0
 
 

@@ -45,28 +45,29 @@ def study(n_omega: int, n_gamma: int) -> dict:
     }
 
 
+def solve_and_classify(c: dict, runs: Path) -> None:
+    """solve_point + classify_point of every point of the validated config ``c`` under ``runs``."""
+    from pglsolver.pipeline import classify_point, solve_point
+    from pglsolver.studyconfig import grid, point_path, run_params
+
+    for row in grid(c).to_dict("records"):
+        d = runs / point_path(row)
+        solve_point(run_params(c, row), d / "state.nc")
+        classify_point(d / "state.nc", d / "label.nc", c["classifier"])
+
+
 def plain_loop(cfg: dict, workdir: Path) -> float:
     """The same stages in one process; returns the wall time (imports included)."""
     t0 = time.perf_counter()
-    from pglsolver.pipeline import (
-        classify_point,
-        merge_study,
-        plot_study,
-        solve_point,
-        theory_file,
-        theory_omega,
-    )
-    from pglsolver.studyconfig import grid, load_config, point_path, run_params
+    from pglsolver.pipeline import merge_study, plot_study, theory_file, theory_omega
+    from pglsolver.studyconfig import load_config
 
     cwd = os.getcwd()
     os.chdir(workdir)
     try:
         c = load_config(cfg)
         base = Path(c["results"]) / c["study"]
-        for row in grid(c).to_dict("records"):
-            d = base / "runs" / point_path(row)
-            solve_point(run_params(c, row), d / "state.nc")
-            classify_point(d / "state.nc", d / "label.nc", c["classifier"])
+        solve_and_classify(c, base / "runs")
         th = base / "theory" / "b~4.0.nc"
         theory_file(theory_omega(c), 4.0, th, c["theory"]["line7_points"])
         merge_study(c, base / "cube.nc")
