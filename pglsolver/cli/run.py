@@ -82,6 +82,13 @@ FLAGS: list[tuple[str, str, type, str]] = [
     ("--init", "init", str, f"initial state: {', '.join(INIT_KINDS)} or a run file to continue"),
     ("--seed", "seed", int, f"seed of the initial noise (default {InitSpec.seed}, as a study)"),
     ("--noise", "noise", float, f"amplitude of the initial noise (default {InitSpec.noise:g})"),
+    (
+        "--perturb",
+        "perturb",
+        float,
+        "amplitude of that seeded noise added to a continued --init file "
+        f"(default {InitSpec.perturb:g}: an exact continuation)",
+    ),
     ("--sign", "sign", int, "which flat state, 1 or -1 (default 1)"),
     ("--radius", "radius", float, "spot radius for --init spot (default 10)"),
     ("--hex-k", "hex_k", float, "hexagon wavenumber for --init hexagons (default: fastest)"),

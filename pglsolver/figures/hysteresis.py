@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import os
+from collections.abc import Mapping
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -12,30 +13,32 @@ from matplotlib.patches import Patch
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures.style import (
-    LINE_COLORS,
     LINE_NAMES,
-    LINE_STYLES,
     edges,
     line_handle,
-    line_number_bbox,
     pattern_cmap,
     pattern_handles,
     study_suffix,
 )
-from pglsolver.theory import line3, line4, line5, line6
-
-#: The theory lines drawn on a γ sweep (the borders of the bistable band).
-_SWEEP_LINES = {3: line3, 4: line4, 5: line5, 6: line6}
+from pglsolver.figures.sweep import draw_theory
 
 
 def hysteresis_plot(
-    ds: xr.Dataset, out: str | os.PathLike, *, axis: str = "gamma", dpi: int = 150
+    ds: xr.Dataset,
+    out: str | os.PathLike,
+    *,
+    axis: str = "gamma",
+    dpi: int = 150,
+    theory: Mapping[float, xr.Dataset] | None = None,
 ) -> plt.Figure:
     """Classes of the up- and down-sweep of a hysteresis cube along the swept ``axis``.
 
     One pair of rows (up, down) per combination of the other axes; the cells where the two
     branches differ are outlined in black and listed in the title of their pair. With
-    ``axis = gamma`` the theory lines 3–6 at the pair's (ω, b) are drawn as vertical lines.
+    ``axis = gamma`` or ``omega`` the theory lines crossing it at the pair's (γ or ω, b) are
+    vertical lines (:func:`pglsolver.figures.sweep.draw_theory`, as on the sweep figure;
+    ``theory``: the study's sampled lines by b, else sampled here). Each row is labelled
+    with the start of its branch's first point (the cube's ``start``).
     """
     if "sweep" not in ds.dims:
         raise ValueError("hysteresis_plot: the cube has no sweep dim (not a hysteresis study)")
@@ -51,6 +54,7 @@ def hysteresis_plot(
         constrained_layout=True,
     )  # fmt: skip
     present: set[int] = set()
+    shown: set[int] = set()
     for ax, combo in zip(axs[:, 0], combos, strict=True):
         sel = dict(zip(others, combo, strict=True))
         sub = ds.sel(sel).sel(sweep=["up", "down"])
@@ -64,12 +68,11 @@ def hysteresis_plot(
             )
         for k in range(2):
             for i in range(len(x)):
-                ax.text(x[i], k + 0.5,
+                ax.text((xe[i] + xe[i + 1]) / 2, k + 0.5,  # the half cells at the ends too
                         names[list(codes).index(pat[k, i])].replace("_", "\n"),
                         ha="center", va="center", fontsize=7)  # fmt: skip
-        if axis == "gamma":
-            _sweep_theory(ax, float(sel["omega"]), float(sel["b"]), (xe[0], xe[-1]))
-        ax.set_yticks([0.5, 1.5], ["up", "down"])
+        shown |= set(draw_theory([ax], axis, (xe[0], xe[-1]), sel, theory, label_y=0.5))
+        ax.set_yticks([0.5, 1.5], [_branch_label(sub, b) for b in ("up", "down")], fontsize=8)
         ax.set_xlim(xe[0], xe[-1])
         ax.set_ylim(0, 2)
         label = ", ".join(
@@ -82,12 +85,11 @@ def hysteresis_plot(
     axs[-1, 0].set_xlabel(axis)
     handles = pattern_handles(present)
     handles.append(Patch(facecolor="none", edgecolor="k", lw=2, label="branches differ"))
-    if axis == "gamma":
-        handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in _SWEEP_LINES]
+    handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in sorted(shown)]
     fig.legend(handles=handles, loc="outside right center", fontsize="small")
     fig.suptitle(
-        f"Hysteresis: up-sweep (from the grid's init) and down-sweep, each point started from "
-        f"the previous one's final state{study_suffix(ds)}",
+        f"Hysteresis: each sweep's later points started from the previous one's final state "
+        f"plus seeded noise{study_suffix(ds)}",
         fontsize=9,
     )
     fig.savefig(out, dpi=dpi)
@@ -95,14 +97,11 @@ def hysteresis_plot(
     return fig
 
 
-def _sweep_theory(ax: plt.Axes, omega: float, b: float, xlim: tuple) -> None:
-    """Lines 3–6 of the phase diagram at (ω, b) as vertical lines on a γ axis."""
-    for k, fn in _SWEEP_LINES.items():
-        try:
-            g = float(np.asarray(fn(omega, b)).ravel()[0])
-        except (ArithmeticError, ValueError, RuntimeError):  # pragma: no cover - no such line
-            continue
-        if np.isfinite(g) and xlim[0] <= g <= xlim[1]:
-            ax.axvline(g, color=LINE_COLORS[k], ls=LINE_STYLES[k], lw=1.4)
-            ax.text(g, 1.0, str(k), color=LINE_COLORS[k], fontsize=8, ha="center", va="center",
-                    fontweight="bold", bbox=line_number_bbox(LINE_COLORS[k]))  # fmt: skip
+def _branch_label(sub: xr.Dataset, sweep: str) -> str:
+    """``up``/``down`` and the start of its first point as the cube's ``start`` records it."""
+    if "start" not in sub:  # a cube from before pglsolver recorded the start
+        return sweep
+    first = str(sub["start"].sel(sweep=sweep).values[0 if sweep == "up" else -1])
+    if first.startswith("continued:"):
+        first = "up-sweep's end"  # the down-sweep of down_start: continue
+    return f"{sweep}\nfrom {first}" if first not in ("", "nan") else sweep  # nan: a filler cell

@@ -132,7 +132,8 @@ def sweep_figure(
     top.set_ylabel(ylabel)
     if "v" in ds:
         top.axhline(0.0, color="0.6", lw=0.6)
-    shown = _theory(top, band, ds, x_axis, {**fixed, **(rows[0] if rows else {})}, theory)
+    span = (float(ds[x_axis].min()), float(ds[x_axis].max()))
+    shown = draw_theory((top, band), x_axis, span, {**fixed, **(rows[0] if rows else {})}, theory)
     handles = pattern_handles(set(np.unique(pat).tolist())) + mark_handles(marks)
     handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in shown]
     if len(rows) > 1:
@@ -145,15 +146,23 @@ def sweep_figure(
     return fig
 
 
-def _theory(
-    top: plt.Axes, band: plt.Axes, ds: xr.Dataset, x_axis: str, at: Mapping[str, Any],
-    theory: Mapping[float, xr.Dataset] | None,
-) -> list[int]:  # fmt: skip
-    """Theory lines 1–7 on a γ or ω axis at the (ω or γ, b) of ``at``; the lines drawn."""
+def draw_theory(
+    axes: Sequence[plt.Axes],
+    x_axis: str,
+    span: tuple[float, float],
+    at: Mapping[str, Any],
+    theory: Mapping[float, xr.Dataset] | None = None,
+    *,
+    label_y: float = 1.0,
+) -> list[int]:
+    """Theory lines 1–7 crossing a γ or ω axis within ``span``, at the (ω or γ, b) of ``at``:
+    a vertical line on each of ``axes``, its number on the first at height ``label_y`` (axes
+    fraction: 1 above the axes, 0.5 across its middle). ``theory``: sampled lines by b (else
+    sampled here). Returns the lines drawn (the sweep and the hysteresis figures share it)."""
     if x_axis not in ("gamma", "omega"):
         return []
     b = float(at["b"])
-    lo, hi = float(ds[x_axis].min()), float(ds[x_axis].max())
+    lo, hi = float(span[0]), float(span[1])
     t = (theory or {}).get(b)
     if x_axis == "gamma":
         om = float(at["omega"])
@@ -166,12 +175,13 @@ def _theory(
     for k, xs in where.items():
         for xv in xs:
             if np.isfinite(xv) and lo <= xv <= hi:
-                for ax in (top, band):
+                for ax in axes:
                     ax.axvline(xv, color=LINE_COLORS[k], ls=LINE_STYLES[k], lw=1.4, zorder=5)
-                top.annotate(str(k), (xv, 1.0), xycoords=("data", "axes fraction"),
-                             ha="center", va="bottom", fontsize=8, fontweight="bold",
-                             color=LINE_COLORS[k], bbox=line_number_bbox(LINE_COLORS[k]),
-                             annotation_clip=False)  # fmt: skip
+                axes[0].annotate(str(k), (xv, label_y), xycoords=("data", "axes fraction"),
+                                 ha="center", va="bottom" if label_y >= 1 else "center",
+                                 fontsize=8, fontweight="bold", color=LINE_COLORS[k],
+                                 bbox=line_number_bbox(LINE_COLORS[k]), annotation_clip=False,
+                                 zorder=6)  # fmt: skip
                 shown.append(k)
     return sorted(set(shown))
 

@@ -54,9 +54,9 @@ def _interface_width(R: float) -> float:
 
 
 def make_initial(spec: RunSpec, grid: Grid) -> np.ndarray:
-    """The initial state of ``spec`` (not for file continuation: see the solver)."""
+    """The initial state of ``spec`` (not for file continuation: see
+    :func:`pglsolver.numerics.runfile.load_field`)."""
     init: InitSpec = spec.init
-    rng = np.random.default_rng(init.seed)
     ncomp = len(MODELS[spec.model].components)
     X_, Y_ = grid.mesh()
     Lx, Ly = grid.domain.Lx, grid.domain.Ly
@@ -87,9 +87,17 @@ def make_initial(spec: RunSpec, grid: Grid) -> np.ndarray:
         X = _compose(spec, grid, _hexagon_profile(spec, grid, X_, Y_))
     else:  # pragma: no cover - RunSpec validation lets only known kinds and file paths through
         raise ParameterError("init", kind, "unknown initial condition")
-    if init.noise > 0:
-        for c in range(min(ncomp, 2)):
-            X[c] += init.noise * smooth_noise(grid, rng)
+    return add_noise(spec, grid, X, init.noise)
+
+
+def add_noise(spec: RunSpec, grid: Grid, X: np.ndarray, amplitude: float) -> np.ndarray:
+    """X with ``amplitude`` × the seeded noise of ``spec.init.seed`` (:func:`smooth_noise`,
+    one field per ψ component, ρ untouched) added in place: the noise of a fresh start
+    (``noise``) and of a continued file (``perturb``) alike."""
+    if amplitude > 0:
+        rng = np.random.default_rng(spec.init.seed)
+        for c in range(min(X.shape[0], 2)):
+            X[c] += amplitude * smooth_noise(grid, rng)
     return X
 
 

@@ -89,6 +89,8 @@ class InitSpec:
     """Initial condition: a kind from :data:`INIT_KINDS` or the path of a run file to continue.
 
     ``noise`` is the amplitude of the seeded noise (added to every kind except a file);
+    ``perturb`` that of the same seeded noise added to a continued file's state (ψ units, RMS;
+    the default 0 continues exactly; a hysteresis sweep sets it, ``pglsolver.study.config``);
     ``sign`` picks the flat state ±√(s−1); ``radius`` is the spot radius; ``hex_k`` the hexagon
     wavenumber (None: the most unstable one of the flat state).
     """
@@ -96,6 +98,7 @@ class InitSpec:
     kind: str = "noise"
     seed: int = 0
     noise: float = 0.01
+    perturb: float = 0.0
     sign: int = 1
     radius: float = 10.0
     hex_k: float | None = None
@@ -105,6 +108,7 @@ class InitSpec:
             raise ParameterError("init", self.kind, "must be a name or a file path")
         set_field(self, "seed", integer("seed", self.seed, minimum=0))
         set_field(self, "noise", nonneg("noise", self.noise))
+        set_field(self, "perturb", nonneg("perturb", self.perturb))
         if self.sign not in (1, -1):
             raise ParameterError("sign", self.sign, "must be 1 or -1")
         set_field(self, "radius", positive("radius", self.radius))
@@ -121,6 +125,7 @@ _INIT_KEYS = {
     "init": "kind",
     "seed": "seed",
     "noise": "noise",
+    "perturb": "perturb",
     "sign": "sign",
     "radius": "radius",
     "hex_k": "hex_k",

@@ -23,6 +23,7 @@ from pglsolver.errors import ParameterError, RunFileError
 from pglsolver.io import read_psi, run_dataset
 from pglsolver.numerics.diagnostics import DIAGNOSTICS
 from pglsolver.numerics.grid import Grid
+from pglsolver.numerics.initial import add_noise
 from pglsolver.numerics.params import INIT_KINDS, RunSpec
 from pglsolver.numerics.steppers import SCHEMES
 
@@ -116,8 +117,10 @@ def load_field(path: str | os.PathLike, spec: RunSpec, grid: Grid) -> tuple[np.n
     """(state, clock) from a run file (``--init PATH``): its mesh and box must be the run's.
 
     The clock is the file's ``t_reached`` (0 for a plain psi file): a continued run goes on
-    from there. The box comes from the numeric attributes ``Lx``/``Ly`` (else the
-    coordinates); a string attribute is refused.
+    from there. The spec's ``init.perturb`` > 0 adds that amplitude of its seeded noise
+    (:func:`pglsolver.numerics.initial.add_noise`): a continued unstable state then leaves.
+    The box comes from the numeric attributes ``Lx``/``Ly`` (else the coordinates); a string
+    attribute is refused.
     """
     path = str(path)
     if not Path(path).exists():
@@ -142,7 +145,7 @@ def load_field(path: str | os.PathLike, spec: RunSpec, grid: Grid) -> tuple[np.n
             "init", path, f"box {box[0]:g}x{box[1]:g} differs from the run's {own[0]:g}x{own[1]:g}"
         )
     t0 = _clock(ds.attrs.get("t_reached", 0.0), path)
-    return _state(spec, grid, ds, psi), t0
+    return add_noise(spec, grid, _state(spec, grid, ds, psi), spec.init.perturb), t0
 
 
 def _clock(value: object, path: str) -> float:

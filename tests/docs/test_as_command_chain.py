@@ -13,7 +13,7 @@ from tests.docs.test_snippets import run_pgl
 
 def test_down_sweep_point_is_reproduced(doc_study, tmp_path):
     code, out, err = run_pgl(["query", "results/hysteresis/cube.nc", "--sweep", "down",
-                              "--gamma", "1.47", "--as-command"], doc_study)  # fmt: skip
+                              "--gamma", "1.48", "--as-command"], doc_study)  # fmt: skip
     assert code == 0, err
     words = shlex.split(out.strip())
     init = words[words.index("--init") + 1]
@@ -22,7 +22,7 @@ def test_down_sweep_point_is_reproduced(doc_study, tmp_path):
     code, _, err = run_pgl(words[1:], doc_study)
     assert code == 0, err
     runs = doc_study / "results/hysteresis/runs/sweep~down"
-    state = next(runs.glob("*/gamma~1.47/**/state.nc"))
+    state = next(runs.glob("*/gamma~1.48/**/state.nc"))
     with xr.open_dataset(state) as a, xr.open_dataset(tmp_path / "again.nc") as b:
         assert a.attrs["t_reached"] == b.attrs["t_reached"]
         for name in ("psi_re", "psi_im"):

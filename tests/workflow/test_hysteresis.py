@@ -4,8 +4,8 @@ Sweep at omega = 1, b = 4 over gamma = 1.41, 1.44, 1.47, 1.50, chosen with pglso
 line 5 (1.417) and line 4 (1.425) between the first two points, 1.44 and 1.47 between line 4
 and line 3 (1.489), where stripes and hexagons coexist, the top point between line 3 and line 6
 (1.516). Up-sweep from noise, down-sweep from hexagons at the top; each point's solve takes the
-previous point's state.nc as its init (chained jobs). Box L = 100, N = 128 (L = 50 holds too
-few wavelengths for hexagons).
+previous point's state.nc as its init (chained jobs), plus the point's seeded noise. Box
+L = 100, N = 128 (L = 50 holds too few wavelengths for hexagons).
 """
 
 from __future__ import annotations
@@ -18,6 +18,9 @@ import xarray as xr
 
 from pglsolver.figures.style import panels
 from pglsolver.io import STATE_FILE
+from pglsolver.numerics.grid import Domain, Grid
+from pglsolver.numerics.initial import smooth_noise
+from pglsolver.numerics.params import InitSpec
 from pglsolver.study.config import chain_previous, grid, load_config
 from pglsolver.study.points import point_path
 from pglsolver.theory import line3, line4, line5, line6
@@ -69,17 +72,36 @@ def test_each_run_starts_from_the_previous_final_state(hyst_study):
     assert stage_jobs(job_counts(out), "solve") == 2 * len(GAMMAS)
     for row in grid(cfg).to_dict("records"):
         with xr.open_dataset(runs / point_path(row) / STATE_FILE) as ds:
-            init = ds.attrs["init"]
+            init, perturb = ds.attrs["init"], ds.attrs["perturb"]
             m0 = float(ds["mean_abs2"].isel(time=0))
         prev = chain_previous(cfg, row)
         if prev is None:
             assert init == ("noise" if row["sweep"] == "up" else "hexagons")
+            assert perturb == 0.0
             continue
         prev_file = runs / point_path(prev) / STATE_FILE
         assert Path(work / init).resolve() == prev_file.resolve()
+        # the previous final state plus the point's seeded noise of amplitude initial.noise
+        assert perturb == InitSpec.noise
         with xr.open_dataset(prev_file) as p:
-            final = float((p["psi_re"] ** 2 + p["psi_im"] ** 2).mean())
-        assert m0 == pytest.approx(final, rel=1e-12)
+            psi = p["psi_re"].values + 1j * p["psi_im"].values
+        mesh = Grid(Domain(Lx=100.0, Ly=100.0, Nx=128, Ny=128))
+        rng = np.random.default_rng(row["seed"])
+        psi = psi + perturb * (smooth_noise(mesh, rng) + 1j * smooth_noise(mesh, rng))
+        assert m0 == pytest.approx(float(np.mean(np.abs(psi) ** 2)), rel=1e-12)
+
+
+def test_cube_records_each_points_actual_start(hyst_study):
+    work, _ = hyst_study
+    cfg = load_config(HYST)
+    with xr.open_dataset(work / "results" / "hyst" / "cube.nc") as ds:
+        start = ds["start"].load()
+    assert list(start["init"].values) == ["noise"]  # the grid's init: not the start
+    for row in grid(cfg).to_dict("records"):
+        prev = chain_previous(cfg, row)
+        want = ("noise" if row["sweep"] == "up" else "hexagons") if prev is None else (
+            f"continued:{point_path(prev)}")  # fmt: skip
+        assert start.sel(sweep=row["sweep"], gamma=row["gamma"]).item() == want
 
 
 def test_branches_differ_where_stripes_and_hexagons_coexist(hyst_study):
