@@ -8,7 +8,7 @@ import sys
 from collections.abc import Mapping
 from typing import Any
 
-from pglsolver.study.points import AXES, FLOAT_AXES, SWEEP, SWEEPS
+from pglsolver.study.points import ALL_AXES, AXES, FLOAT_AXES, SWEEP, SWEEPS
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -101,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
 
         cfg = load_config(yaml.safe_load(study_config))
         for _, row in df.iterrows():
-            point = {a: row[a] for a in (*AXES, SWEEP) if a in row.index}
+            point = {a: row[a] for a in (*ALL_AXES, SWEEP) if a in row.index}  # K: its zeta
             print(run_command(cfg, point))
         return 0
     if not args.features:

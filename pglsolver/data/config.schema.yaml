@@ -1,7 +1,8 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   Configuration of one pglsolver parameter study (config/config.yaml or config/<study>.yaml).
-  Every key has a default except grid.omega and grid.gamma; unknown keys are refused.
+  Every key has a default except grid.omega and grid.gamma (or grid.epsilon); unknown keys are
+  refused.
 type: object
 additionalProperties: false
 
@@ -71,17 +72,34 @@ properties:
     type: boolean
     default: false
   grid:
-    description: "The axes of the study; the grid is their Cartesian product, one job per point."
+    description: >-
+      The axes of the study; the grid is their Cartesian product, one job per point. Besides
+      these, parameters of the model can be axes (density: zeta, beta, rho0 and K = zeta rho0/beta;
+      pgle: eps, r0; pglsolver.study.points.MODEL_AXES, injected by pglsolver.study.schema).
     type: object
     additionalProperties: false
-    required: [omega, gamma]
+    required: [omega]  # and gamma or epsilon (pglsolver.study.points.check_grid_axes)
     properties:
       omega:
         description: "Detuning omega of eq1."
         $ref: "#/$defs/number_axis"
       gamma:
-        description: "Forcing amplitude gamma of eq1 (>= 0)."
+        description: "Forcing amplitude gamma of eq1 (>= 0); required unless epsilon is given."
         $ref: "#/$defs/nonneg_axis"
+      epsilon:
+        description: >-
+          In place of gamma (model density): gamma as its relative distance above the onset,
+          epsilon = gamma/gamma_c(omega, b, rho0) - 1 (pglsolver.theory.density.onset_gamma);
+          the cube's dim is epsilon and its coordinate gamma the gamma of each solve.
+        oneOf:
+          - type: array
+            items: {type: number, minimum: -1}
+            minItems: 1
+          - allOf:
+              - $ref: "#/$defs/range"
+              - properties:
+                  start: {minimum: -1}
+                  stop: {minimum: -1}
       b:
         description: "Dispersion coefficient b of eq1."
         $ref: "#/$defs/number_axis"
@@ -129,7 +147,8 @@ properties:
     description: >-
       Continuation sweeps: the grid's `axis` is stepped up (from its first value, started from
       the grid's init) and then down (from its last value), each point started from the final
-      state of the previous one; the cube gets a dim `sweep` = up, down.
+      state of the previous one plus the point's seeded noise (amplitude initial.noise); the
+      cube gets a dim `sweep` = up, down and a variable `start` (each point's actual start).
     type: object
     additionalProperties: false
     default: {}

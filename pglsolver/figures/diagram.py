@@ -1,8 +1,12 @@
 """The phase diagram of a result cube: classes on the (ω, γ) plane with the theory lines 1–7.
 
 It takes the cube alone (plus, optionally, the theory lines per ``b``), so it can be redrawn
-without any solve (``snakemake phase_diagram`` or ``pgl plot cube.nc``). The study's shape
-picks the drawing: a regular grid as cells (:func:`pglsolver.figures.style.edges`); a refined,
+without any solve (``snakemake phase_diagram`` or ``pgl plot cube.nc``). The plane is
+:func:`pglsolver.figures.style.plane_axes`: (ω, γ), or e.g. (K, ε) in a study over model
+parameters. Lines 1–7 are eq1's and drawn on the (ω, γ) plane of a pgle cube only; a density
+cube gets the density theory's lines instead (:func:`density_lines`: K = 1 rolls | squares,
+K = 9/5 squares subcritical, the onset ε = 0 or γ = γ_c), any other plane none. The study's
+shape picks the drawing: a regular grid as cells (:func:`pglsolver.figures.style.edges`); a refined,
 irregular study (or a point form, ``points.nc``) as the Voronoi cells of its points with a
 marker on each point; a 1-D sweep or a drift study (one ω or one γ) as line plots with a class
 band (:func:`pglsolver.figures.sweep.sweep_figure`). Every form fades low-confidence points and
@@ -41,6 +45,7 @@ from pglsolver.figures.style import (
     panels,
     pattern_cmap,
     pattern_handles,
+    plane_axes,
     save,
     select,
     study_suffix,
@@ -48,6 +53,9 @@ from pglsolver.figures.style import (
 from pglsolver.figures.sweep import sweep_figure
 from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.cube import point_form
+from pglsolver.study.points import ONSET_AXIS
+from pglsolver.study.schema import has_eq1_lines
+from pglsolver.theory import density as density_theory
 from pglsolver.theory.sampling import sampled_phase_lines
 
 #: Number of ω samples of the theory lines when no theory files are given.
@@ -58,6 +66,25 @@ _NUMBER_GAP = 0.045
 _RASTER = 400
 _NOT_RUN = STATUS_FLAGS["not_run"]
 _FAILED = STATUS_FLAGS["failed"]
+#: Axis labels of the plane.
+AXIS_LABELS = {
+    "omega": r"detuning $\omega$",
+    "gamma": r"forcing amplitude $\gamma$",
+    "epsilon": r"distance above onset $\varepsilon = \gamma/\gamma_c - 1$",
+    "K": r"coupling $K = \zeta\rho_0/\beta$",
+    "zeta": r"coupling $\zeta$",
+    "beta": r"diffusion $\beta$",
+    "rho0": r"mean thickness $\rho_0$",
+    "eps": r"non-local amplitude $\epsilon$",
+    "r0": r"non-local range $r_0$",
+}
+#: Style of the density theory's lines: onset, K = 1, K = 9/5, K = 3 (:func:`density_lines`).
+DENSITY_LINE_STYLES: dict[float | str, dict[str, str]] = {
+    "onset": {"color": "k", "ls": "-"},
+    density_theory.K_SQUARES: {"color": "#1f3a93", "ls": "--"},
+    density_theory.K_SUBCRITICAL_SQUARES: {"color": "#d62728", "ls": "-."},
+    density_theory.K_SUBCRITICAL_ROLLS: {"color": "#8c564b", "ls": ":"},
+}
 
 
 def _theory_lines(b_values: Sequence[float], omega: np.ndarray) -> dict[float, xr.Dataset]:
@@ -72,23 +99,38 @@ def phase_diagram(
     theory: Mapping[float, xr.Dataset] | None = None,
     dpi: int = 150,
 ) -> plt.Figure:
-    """Classes of a cube (or point form) on the (ω, γ) plane, theory lines 1–7 over them.
+    """Classes of a cube (or point form) on its plane, theory lines over them.
 
-    ``theory`` maps b to a Dataset with ``gamma(line, omega)`` (see
-    :func:`pglsolver.theory.phase_lines`); None computes it. Failed solves are crossed,
-    points with confidence < LOW_CONFIDENCE faded, provisional ones hatched. A cube with one
-    ω or one γ goes to :func:`pglsolver.figures.sweep.sweep_figure`. Saved to every path in
-    ``out`` (the format from the suffix).
+    The plane is :func:`~pglsolver.figures.style.plane_axes` ((ω, γ); (K, ε) in a density
+    study). On the (ω, γ) plane of a pgle cube the lines are 1–7: ``theory`` maps b to a Dataset
+    with ``gamma(line, omega)`` (see :func:`pglsolver.theory.phase_lines`), None computes it. A
+    density cube (attribute ``model``) gets :func:`density_lines` and never lines 1–7 (``theory``
+    is not used). Failed solves are crossed, points with confidence < LOW_CONFIDENCE faded,
+    provisional ones hatched. A pgle cube with one ω or one γ goes to
+    :func:`pglsolver.figures.sweep.sweep_figure`. Saved to every path in ``out`` (the format
+    from the suffix).
     """
-    if is_sweep(ds):
+    model = ds.attrs.get("model")
+    x, y = plane_axes(ds)
+    eq1 = has_eq1_lines(model) and (x, y) == ("omega", "gamma")
+    if eq1 and is_sweep(ds):
         return sweep_figure(ds, out, theory=theory, dpi=dpi)
     points = is_point_form(ds)
     if points and "point" not in ds.dims:
         ds = point_form(ds, solved_only=True)
     sels = panels(ds)
-    om, ga = ds["omega"].values.astype(float), ds["gamma"].values.astype(float)
-    xlim, ylim = (om.min(), om.max()), (ga.min(), ga.max())
-    if theory is None:
+    xv, yv = ds[x].values.astype(float), ds[y].values.astype(float)
+    xlim, ylim = (xv.min(), xv.max()), (yv.min(), yv.max())
+    if xlim[0] == xlim[1]:  # one value: its cell (pglsolver.figures.style.edges)
+        xlim = tuple(edges(xv[:1]))
+    if ylim[0] == ylim[1]:
+        ylim = tuple(edges(yv[:1]))
+    density = model == "density"
+    if density and y == ONSET_AXIS and ylim[0] > 0:  # show the onset ε = 0 below the grid
+        ylim = (-0.08 * ylim[1], ylim[1])
+    if not eq1:
+        theory = None
+    elif theory is None:
         dense = np.linspace(*xlim, _THEORY_SAMPLES)
         theory = _theory_lines(sorted({float(s["b"]) for s in sels}), dense)
     ncol = min(len(sels), 3)
@@ -98,19 +140,22 @@ def phase_diagram(
     )
     present: set[int] = set()
     marks: set[str] = set()
+    drawn: dict[str, plt.Line2D] = {}
     for ax, sel in zip(axs.flat, sels, strict=False):
         sub = select(ds, sel)
         draw = _draw_points if points else _draw_cells
-        p, m = draw(ax, sub, xlim, ylim)
+        p, m = draw(ax, sub, xlim, ylim, (x, y))
         present |= p
         marks |= m
         t = theory.get(float(sel["b"])) if theory else None
         if t is not None:
             _draw_lines(ax, t, xlim, ylim)
+        if density:
+            drawn.update(density_lines(ax, ds, sel, (x, y), xlim))
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
-        ax.set_xlabel(r"detuning $\omega$")
-        ax.set_ylabel(r"forcing amplitude $\gamma$")
+        ax.set_xlabel(AXIS_LABELS.get(x, x))
+        ax.set_ylabel(AXIS_LABELS.get(y, y))
         ax.set_title(panel_title(sel, ds))
     for ax in list(axs.flat)[len(sels) :]:
         ax.set_visible(False)
@@ -120,6 +165,8 @@ def phase_diagram(
                                   label="point (open: not ok)"))  # fmt: skip
     if theory:
         handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in range(1, 8)]
+    handles += [plt.Line2D([], [], lw=1.4, label=k, color=ln.get_color(), ls=ln.get_linestyle())
+                for k, ln in drawn.items()]  # fmt: skip
     fig.legend(
         handles=handles, loc="outside right center", title="class / theory", fontsize="small"
     )
@@ -129,15 +176,67 @@ def phase_diagram(
     return fig
 
 
-def _draw_cells(ax: plt.Axes, sub: xr.Dataset, *_: object) -> tuple[set[int], set[str]]:
+def _model_value(ds: xr.Dataset, sel: Mapping[str, object], name: str) -> float | None:
+    """A model parameter at a panel: its axis value there, else the cube's attribute."""
+    if name in sel:
+        return float(sel[name])  # type: ignore[arg-type]
+    v = ds.attrs.get(name)
+    return None if v is None else float(v)
+
+
+def density_lines(
+    ax: plt.Axes, ds: xr.Dataset, sel: Mapping[str, object], plane: tuple[str, str], xlim: tuple
+) -> dict[str, plt.Line2D]:
+    """The density theory's lines on one panel (:mod:`pglsolver.theory.density`, eq0a/eq0b).
+
+    On a K (or ζ: K = ζρ0/β) axis the lines K = 1 (rolls | squares), K = 9/5 (squares
+    subcritical) and K = 3 (rolls subcritical) where they fall in ``xlim``; on an ε axis the
+    onset ε = 0, on a γ axis γ = γ_c(ω, b, ρ0) (a curve over an ω axis). Returns label -> line
+    (each artist's label is its legend label: ``K = 1: rolls | squares``, ``onset ...``).
+    """
+    x, y = plane
+    rho0, beta = _model_value(ds, sel, "rho0"), _model_value(ds, sel, "beta")
+    out: dict[str, plt.Line2D] = {}
+    to_x = {"K": 1.0}
+    if rho0 and beta:
+        to_x["zeta"] = beta / rho0  # zeta of K = 1
+    if x in to_x:
+        for K, label in density_theory.K_LINES.items():
+            xv = K * to_x[x]
+            if xlim[0] <= xv <= xlim[1]:
+                out[label] = ax.axvline(xv, lw=1.4, zorder=4, label=label,
+                                        **DENSITY_LINE_STYLES[K])  # fmt: skip
+    label = "onset " + ("ε = 0 (γ = γ_c)" if y == ONSET_AXIS else "γ = γ_c(ω, b, ρ0)")
+    style = DENSITY_LINE_STYLES["onset"]
+    if y == ONSET_AXIS:
+        out[label] = ax.axhline(0.0, lw=1.4, zorder=4, label=label, **style)
+    elif y == "gamma" and rho0 is not None:
+        b = float(sel["b"])  # type: ignore[arg-type]
+        if x == "omega":
+            om = np.linspace(*xlim, _THEORY_SAMPLES)
+            (out[label],) = ax.plot(om, density_theory.onset_gamma(om, b, rho0), lw=1.4,
+                                    zorder=4, label=label, **style)  # fmt: skip
+        else:
+            om = _model_value(ds, sel, "omega")
+            if om is None:
+                om = float(np.asarray(ds["omega"].values).ravel()[0])
+            gc = float(density_theory.onset_gamma(om, b, rho0))
+            out[label] = ax.axhline(gc, lw=1.4, zorder=4, label=label, **style)
+    return out
+
+
+def _draw_cells(
+    ax: plt.Axes, sub: xr.Dataset, xlim: tuple, ylim: tuple, plane: tuple[str, str]
+) -> tuple[set[int], set[str]]:
     """A regular grid: one cell per point, centred on it, clipped to the grid's range."""
-    om, ga = sub["omega"].values.astype(float), sub["gamma"].values.astype(float)
+    x, y = plane
+    om, ga = sub[x].values.astype(float), sub[y].values.astype(float)
     oe, ge = edges(om), edges(ga)
-    pat = sub["pattern"].transpose("gamma", "omega").values.astype(int)
+    pat = sub["pattern"].transpose(y, x).values.astype(int)
     cmap, norm = pattern_cmap()
     ax.pcolormesh(oe, ge, pat, cmap=cmap, norm=norm, edgecolors="0.6", linewidth=0.3)
-    status = sub["status"].transpose("gamma", "omega").values
-    conf = _confidence(sub, ("gamma", "omega"))
+    status = sub["status"].transpose(y, x).values
+    conf = _confidence(sub, (y, x))
     return set(np.unique(pat).tolist()), mark_cells(ax, oe, ge, status, conf, (om, ga))
 
 
@@ -148,13 +247,15 @@ def _confidence(sub: xr.Dataset, dims: tuple[str, ...]) -> np.ndarray:
 
 
 def _draw_points(
-    ax: plt.Axes, sub: xr.Dataset, xlim: tuple, ylim: tuple
+    ax: plt.Axes, sub: xr.Dataset, xlim: tuple, ylim: tuple, plane: tuple[str, str]
 ) -> tuple[set[int], set[str]]:
-    """Irregular points: the Voronoi cell of each classified point (nearest point in ω, γ
-    scaled by the plot's ranges), faded / hatched like grid cells, a marker on every point."""
+    """Irregular points: the Voronoi cell of each classified point (nearest point in the
+    plane, scaled by the plot's ranges), faded / hatched like grid cells, a marker on every
+    point."""
+    x, y = plane
     st = sub["status"].values.astype(int)
     keep = st != _NOT_RUN
-    om, ga = sub["omega"].values[keep].astype(float), sub["gamma"].values[keep].astype(float)
+    om, ga = sub[x].values[keep].astype(float), sub[y].values[keep].astype(float)
     pat, st = sub["pattern"].values[keep].astype(int), st[keep]
     conf = np.nan_to_num(sub["confidence"].values[keep].astype(float), nan=1.0) \
         if "confidence" in sub else np.ones(om.size)  # fmt: skip
@@ -196,7 +297,8 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
     for k in t["line"].values:
         k = int(k)
         g = t["gamma"].sel(line=k).values
-        ax.plot(omega, g, color=LINE_COLORS.get(k, "k"), ls=LINE_STYLES.get(k, "-"), lw=1.4)
+        ax.plot(omega, g, color=LINE_COLORS.get(k, "k"), ls=LINE_STYLES.get(k, "-"), lw=1.4,
+                label=f"eq1: line {k}")  # fmt: skip
         inside = np.isfinite(g) & (g >= ylim[0]) & (g <= ylim[1])
         inside &= (omega >= xlim[0]) & (omega <= xlim[1])
         if inside.any():

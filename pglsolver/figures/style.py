@@ -21,6 +21,7 @@ from matplotlib.patches import Patch, Rectangle
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.io import STATUS_FLAGS
+from pglsolver.study.points import ALL_AXES, DERIVED_AXES, MODEL_AXES, ONSET_AXIS, SWEEP
 
 #: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
 #: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
@@ -66,8 +67,6 @@ LINE_NAMES: dict[int, str] = {
     6: "s_c - eps_A",
     7: "sigma = 0",
 }
-#: The cube's axes besides (ω, γ) that split a figure into panels.
-OTHER_AXES = ("b", "q", "Phi", "init", "seed", "sweep")
 #: Points whose classifier confidence is below this are drawn faded (0.5: a feature sits on
 #: its rule's threshold, :mod:`pglsolver.analysis.rules`; disordered patterns get at most 0.5).
 LOW_CONFIDENCE = 0.6
@@ -104,13 +103,38 @@ def axis_values(ds: xr.Dataset, a: str) -> np.ndarray:
     return pd.unique(v) if "point" in ds.dims else v
 
 
+def figure_axes(ds: xr.Dataset) -> list[str]:
+    """The point axes of a cube (its dims) or of a point form (its coordinates), in
+    :data:`~pglsolver.study.points.ALL_AXES` order, ``sweep`` last; the coordinate a derived
+    axis adds (``gamma`` of an ``epsilon`` axis) is none."""
+    names = ds.coords if "point" in ds.dims else ds.dims
+    derived = {v for k, v in DERIVED_AXES.items() if k in names}
+    return [a for a in (*ALL_AXES, SWEEP) if a in names and a not in derived]
+
+
+def plane_axes(ds: xr.Dataset) -> tuple[str, str]:
+    """The (x, y) axes of a figure's plane: (ω, γ), with ``epsilon`` in place of γ where the
+    cube has it, and the first model axis that varies (the density model's K, ...) in place of
+    ω where ω has one value or the model has no lines 1–7 over ω (attribute ``model``, see
+    :func:`~pglsolver.study.schema.has_eq1_lines`); the axes left out split panels."""
+    from pglsolver.study.schema import has_eq1_lines
+
+    axes = figure_axes(ds)
+    models = {a for m in MODEL_AXES.values() for a in m}
+    varying = [a for a in axes if a in models and len(axis_values(ds, a)) > 1]
+    over_omega = has_eq1_lines(ds.attrs.get("model")) and len(axis_values(ds, "omega")) > 1
+    x = varying[0] if varying and not over_omega else "omega"
+    return x, ONSET_AXIS if ONSET_AXIS in axes else "gamma"
+
+
 def panels(ds: xr.Dataset) -> list[dict[str, Any]]:
-    """One selection per panel: every b, and every value of another axis that varies.
+    """One selection per panel: every b, and every value of another axis that varies (every
+    axis off the plane of :func:`plane_axes`).
 
     Works on a cube and on its point form (dim ``point``, :func:`select` picks a panel).
     """
-    names = ds.coords if "point" in ds.dims else ds.dims
-    present = [a for a in OTHER_AXES if a in names]
+    plane = plane_axes(ds)
+    present = [a for a in figure_axes(ds) if a not in plane]
     axes = [a for a in present if a == "b" or len(axis_values(ds, a)) > 1]
     fixed = {a: axis_values(ds, a)[0] for a in present if a not in axes}
     combos = itertools.product(*(axis_values(ds, a) for a in axes))
@@ -140,8 +164,9 @@ def is_point_form(ds: xr.Dataset) -> bool:
 
 
 def is_sweep(ds: xr.Dataset) -> bool:
-    """Whether the (ω, γ) plane of ``ds`` is a line or a point: a 1-D sweep, a drift study."""
-    return min(len(axis_values(ds, "omega")), len(axis_values(ds, "gamma"))) < 2
+    """Whether the (ω, γ) plane of ``ds`` (:func:`plane_axes`) is a line or a point: a 1-D
+    sweep, a drift study."""
+    return min(len(axis_values(ds, a)) for a in plane_axes(ds)) < 2
 
 
 def mark_cells(
@@ -198,9 +223,8 @@ def status_names(status: np.ndarray) -> np.ndarray:
 def panel_title(sel: Mapping[str, Any], ds: xr.Dataset) -> str:
     """``b = …`` and the other axes of a panel that vary in the cube."""
     parts = [f"b = {float(sel['b']):g}"]
-    for a in ("q", "Phi", "init", "seed", "sweep"):
-        if a in sel and a in (ds.coords if "point" in ds.dims else ds.dims) \
-                and len(axis_values(ds, a)) > 1:  # fmt: skip
+    for a in (a for a in figure_axes(ds) if a != "b"):
+        if a in sel and len(axis_values(ds, a)) > 1:
             v = sel[a]
             parts.append(f"{a} = {v:g}" if isinstance(v, (float, np.floating)) else f"{a} = {v}")
     return ", ".join(parts)

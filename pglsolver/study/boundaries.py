@@ -86,8 +86,21 @@ def boundary_table(
 
     ``theory`` maps b to a Dataset ``gamma(line, omega)`` (the workflow's theory files);
     without it the lines are computed at the cube's ω values
-    (:func:`pglsolver.theory.sampling.sampled_phase_lines`).
+    (:func:`pglsolver.theory.sampling.sampled_phase_lines`). Lines 1–7 are eq1's: a cube of
+    another model (density) or without a γ axis (an ε axis) gets an empty table whose
+    ``attrs["note"]`` says why.
     """
+    from pglsolver.study.schema import has_eq1_lines
+
+    model = cube.attrs.get("model")
+    if not has_eq1_lines(model) or "gamma" not in cube.dims:
+        df = pd.DataFrame(columns=list(BOUNDARY_COLUMNS))
+        df.attrs["note"] = (
+            f"No boundary table: the theory lines 1–7 are eq1's, and this cube "
+            f"({'model ' + str(model) if model else 'no model'}, axes "
+            f"{', '.join(str(d) for d in cube.dims)}) has no (ω, γ) plane of eq1.\n"
+        )
+        return df
     e = _edges(cube)
     keys = [a for a in (*AXES, SWEEP) if a in cube.dims and a not in ("omega", "gamma")]
     keys = [a for a in keys if a == "b" or cube.sizes[a] > 1]
@@ -131,7 +144,7 @@ def _cell(v: object) -> str:
 def markdown_table(df: pd.DataFrame) -> str:
     """The table as GitHub Markdown (numbers to 4 significant digits; no boundary: a line)."""
     if df.empty:
-        return "No class boundary along γ (every γ line holds one class).\n"
+        return df.attrs.get("note", "No class boundary along γ (every γ line holds one class).\n")
     head = "| " + " | ".join(df.columns) + " |"
     rule = "|" + "|".join("---" for _ in df.columns) + "|"
     body = ["| " + " | ".join(_cell(v) for v in row) + " |" for row in df.itertuples(False)]

@@ -31,11 +31,13 @@ from pglsolver.study.points import (
     SWEEP,
     SWEEPS,
     canonical,
+    check_grid_axes,
     extra_points,
-    plain,
+    grid_axes,
     point_path,
     point_paths,
     round_like,
+    run_values,
     typed,
 )
 from pglsolver.study.schema import MODEL_KEYS as MODEL_KEYS
@@ -135,9 +137,9 @@ def _check_sizes(cfg: Mapping[str, Any]) -> None:
     """Grid points of the study and mesh points of a run within :mod:`.limits`."""
     allow = bool(cfg.get("allow_large"))
     n = 1
-    for name in AXES:
+    for name in grid_axes(cfg):
         n *= len(axis_values(cfg, name))
-    n_axes = " x ".join(str(len(axis_values(cfg, a))) for a in AXES)
+    n_axes = " x ".join(str(len(axis_values(cfg, a))) for a in grid_axes(cfg))
     check_size("grid", n_axes, n, MAX_GRID_POINTS, allow_large=allow, override="allow_large: true")
     mesh = cfg["mesh"]
     nx = mesh.get("Nx") or mesh.get("N") or 0
@@ -158,19 +160,35 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     cfg = read_config(source)
     cfg = validate_schema(cfg)
     _check_results(cfg["results"])
-    for name in AXES:
+    check_grid_axes(cfg)  # gamma or epsilon, model axes of the model only
+    for name in grid_axes(cfg):
         axis_values(cfg, name)
     _check_sizes(cfg)
     _check_points(cfg)
     _check_classifier(cfg["classifier"])
     # cross-field checks (dt <= t_end, ...) through the same object a solve builds
-    first = {name: axis_values(cfg, name)[0] for name in AXES}
+    first = {name: axis_values(cfg, name)[0] for name in grid_axes(cfg)}
     try:
         RunSpec.from_dict(run_params(cfg, first))
     except ParameterError as exc:
         path = _FIELD_PATHS.get(exc.field, exc.field)
         raise ParameterError(path, exc.value, exc.reason) from None
+    _check_dt(cfg)
     return cfg
+
+
+def _check_dt(cfg: Mapping[str, Any]) -> None:
+    """The stepper must be stable at the study's largest γ (pglsolver.numerics.stability)."""
+    if cfg["model"]["name"] != "pgle" or "gamma" not in grid_axes(cfg):
+        return
+    from pglsolver.numerics.stability import check_dt
+
+    gammas = [float(g) for g in axis_values(cfg, "gamma")]
+    extra = extra_points(cfg)
+    if len(extra) and "gamma" in extra:
+        gammas += [float(g) for g in extra["gamma"]]
+    num = cfg["numerics"]
+    check_dt(num["stepper"], float(num["dt"]), max(gammas), field="numerics.dt")
 
 
 def _check_classifier(overrides: Mapping[str, Any]) -> None:
@@ -199,8 +217,10 @@ def _check_points(cfg: Mapping[str, Any]) -> None:
 
 
 def study_axes(config: Mapping[str, Any]) -> tuple[str, ...]:
-    """The dims of a study's points: :data:`AXES`, and ``sweep`` first in a hysteresis study."""
-    return (SWEEP, *AXES) if config["hysteresis"]["enabled"] else AXES
+    """The dims of a study's points: :func:`~.points.grid_axes` (:data:`AXES`, or with
+    ``epsilon`` and model axes), and ``sweep`` first in a hysteresis study."""
+    axes = grid_axes(config)
+    return (SWEEP, *axes) if config["hysteresis"]["enabled"] else axes
 
 
 def grid(config: Mapping[str, Any]) -> pd.DataFrame:
@@ -211,8 +231,9 @@ def grid(config: Mapping[str, Any]) -> pd.DataFrame:
     given; numbers rounded like the axis they join, see :func:`canonical`). A hysteresis study
     holds each point twice, ``sweep`` = ``up`` and ``down``.
     """
-    values = [axis_values(config, name) for name in AXES]
-    df = typed(pd.DataFrame(list(itertools.product(*values)), columns=list(AXES)))
+    axes = grid_axes(config)
+    values = [axis_values(config, name) for name in axes]
+    df = typed(pd.DataFrame(list(itertools.product(*values)), columns=list(axes)))
     extra = extra_points(config)
     if len(extra):
         for a in FLOAT_AXES:
@@ -220,7 +241,7 @@ def grid(config: Mapping[str, Any]) -> pd.DataFrame:
         df = typed(pd.concat([df, extra], ignore_index=True))
         df = df.drop_duplicates(subset=list(AXES), keep="first").reset_index(drop=True)
     if config["hysteresis"]["enabled"]:
-        df = pd.concat([df.assign(**{SWEEP: s}) for s in SWEEPS], ignore_index=True)[[SWEEP, *AXES]]
+        df = pd.concat([df.assign(**{SWEEP: s}) for s in SWEEPS], ignore_index=True)[[SWEEP, *axes]]
     return df
 
 
@@ -230,6 +251,8 @@ def chain_previous(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[
     Up-sweep: the previous value of ``hysteresis.axis``; its first point starts from the grid's
     init. Down-sweep: the next larger value; its first (largest) point starts from the up-sweep's
     last state when ``down_start`` is ``continue``, otherwise from the init kind ``down_start``.
+    A continued state gets the point's seeded noise of amplitude ``initial.noise`` added
+    (``perturb``, :func:`run_params`), so that an unstable state does not pass as steady.
     """
     hyst = config["hysteresis"]
     axis = hyst["axis"]
@@ -254,12 +277,12 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
     """The flat mapping :meth:`~pglsolver.numerics.params.RunSpec.from_dict` of one grid point."""
     model = config["model"]["name"]
     d: dict[str, Any] = {"model": model}
-    d.update({k: plain(point[k]) for k in AXES})
+    d.update({k: config["model"][k] for k in MODEL_KEYS[model]})
+    d.update(run_values(config, point))  # the axes (K -> zeta, epsilon -> gamma) over those
     if model == "density":
         # the density model has no subharmonic forcing
         d.pop("q")
         d.pop("Phi")
-    d.update({k: config["model"][k] for k in MODEL_KEYS[model]})
     mesh = config["mesh"]
     d["L"] = mesh["L"]
     d["N"] = mesh["N"]
@@ -270,6 +293,9 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
     if config["convergence"]["enabled"]:
         d.update({k: v for k, v in config["convergence"].items() if k != "enabled"})
     d.update(config["initial"])
+    if SWEEP in point and chain_previous(config, point) is not None:
+        # a continued state gets the point's seeded noise: an unstable one leaves (issue 13)
+        d["perturb"] = d["noise"]
     d["threads"] = config["resources"]["solve"]["threads"]
     return {k: v for k, v in d.items() if v is not None}
 

@@ -5,9 +5,12 @@ holds, per point: ``pattern`` (int8 CF flag, :mod:`pglsolver.analysis.patterns`)
 ``confidence``, one variable per classifier feature, ``status`` (int8 CF flag
 :data:`~pglsolver.io.STATUS_FLAGS`), ``failure_reason``, ``t_reached``, ``wall_time`` and
 optionally ``psi_re``, ``psi_im``. Every grid point is present: points without a state file are
-``not_run``, failed solves are ``failed`` with their reason. Queries: :mod:`.query`.
+``not_run``, failed solves are ``failed`` with their reason. A hysteresis cube (dim ``sweep``)
+also holds ``start``, the state each solve started from as its state file records it
+(:func:`start_of`): its ``init`` coordinate is the grid's init, not the chained start.
+Queries: :mod:`.query`.
 
-(A little over 350 lines: the merge's named steps, the cube's CF encoding and its point form
+(About 400 lines: the merge's named steps, the cube's CF encoding and its point form
 are one file format; the provenance checks and the queries already live apart.)
 """
 
@@ -25,7 +28,7 @@ import xarray as xr
 
 from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
-from pglsolver.errors import QueryError
+from pglsolver.errors import ParameterError, QueryError
 from pglsolver.io import (
     DRIFT_ATTRS,
     DRIFT_FILE,
@@ -40,7 +43,16 @@ from pglsolver.io import (
     run_status,
     write_atomic,
 )
-from pglsolver.study.points import AXES, SWEEP, SWEEPS, point_paths
+from pglsolver.numerics.params import INIT_KINDS
+from pglsolver.study.points import (
+    ALL_AXES,
+    DERIVED_AXES,
+    SWEEP,
+    SWEEPS,
+    parse_point_path,
+    point_path,
+    point_paths,
+)
 
 #: Conventions of the cube (compliance-checked against CF-1.8 in the tests).
 CUBE_CONVENTIONS = "CF-1.8"
@@ -54,6 +66,20 @@ AXIS_ATTRS: dict[str, dict[str, str]] = {
     "init": {"long_name": "initial condition"},
     "seed": {"long_name": "random seed of the initial condition"},
     SWEEP: {"long_name": "direction of the continuation sweep (hysteresis study)"},
+    # axes of some studies only (pglsolver.study.points.ALL_AXES)
+    "epsilon": {"long_name": "relative distance gamma/gamma_c - 1 above the onset", "units": "1"},
+    "eps": {"long_name": "non-local coupling amplitude eps (eq. w)", "units": "1"},
+    "r0": {"long_name": "range r0 of the non-local coupling (eq. w)", "units": "1"},
+    "zeta": {"long_name": "coupling zeta of psi and rho (eq0b)", "units": "1"},
+    "beta": {"long_name": "diffusion beta of rho (eq0b)", "units": "1"},
+    "rho0": {"long_name": "mean rho0 of the layer thickness rho (eq0b)", "units": "1"},
+    "K": {"long_name": "coupling K = zeta rho0/beta of the density model (eq0b)", "units": "1"},
+}
+#: The coordinate a derived axis (DERIVED_AXES) adds: the run parameter it set, per point, as
+#: the point's state file records it (NaN where not run).
+RUN_COORD_ATTRS: dict[str, dict[str, str]] = {
+    "gamma": {"long_name": "forcing amplitude gamma of each solve (from epsilon)", "units": "1"},
+    "zeta": {"long_name": "coupling zeta of each solve (from K)", "units": "1"},
 }
 _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     "confidence": {"long_name": "classifier confidence", "units": "1"},
@@ -66,14 +92,21 @@ _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     },
     "v_stderr": DRIFT_ATTRS["v_stderr"],
     "drift_reason": {"long_name": "why no interface velocity was measured (empty when it was)"},
+    "start": {
+        "long_name": "initial state the solve started from (its state file's init)",
+        "comment": "an init kind, or continued:<point path> of the point whose final state, "
+        "plus the point's seeded noise of amplitude perturb (a state-file attribute), started "
+        "it; empty where not run",
+    },
 }
 
 
 def cube_axes(ds: xr.Dataset | pd.DataFrame) -> list[str]:
     """The point dims of a cube (or the columns of a point table that become them):
-    :data:`AXES`, plus ``sweep`` last in a hysteresis cube."""
+    those of :data:`~.points.ALL_AXES` it has (:data:`AXES`, or with ``epsilon`` and model
+    axes), plus ``sweep`` last in a hysteresis cube."""
     names = ds.columns if isinstance(ds, pd.DataFrame) else ds.dims
-    return [a for a in (*AXES, SWEEP) if a in names]
+    return [a for a in (*ALL_AXES, SWEEP) if a in names]
 
 
 # label-file variables that are not features (status covers "converged")
@@ -90,6 +123,21 @@ def status_attrs() -> dict[str, Any]:
     return flag_variable_attrs(STATUS_FLAGS, "status of the solve")
 
 
+def start_of(init: object) -> str:
+    """The start a state file's ``init`` attribute records: an init kind as it is, a run
+    file of a study point as ``continued:<point path>`` (:func:`~.points.point_path`), another
+    file as ``continued:<path>``; empty when there is none."""
+    if init is None:
+        return ""
+    init = str(init)
+    if init in INIT_KINDS:
+        return init
+    try:
+        return f"continued:{point_path(parse_point_path(Path(init).parent))}"
+    except ParameterError:  # not a study point's file
+        return f"continued:{init}"
+
+
 def _read_point(state: Path, label: Path, fields: bool) -> dict[str, Any]:
     """One point's record: status and times of its state file, class and features of its
     label file, and (``fields``) its final psi as float32."""
@@ -101,6 +149,7 @@ def _read_point(state: Path, label: Path, fields: bool) -> dict[str, Any]:
         "feature_attrs": {},
         "psi": None,
         "xy": None,
+        "start": "",
     }
     if not state.is_file():
         rec["failure_reason"] = (
@@ -109,6 +158,8 @@ def _read_point(state: Path, label: Path, fields: bool) -> dict[str, Any]:
         return rec
     with xr.open_dataset(state, engine="netcdf4") as ds:
         rec.update(run_status(ds.attrs))
+        rec["run"] = {n: float(ds.attrs[n]) for n in DERIVED_AXES.values() if n in ds.attrs}
+        rec["start"] = start_of(ds.attrs.get("init"))
         if fields and "psi_re" in ds and rec["status"] != "failed":
             rec["psi"] = tuple(ds[n].values.astype(np.float32) for n in ("psi_re", "psi_im"))
             rec["xy"] = (ds["x"].values, ds["y"].values)
@@ -211,8 +262,15 @@ def point_dataset(
 ) -> xr.Dataset:
     """The records stacked along dim ``point``, the axes as coordinates (seed int32)."""
     data = {**_scalar_vars(recs, drift), **_feature_vars(recs)}
+    if SWEEP in points:
+        start = np.array([r["start"] for r in recs], dtype=object)
+        data["start"] = ("point", start, _SCALAR_ATTRS["start"])
     coords: dict[str, Any] = {a: ("point", points[a].to_numpy()) for a in cube_axes(points)}
     coords["seed"] = ("point", points["seed"].to_numpy().astype(np.int32))
+    for axis, name in DERIVED_AXES.items():  # e.g. epsilon: the gamma each solve used
+        if axis in points and name not in points:
+            run = np.array([r.get("run", {}).get(name, np.nan) for r in recs], dtype=float)
+            coords[name] = ("point", run, RUN_COORD_ATTRS[name])
     if fields:
         field_data, field_coords = _field_vars(recs)
         data.update(field_data)
@@ -252,7 +310,8 @@ def _cube_attrs(flat: xr.Dataset, attrs: Mapping[str, Any] | None) -> dict[str, 
             "High-acceleration patterns in thin vibrated granular layers, Phys. Rev. E 61 (2000)",
             "comment": "status counts: " + json.dumps(counts),
             "pglsolver_version": __version__,
-            **dict(attrs or {}),
+            # a setting that varies over the points is a coordinate (zeta of a K axis), no attribute
+            **{k: v for k, v in (attrs or {}).items() if k not in flat.coords},
             "numerics_version": version,
             "history": history_line("pglsolver.study.cube.merge"),
         }

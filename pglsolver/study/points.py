@@ -1,7 +1,11 @@
 """Grid points of a study: their axes, point tables, ``name~value`` paths and point-list files.
 
-A point is one value per axis of :data:`AXES` (plus ``sweep`` in a hysteresis study). A point
-table is a DataFrame with those columns and the dtypes of :func:`typed`; the study's grid
+A point is one value per axis of :data:`AXES` (plus ``sweep`` in a hysteresis study). A study
+may also vary parameters of its model (:data:`MODEL_AXES`, e.g. the density model's coupling
+``K``) and give γ as ``epsilon``, its relative distance above the onset (:data:`ONSET_AXIS`):
+:func:`grid_axes` names a study's axes, :func:`check_grid_axes` refuses those its model does
+not have, and :func:`run_values` turns a point into its run parameters (K -> ζ, ε -> γ). A point
+table is a DataFrame with the axes as columns and the dtypes of :func:`typed`; the study's grid
 (:func:`pglsolver.study.config.grid`), the ``points:`` list of a config and the fragments of
 ``pgl refine`` are point tables. A point's directory ``omega~0.25/gamma~1.2/.../seed~1`` is
 :class:`snakemake.utils.Paramspace`'s instance pattern: :func:`paramspace` builds the one the
@@ -32,6 +36,27 @@ from pglsolver.io import read_yaml_mapping, write_text_atomic
 AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi", "init", "seed")
 FLOAT_AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi")
 
+#: The grid axis that gives γ as ε = γ/γ_c − 1, its relative distance above the onset γ_c of
+#: the trivial state (in place of ``gamma``), and the models whose onset the package knows.
+ONSET_AXIS = "epsilon"
+ONSET_MODELS: tuple[str, ...] = ("density",)
+#: Model parameters a study may vary as grid axes, per model: keys of its ``model:`` section
+#: (:data:`pglsolver.study.schema.MODEL_KEYS`) and derived ones (:data:`DERIVED_AXES`).
+MODEL_AXES: dict[str, tuple[str, ...]] = {
+    "pgle": ("eps", "r0"),
+    "density": ("zeta", "beta", "rho0", "K"),
+}
+#: Axes that are not run parameters themselves -> the run parameter each one sets
+#: (:func:`run_values`): K = ζρ0/β sets ζ, ε sets γ.
+DERIVED_AXES: dict[str, str] = {"K": "zeta", ONSET_AXIS: "gamma"}
+#: Every possible axis in path/dimension order: ``epsilon`` in place of ``gamma``, the model
+#: axes after ``Phi`` (a study has :data:`AXES`, or :data:`AXES` with those).
+ALL_AXES: tuple[str, ...] = (
+    "omega", "gamma", ONSET_AXIS, "b", "q", "Phi",
+    *dict.fromkeys(a for axes in MODEL_AXES.values() for a in axes),
+    "init", "seed",
+)  # fmt: skip
+
 #: The extra axis of a hysteresis study (``hysteresis.enabled``): the direction of the sweep.
 SWEEP = "sweep"
 SWEEPS: tuple[str, ...] = ("up", "down")
@@ -39,12 +64,112 @@ SWEEPS: tuple[str, ...] = ("up", "down")
 #: Significant digits kept by :func:`canonical` (relative to the largest value of an axis).
 CANONICAL_DIGITS = 10
 
-_DTYPES = {**dict.fromkeys(FLOAT_AXES, "float64"), "init": "object", "seed": "int64"}
+_FLOAT = [a for a in ALL_AXES if a not in ("init", "seed")]
+_DTYPES = {**dict.fromkeys(_FLOAT, "float64"), "init": "object", "seed": "int64"}
 
 
 def point_axes(columns: Iterable[str]) -> tuple[str, ...]:
-    """The axes of a point (or table) with these keys: ``sweep`` first when present."""
-    return (SWEEP, *AXES) if SWEEP in columns else AXES
+    """The axes of a point (or table) with these keys, in :data:`ALL_AXES` order: ``sweep``
+    first when present; :data:`AXES` for a standard point (``epsilon`` in place of ``gamma``
+    and the model axes among them where present)."""
+    cols = set(columns)
+    base = [ONSET_AXIS if (a == "gamma" and ONSET_AXIS in cols) else a for a in AXES]
+    axes = tuple(a for a in ALL_AXES if a in base or a in cols)  # a lacking base axis: KeyError
+    return (SWEEP, *axes) if SWEEP in cols else axes
+
+
+def grid_axes(config: Mapping[str, Any]) -> tuple[str, ...]:
+    """The axes of a validated study config's grid, in :data:`ALL_AXES` order (no ``sweep``)."""
+    return tuple(a for a in ALL_AXES if a in config["grid"])
+
+
+def _axis_owner(name: str) -> str:
+    return ", ".join(m for m, axes in MODEL_AXES.items() if name in axes)
+
+
+def check_grid_axes(config: Mapping[str, Any]) -> None:
+    """The grid's axes must fit its model (:data:`MODEL_AXES`, :data:`ONSET_MODELS`).
+
+    Exactly one of ``gamma`` and ``epsilon``; model axes of the study's model only; not both
+    ``K`` and ``zeta`` (each sets ζ); no extra points (``points``, ``point_files``: their
+    fragments hold :data:`AXES`) in a study with other axes; ``hysteresis.axis`` an axis of the
+    grid. Raises :class:`~pglsolver.errors.ParameterError` naming the key and its value.
+    """
+    g, model = config["grid"], config["model"]["name"]
+    if "gamma" not in g and ONSET_AXIS not in g:
+        raise ParameterError(
+            "grid.gamma", None, f"is required (or grid.{ONSET_AXIS}, γ/γ_c − 1 above the onset)"
+        )
+    if "gamma" in g and ONSET_AXIS in g:
+        raise ParameterError(
+            f"grid.{ONSET_AXIS}", g[ONSET_AXIS], "gives gamma too: set grid.gamma or grid.epsilon"
+        )
+    if ONSET_AXIS in g and model not in ONSET_MODELS:
+        raise ParameterError(
+            f"grid.{ONSET_AXIS}",
+            g[ONSET_AXIS],
+            f"needs the onset of the model, known for model {', '.join(ONSET_MODELS)} only "
+            f"(model.name is {model}); give grid.gamma",
+        )
+    for name in grid_axes(config):
+        owner = _axis_owner(name)
+        if owner and name not in MODEL_AXES.get(model, ()):
+            mine = ", ".join(MODEL_AXES.get(model, ())) or "none"
+            raise ParameterError(
+                f"grid.{name}",
+                g[name],
+                f"is a parameter of model {owner}, not of model {model} (model.name); "
+                f"the model axes of {model}: {mine}",
+            )
+    if "K" in g and "zeta" in g:
+        raise ParameterError("grid.K", g["K"], "sets zeta (K = zeta rho0/beta): drop grid.zeta")
+    extra = set(grid_axes(config)) - set(AXES)
+    for key in ("points", "point_files"):
+        if extra and config.get(key):
+            raise ParameterError(
+                key,
+                f"{len(config[key])} entries",
+                f"extra points hold the axes {', '.join(AXES)}; this grid has "
+                f"{', '.join(sorted(extra))}",
+            )
+    hyst = config.get("hysteresis", {})
+    if hyst.get("enabled") and hyst["axis"] not in grid_axes(config):
+        raise ParameterError(
+            "hysteresis.axis",
+            hyst["axis"],
+            f"is not an axis of the grid ({', '.join(grid_axes(config))})",
+        )
+
+
+def run_values(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
+    """The run parameters a point's axes set (:data:`ALL_AXES` keys of ``point``).
+
+    Each axis as itself, except the derived ones (:data:`DERIVED_AXES`): ``K`` sets
+    ζ = Kβ/ρ0 (eq0b, K = ζρ0/β: :func:`pglsolver.theory.density.zeta_at`) and ``epsilon``
+    sets γ = (1 + ε) γ_c(ω, b, ρ0) (eq0a: :func:`pglsolver.theory.density.forcing_at`), with
+    β, ρ0 the point's own where they are axes, else the config's ``model:`` values.
+    """
+    d = {a: plain(point[a]) for a in ALL_AXES if a in point and a not in DERIVED_AXES}
+    if "K" not in point and ONSET_AXIS not in point:
+        return d
+    from pglsolver.theory._common import TheoryError
+    from pglsolver.theory.density import forcing_at, zeta_at
+
+    par = {**config["model"], **d}
+    if "K" in point:
+        try:
+            d["zeta"] = zeta_at(float(point["K"]), float(par["beta"]), float(par["rho0"]))
+        except TheoryError as exc:
+            raise ParameterError("grid.K", plain(point["K"]), str(exc)) from None
+    if ONSET_AXIS in point:
+        eps = float(point[ONSET_AXIS])
+        try:
+            d["gamma"] = float(
+                forcing_at(eps, float(d["omega"]), float(d["b"]), float(par["rho0"]))
+            )
+        except TheoryError as exc:
+            raise ParameterError(f"grid.{ONSET_AXIS}", eps, str(exc)) from None
+    return d
 
 
 def typed(df: pd.DataFrame) -> pd.DataFrame:
@@ -104,9 +229,9 @@ def parse_point_path(path: str | os.PathLike) -> dict[str, Any]:
     found = {}
     for part in Path(path).parts:
         name, sep, value = part.partition("~")
-        if sep and name in (SWEEP, *AXES):
+        if sep and name in (SWEEP, *ALL_AXES):
             found[name] = value
-    missing = [a for a in AXES if a not in found]
+    missing = [a for a in AXES if a not in found and not (a == "gamma" and ONSET_AXIS in found)]
     if missing:
         raise ParameterError("path", str(path), f"lacks the axes {', '.join(missing)}")
     empty = pd.DataFrame({a: pd.Series(dtype=_DTYPES.get(a, "object")) for a in point_axes(found)})

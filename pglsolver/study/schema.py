@@ -23,6 +23,7 @@ from pglsolver.io import write_text_atomic
 from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
+from pglsolver.study.points import MODEL_AXES
 
 #: The models a study can run (those of :data:`~pglsolver.numerics.models.MODELS` the schema
 #: has parameter keys for; ``sh`` has none) -> their keys under ``model:``.
@@ -30,15 +31,53 @@ MODEL_KEYS: dict[str, tuple[str, ...]] = {
     "pgle": ("eps", "r0", "w_norm"),
     "density": ("zeta", "beta", "rho0"),
 }
+#: The models whose phase diagram gets the theory lines 1–7 of eq1 (Fig. phase,
+#: :func:`pglsolver.theory.phase_lines`); a study of another model gets no theory files, and its
+#: figures draw that model's own theory (density: :mod:`pglsolver.theory.density`).
+EQ1_LINE_MODELS: tuple[str, ...] = ("pgle",)
+
+
+def has_eq1_lines(model: str | None) -> bool:
+    """Whether lines 1–7 of eq1 belong on the phase diagram of a ``model`` study (None: pgle,
+    a cube that names no model)."""
+    return (model or "pgle") in EQ1_LINE_MODELS
+
+
 #: Schema keys whose default is the run default of :mod:`pglsolver.numerics.params` (the one
 #: registry, shared with ``pgl run``): section -> (dataclass, {schema key: dataclass field}).
 RUN_DEFAULTS: dict[str, tuple[type, dict[str, str]]] = {
-    "numerics": (Numerics, {k: k for k in ("steady_tol", "steady_window", "diag_every",
-                                           "max_amplitude")}),
-    "convergence": (Numerics, {k: k for k in ("label_window", "label_window_factor",
-                                              "label_tol")}),
+    "numerics": (
+        Numerics,
+        {k: k for k in ("steady_tol", "steady_window", "diag_every", "max_amplitude")},
+    ),
+    "convergence": (Numerics, {k: k for k in ("label_window", "label_window_factor", "label_tol")}),
     "initial": (InitSpec, {k: k for k in ("noise", "sign", "radius", "hex_k")}),
 }
+
+
+#: Descriptions of the model axes that are no key of ``model:`` (derived:
+#: :data:`~pglsolver.study.points.DERIVED_AXES`).
+_DERIVED_AXIS_TEXT = {
+    "K": "coupling K = zeta rho0/beta of the density model (eq0b): sets zeta = K beta/rho0 "
+    "per point (rolls for K < 1, squares for K > 1: pglsolver.theory.density)",
+}
+_BOUNDS = ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
+
+
+def _model_axis_schema(name: str, key: Mapping[str, Any] | None) -> dict[str, Any]:
+    """The grid axis of model parameter ``name``: a list or a range of numbers within the bounds
+    of its ``model:`` key ``key`` (None: a derived axis, any number)."""
+    bounds = {k: v for k, v in (key or {}).items() if k in _BOUNDS}
+    models = ", ".join(m for m, axes in MODEL_AXES.items() if name in axes)
+    text = _DERIVED_AXIS_TEXT.get(name) or f"{(key or {}).get('description', name)}"
+    return {
+        "description": f"Grid axis of a model parameter (model {models} only): {text}.",
+        "oneOf": [
+            {"type": "array", "items": {"type": "number", **bounds}, "minItems": 1},
+            {"allOf": [{"$ref": "#/$defs/range"},
+                       {"properties": {"start": bounds, "stop": bounds}}]},
+        ],
+    }  # fmt: skip
 
 
 def run_default(cls: type, name: str) -> Any:
@@ -93,7 +132,8 @@ def schema() -> dict[str, Any]:
     """The study schema with the registries' names injected: ``numerics.stepper`` takes the
     schemes of :data:`~pglsolver.numerics.steppers.SCHEMES` (default ``DEFAULT_STEPPER``),
     ``model.name`` those of ``MODELS`` with keys in :data:`MODEL_KEYS`, the init
-    kinds those of :data:`~pglsolver.numerics.params.INIT_KINDS`; the run defaults of
+    kinds those of :data:`~pglsolver.numerics.params.INIT_KINDS`, a grid axis per model
+    parameter of :data:`~pglsolver.study.points.MODEL_AXES`; the run defaults of
     :data:`RUN_DEFAULTS` and ``grid.init``/``grid.seed`` ([InitSpec.kind], [InitSpec.seed])
     from the dataclasses, so a study point and a lone ``pgl run`` share them."""
     sch = yaml.safe_load(SCHEMA_PATH.read_text())
@@ -108,6 +148,9 @@ def schema() -> dict[str, Any]:
     props["grid"]["properties"]["init"]["items"]["enum"] = list(INIT_KINDS)
     props["hysteresis"]["properties"]["down_start"]["enum"] = ["continue", *INIT_KINDS]
     props["model"]["properties"]["name"]["enum"] = [m for m in MODELS if m in MODEL_KEYS]
+    model_keys = props["model"]["properties"]
+    for name in dict.fromkeys(a for axes in MODEL_AXES.values() for a in axes):
+        props["grid"]["properties"][name] = _model_axis_schema(name, model_keys.get(name))
     return sch
 
 

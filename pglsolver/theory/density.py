@@ -28,6 +28,10 @@ g_s = 3(1−K) + 2K = 3 − K and g_c = 6(1−K) + 2K = 6 − 4K. Rolls are stab
 (K > 9/5), rolls for K > 3. With μ the growth rate of ψ = 0 at the pattern's wavenumber,
 max|ψ| = 2√(μ/g_s) for rolls and 4√(μ/(g_s+g_c)) for squares (:func:`pattern_amplitude`).
 
+*Study axes* (config/density.yaml): :func:`zeta_at` is the ζ of a coupling K,
+:func:`forcing_at` the γ a relative distance ε above γ_c, and :data:`K_LINES` the lines of
+constant K the phase diagram draws (pglsolver.figures.diagram.density_lines).
+
 *The paper's slip* (text after eq0b): it says squares and a subcritical onset appear "at
 small ζρ0β⁻¹ (which corresponds to low frequencies and thick layers)". With β ∝ f² (same
 paragraph), low frequencies and thick layers (large ρ0) make K *large*, and the analysis above
@@ -45,18 +49,21 @@ from pglsolver.theory._common import TheoryError, finite_array, finite_scalar
 from pglsolver.theory.linear import line1, trivial_growth_rate
 
 __all__ = [
+    "K_LINES",
     "K_SQUARES",
     "K_SUBCRITICAL_ROLLS",
     "K_SUBCRITICAL_SQUARES",
     "Selection",
     "coupling",
     "cubic_coefficients",
+    "forcing_at",
     "growth_rate",
     "onset_gamma",
     "onset_k2",
     "pattern_amplitude",
     "selection",
     "steady_density",
+    "zeta_at",
 ]
 
 #: K above which squares, not rolls, are the stable pattern near onset (g_s = g_c).
@@ -65,6 +72,13 @@ K_SQUARES = 1.0
 K_SUBCRITICAL_SQUARES = 9.0 / 5.0
 #: K above which the roll branch is subcritical (g_s = 0).
 K_SUBCRITICAL_ROLLS = 3.0
+#: The lines of constant K of a phase diagram over K: K -> its name and what changes there
+#: (:func:`selection`).
+K_LINES: dict[float, str] = {
+    K_SQUARES: "K = 1: rolls | squares",
+    K_SUBCRITICAL_SQUARES: "K = 9/5: squares subcritical",
+    K_SUBCRITICAL_ROLLS: "K = 3: rolls subcritical",
+}
 
 
 def coupling(zeta: float, beta: float, rho0: float) -> float:
@@ -74,6 +88,14 @@ def coupling(zeta: float, beta: float, rho0: float) -> float:
     if beta <= 0:
         raise TheoryError(f"beta={beta!r}: must be > 0")
     return zeta * rho0 / beta
+
+
+def zeta_at(K: float, beta: float, rho0: float) -> float:
+    """ζ = Kβ/ρ0: the ζ whose coupling (:func:`coupling`) is ``K`` (eq0b); ρ0 must not be 0."""
+    K, rho0 = finite_scalar("K", K), finite_scalar("rho0", rho0)
+    if rho0 == 0:
+        raise TheoryError(f"rho0={rho0!r}: K = zeta rho0/beta fixes no zeta at rho0 = 0")
+    return K / coupling(1.0, beta, rho0)
 
 
 def _damping(rho0: float) -> float:
@@ -91,6 +113,12 @@ def onset_gamma(omega, b: float, rho0: float) -> np.ndarray:
     """
     a = _damping(rho0)
     return a * line1(finite_array("omega", omega) / a, b)
+
+
+def forcing_at(epsilon, omega, b: float, rho0: float) -> np.ndarray:
+    """γ = (1 + ε) γ_c(ω, b, ρ0): the forcing a relative distance ε above the onset (eq0a),
+    vectorised over ε and ω."""
+    return (1.0 + finite_array("epsilon", epsilon)) * onset_gamma(omega, b, rho0)
 
 
 def onset_k2(omega, b: float, rho0: float) -> np.ndarray:

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[2]
 #: What every doc study gets instead of its shipped mesh and numerics.
 TINY = {
     "mesh": {"L": 20.0, "N": 16},
-    "numerics": {"stepper": "etdrk4", "dt": 0.25, "t_end": 1.0, "steady_tol": None},
+    "numerics": {"stepper": "etdrk4", "dt": 0.2, "t_end": 1.0, "steady_tol": None},
     "convergence": {"enabled": False},
     "theory": {"omega_points": 21, "line7_points": 2},
     "plot": {"dpi": 40},

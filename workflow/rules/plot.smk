@@ -1,11 +1,12 @@
 # Phase diagram (classes on the omega-gamma plane with theory lines 1-7), gallery of the final
 # Re psi, and the boundary table (each class change along gamma against the nearest theory
 # line, pglsolver.study.boundaries: boundaries.csv, boundaries.md), drawn from the cube alone
-# (pglsolver.figures.diagram): `snakemake phase_diagram`.
+# (pglsolver.figures.diagram): `snakemake phase_diagram`. A density study: classes over its
+# (K, epsilon) plane with the density theory's lines, no lines 1-7 and an empty boundary table.
 rule phase_diagram:
     input:
         cube=CUBE,
-        theory=THEORY,
+        theory=THEORY_FILES,
     output:
         png=report(FIGURES[0], caption="../report/phase_diagram.rst", category="Phase diagram"),
         svg=FIGURES[1],

@@ -1,5 +1,11 @@
 # Theory lines 1-7 of the phase diagram (pglsolver.theory.phase_lines), once per value of b,
-# over the study's omega range.
+# over the study's omega range. They are eq1's: a study of another model (density) asks for
+# none (THEORY_FILES empty); its phase diagram draws that model's lines from the cube.
+from pglsolver.study.schema import has_eq1_lines
+
+THEORY_FILES = THEORY if has_eq1_lines(config["model"]["name"]) else []
+
+
 rule theory:
     output:
         f"{STUDY}/theory/b~{{b}}.nc",
