@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import yaml
@@ -24,12 +24,15 @@ def solve_and_classify(c: dict, runs: Path) -> None:
         classify_point(runs / path / STATE_FILE, runs / path / LABEL_FILE, c["classifier"])
 
 
-def loop_seconds(script: str, workdir: Path, cfg: dict) -> float:
-    """Wall time of ``script --loop workdir`` (its plain loop over ``cfg``) in a fresh Python."""
+def loop_seconds(script: str, workdir: Path, cfg: dict, args: Sequence[str] = ()) -> float:
+    """Wall time of ``script --loop workdir [args]`` (its plain loop over ``cfg``) in a fresh
+    Python."""
     workdir.mkdir(parents=True, exist_ok=True)
     (workdir / "bench.yaml").write_text(yaml.safe_dump(cfg))
-    out = subprocess.run([sys.executable, script, "--loop", str(workdir)],
-                         check=True, capture_output=True, text=True)  # fmt: skip
+    out = subprocess.run([sys.executable, script, "--loop", str(workdir), *args],
+                         capture_output=True, text=True)  # fmt: skip
+    if out.returncode:
+        raise RuntimeError(f"the plain loop in {workdir} failed:\n{out.stderr[-3000:]}")
     return float(out.stdout.strip().splitlines()[-1])
 
 

@@ -50,7 +50,6 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     ``status="failed"``, ``failure_reason``), so the workflow sees its output and goes on.
     Returns ``{"status", "t_reached", "wall_time"}`` (plus ``failure_reason`` on failure).
     """
-    from pglsolver.analysis.convergence import trackers_for
     from pglsolver.numerics.params import RunSpec
     from pglsolver.numerics.solver import run
 
@@ -58,7 +57,14 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     t0 = time.perf_counter()
     try:
         spec = RunSpec.from_dict(params)
-        ds = run(spec, out=out, trackers=trackers_for(spec))
+        trackers = []
+        if spec.numerics.label_every is not None:
+            # the label-stability stop; its classifier (and scipy.fft) is imported only then,
+            # about 0.2 s CPU saved per solve job of a study without it
+            from pglsolver.analysis.convergence import trackers_for
+
+            trackers = trackers_for(spec)
+        ds = run(spec, out=out, trackers=trackers)
     except (PglError, ArithmeticError) as exc:
         wall = time.perf_counter() - t0
         log.warning("solve failed after %.2f s: %s: %s", wall, type(exc).__name__, exc)

@@ -1,0 +1,52 @@
+"""solve_point imports the label-stability stop (and its classifier) only when a run uses it
+(issue 14 item 4: per-job start-up), and solves exactly as the solver does either way."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pglsolver.analysis.convergence import trackers_for
+from pglsolver.numerics.params import RunSpec
+from pglsolver.numerics.solver import run
+from pglsolver.study.jobs import solve_point
+
+#: flat states exist and are linearly stable: the label settles early (tests/analysis)
+POINT = dict(b=4.0, L=30.0, N=32, dt=0.1, stepper="split", omega=1.0, gamma=2.5, init="flat",
+             noise=1e-3, seed=1, t_end=20.0)  # fmt: skip
+LABEL_STOP = dict(label_every=2.0, label_window=4.0)
+
+_PROBE = """
+import json, sys
+from pglsolver.study.jobs import solve_point
+solve_point(json.loads(sys.argv[1]), sys.argv[2])
+print(json.dumps("pglsolver.analysis.convergence" in sys.modules))
+"""
+
+
+@pytest.mark.parametrize(("extra", "imported"), [({}, False), (LABEL_STOP, True)])
+def test_the_classifier_is_imported_only_with_the_label_stop(tmp_path, extra, imported):
+    out = subprocess.run(
+        [sys.executable, "-c", _PROBE, json.dumps({**POINT, **extra}), str(tmp_path / "s.nc")],
+        check=True, capture_output=True, text=True,
+    )  # fmt: skip
+    assert json.loads(out.stdout.strip().splitlines()[-1]) is imported
+
+
+@pytest.mark.parametrize("extra", [{}, LABEL_STOP], ids=["fixed_t_end", "label_stop"])
+def test_solve_point_is_the_solver_with_its_trackers(tmp_path, extra):
+    params = {**POINT, **extra}
+    spec = RunSpec.from_dict(params)
+    ref = run(spec, trackers=trackers_for(spec))
+    solve_point(params, tmp_path / "s.nc")
+    with xr.open_dataset(tmp_path / "s.nc") as ds:
+        assert ds.attrs["stop_reason"] == ref.attrs["stop_reason"]
+        assert ds.attrs["t_reached"] == pytest.approx(ref.attrs["t_reached"])
+        np.testing.assert_array_equal(ds["psi_re"].values, ref["psi_re"].values)
+        np.testing.assert_array_equal(ds["psi_im"].values, ref["psi_im"].values)
+    if extra:  # the label stop did stop this run before its cap
+        assert ref.attrs["stop_reason"] == "label_settled"
+        assert ref.attrs["t_reached"] < POINT["t_end"]
