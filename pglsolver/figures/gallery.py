@@ -1,10 +1,15 @@
 """The gallery of a result cube: the final Re ψ of every point, one tile each.
 
 Layout: a regular grid whose panels have at most :data:`MAX_COLUMNS` ω values keeps one block
-per panel with the tiles on the (ω, γ) grid (γ upwards), the blocks stacked; any other study
-(refined points, 1-D sweeps, drift studies, wide grids) lists its points in reading order,
+per panel with the tiles on the (ω, γ) grid (γ upwards; the plane of
+:func:`~pglsolver.figures.style.plane_axes`, e.g. (K, ε) in a density study), the blocks
+stacked; any other study
+(refined points, 1-D sweeps, drift studies) lists its points in reading order,
 wrapped into rows of at most :data:`MAX_COLUMNS` tiles, each titled with its coordinates.
-Every tile's title carries the class, the confidence and the status.
+Every tile's title carries the class, the confidence and the status. A regular grid larger
+than :data:`MAX_COLUMNS` × :data:`MAX_ROWS` in its plane (the paper's 31 × 33) is thinned to
+every k-th value of each plane axis, said in the title: a gallery of a thousand tiles is read
+by nobody; every point stays in the cube and in ``pgl query``.
 
 Colour scale (``scale``): ``"shared"`` one symmetric scale for all tiles (one colour bar);
 ``"per_panel"`` each tile its own ±max|Re ψ|; ``"auto"`` (the default) the shared scale,
@@ -27,10 +32,12 @@ import xarray as xr
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures.style import (
     PATTERN_COLORS,
+    figure_axes,
     is_point_form,
     is_sweep,
     panel_title,
     panels,
+    plane_axes,
     save,
     select,
     status_names,
@@ -41,6 +48,8 @@ from pglsolver.study.cube import point_form
 
 #: Most tiles in one row.
 MAX_COLUMNS = 8
+#: Most rows of a regular grid's panel (taller grids are thinned, see :func:`_thin`).
+MAX_ROWS = 12
 #: In ``scale="auto"`` a tile whose max|Re ψ| is below this share of the shared maximum gets
 #: its own colour scale.
 WEAK_FRACTION = 0.2
@@ -52,6 +61,9 @@ MAX_ASPECT = 5
 #: Edge of one tile in inches.
 _TILE = 1.25
 _NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
+#: How an axis is written in a tile's title.
+_SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
+            "rho0": "ρ0"}  # fmt: skip
 #: Statuses without a final state to draw (the tile is grey).
 _NO_STATE = (STATUS_FLAGS["not_run"], STATUS_FLAGS["failed"])
 
@@ -66,8 +78,7 @@ def _tile_title(p: xr.Dataset, coords: str) -> str:
 
 
 def _coords(p: xr.Dataset, axes: list[str]) -> str:
-    sym = {"omega": "ω", "gamma": "γ", "Phi": "Φ"}
-    return " ".join(f"{sym.get(a, a)}={_fmt(p[a].values)}" for a in axes)
+    return " ".join(f"{_SYMBOLS.get(a, a)}={_fmt(p[a].values)}" for a in axes)
 
 
 def _fmt(v: Any) -> str:
@@ -86,11 +97,13 @@ def gallery(
         fig.text(0.5, 0.5, "the cube holds no fields (cube.fields: false)", ha="center")
         save(fig, out, dpi)
         return fig
+    ds, thinned = _thin(ds)
     field = ds["psi_re"].values
     vmax = float(np.nanmax(np.abs(field))) if np.isfinite(field).any() else 1.0
     vmax = vmax or 1.0
     sels = panels(ds) if "point" not in ds.dims else []
-    as_grid = not is_point_form(ds) and not is_sweep(ds) and ds.sizes["omega"] <= MAX_COLUMNS
+    as_grid = (not is_point_form(ds) and not is_sweep(ds)
+               and ds.sizes[plane_axes(ds)[0]] <= MAX_COLUMNS)  # fmt: skip
     tiles = _grid_tiles(ds, sels) if as_grid else _list_tiles(ds)
     ncol = max(1, *(len(row) for block in tiles for row in block[1]))
     # a quasi-1D box (a drift study's Ny << Nx) is drawn stretched in y, up to 1:MAX_ASPECT
@@ -123,9 +136,30 @@ def gallery(
         subfigs[-1].colorbar(im, ax=subfigs[-1].axes, shrink=0.8, fraction=0.03, pad=0.02,
                      label=r"Re $\psi$ (shared scale)")  # fmt: skip
     note = f" (y stretched: box {nx} × {ny} cells)" if stretched else ""
-    fig.suptitle(f"final Re ψ{note}{study_suffix(ds)}", fontsize=10)
+    fig.suptitle(f"final Re ψ{note}{thinned}{study_suffix(ds)}", fontsize=10)
     save(fig, out, dpi)
     return fig
+
+
+def _thin(ds: xr.Dataset) -> tuple[xr.Dataset, str]:
+    """A regular grid wider than :data:`MAX_COLUMNS` or taller than :data:`MAX_ROWS` in its
+    plane, with every k-th value of each plane axis kept (first and last among them where the
+    stride allows); the note says which. Other cubes are returned as they are."""
+    if is_point_form(ds) or is_sweep(ds):
+        return ds, ""
+    keep, notes = {}, []
+    for axis, most in zip(plane_axes(ds), (MAX_COLUMNS, MAX_ROWS), strict=True):
+        n = ds.sizes.get(axis, 1)
+        if n > most:
+            k = -(-(n - 1) // (most - 1))  # ceil: at most `most` values, the first one kept
+            # a stride that divides n - 1 keeps the last value too, if one is not much larger
+            k = next((j for j in range(k, 2 * k) if (n - 1) % j == 0), k)
+            keep[axis] = slice(0, None, k)
+            nth = f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10 if k > 20 else k, 'th')}"
+            notes.append(f"every {nth} {_SYMBOLS.get(axis, axis)}")
+    if not keep:
+        return ds, ""
+    return ds.isel(keep), f" ({', '.join(notes)} of the grid)"
 
 
 def _draw_tile(
@@ -155,17 +189,20 @@ def _draw_tile(
 
 
 def _grid_tiles(ds: xr.Dataset, sels: list[Mapping[str, Any]]) -> list[tuple[str, list]]:
-    """Per panel: (title, rows of (point, coords, ylabel, xlabel)) on the (ω, γ) grid."""
-    om, ga = ds["omega"].values, ds["gamma"].values
+    """Per panel: (title, rows of (point, coords, ylabel, xlabel)) on the (ω, γ) grid (the
+    plane of :func:`~pglsolver.figures.style.plane_axes`: (K, ε) in a density study)."""
+    x, y = plane_axes(ds)
+    om, ga = ds[x].values, ds[y].values
+    sx, sy = _SYMBOLS.get(x, x), _SYMBOLS.get(y, y)
     blocks = []
     for sel in sels:
         sub = select(ds, sel)
         rows = []
         for i in range(len(ga))[::-1]:
             rows.append([
-                (sub.isel(gamma=i, omega=j), "",
-                 f"γ={float(ga[i]):g}" if j == 0 else "",
-                 f"ω={float(om[j]):g}" if i == 0 else "")
+                (sub.isel({y: i, x: j}), "",
+                 f"{sy}={float(ga[i]):g}" if j == 0 else "",
+                 f"{sx}={float(om[j]):g}" if i == 0 else "")
                 for j in range(len(om))
             ])  # fmt: skip
         blocks.append((panel_title(sel, ds), rows))
@@ -182,9 +219,9 @@ def _list_tiles(ds: xr.Dataset) -> list[tuple[str, list]]:
     pts = ds if "point" in ds.dims else point_form(ds, solved_only=True)
     grid = not is_point_form(ds)  # a sweep or drift cube, not refined points
     pts = pts.isel(point=np.flatnonzero(pts["status"].values != STATUS_FLAGS["not_run"]))
-    axes = [a for a in ("omega", "gamma", "b", "q", "Phi", "init", "seed", "sweep")
-            if a in pts.coords and len(pd.unique(pts[a].values)) > 1]  # fmt: skip
-    fixed = [a for a in ("omega", "gamma", "b") if a in pts.coords and a not in axes]
+    axes = [a for a in figure_axes(pts) if len(pd.unique(pts[a].values)) > 1]
+    fixed = [a for a in ("omega", *plane_axes(pts), "b") if a in pts.coords and a not in axes]
+    fixed = list(dict.fromkeys(fixed))
     ncol = MAX_COLUMNS
     if grid and axes:
         axes.sort(key=lambda a: ds.sizes[a])

@@ -15,7 +15,7 @@ from matplotlib.patches import Rectangle
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.cli import plot as cli_plot
 from pglsolver.figures import PATTERN_COLORS, gallery, hysteresis_plot, phase_diagram
-from pglsolver.figures.gallery import MAX_COLUMNS, SCALES, WEAK_FRACTION
+from pglsolver.figures.gallery import MAX_COLUMNS, MAX_ROWS, SCALES, WEAK_FRACTION
 from pglsolver.figures.interface import unstable_bands
 from pglsolver.figures.style import LOW_CONFIDENCE, STATUS_HATCH
 from pglsolver.io import STATUS_FLAGS
@@ -159,6 +159,22 @@ def test_gallery_of_twenty_points_wraps_into_at_most_eight_columns(tmp_path):
     assert sum("provisional" in t for t in titles) == 1
     assert sum(" ok" in t for t in titles) == 19
     assert all("q=" in t and "Φ=" in t for t in titles)
+
+
+def test_gallery_of_the_paper_grid_is_thinned_to_at_most_8_by_12_tiles(tmp_path):
+    """31 x 33 points (the paper's grid) -> every 5th ω (0, 0.5, ..., 3: 7 values) and every
+    4th γ (0.8, 1.2, ..., 4: 9 values; every 3rd would miss γ = 4), the first and last grid
+    values among them, said in the title."""
+    omega, gamma = np.linspace(0, 3, 31), np.linspace(0.8, 4, 33)
+    fig = gallery(make_cube(omega, gamma, fields=True), tmp_path / "g.png", dpi=30)
+    tiles = [ax for sf in fig.subfigs for ax in sf.axes if ax.images]
+    assert len(tiles) == 7 * 9 <= MAX_COLUMNS * MAX_ROWS
+    labels = " ".join(ax.get_xlabel() + " " + ax.get_ylabel() for ax in tiles)
+    for v in ("0", "1.5", "3", "0.8", "1.2", "4"):
+        assert f"={v}" in labels.replace(" ", "")
+    assert "=0.1" not in labels.replace(" ", "")
+    assert "=0.9" not in labels.replace(" ", "")
+    assert "every 5th ω, every 4th γ" in fig.get_suptitle()
 
 
 def test_weak_tile_gets_its_own_scale_only_in_auto_and_per_panel(tmp_path):
