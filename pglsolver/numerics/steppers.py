@@ -21,54 +21,85 @@ from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.matfuncs import block_functions
 from pglsolver.numerics.models.base import Model
 
+#: doubles in one row chunk of one coefficient plane (128 KiB): a chunk's operands and work
+#: arrays then stay in the L2 cache between its passes (measured best at N = 128 to 512)
+CHUNK_DOUBLES = 16384
+
+
+def row_chunks(ny: int, width: int) -> list[slice]:
+    """Row slices of a (…, ny, width) float spectrum: equal chunks, each nearest
+    :data:`CHUNK_DOUBLES` a plane (one chunk up to 1.5 × that)."""
+    n = min(ny, max(1, round(ny * width / CHUNK_DOUBLES)))
+    rows = -(-ny // n)
+    return [slice(a, min(a + rows, ny)) for a in range(0, ny, rows)]
+
 
 class BlockOperator:
     """A linear operator, block diagonal in components, diagonal in k, real coefficients.
 
     Coefficients are stored repeated twice along the last axis, so they multiply the float view
-    of a complex spectrum (real × real instead of complex × complex).
+    of a complex spectrum (real × real instead of complex × complex). A 2×2 block acts on
+    adjacent components as a pair: its diagonal (C00, C11) and off-diagonal (C01, C10) are
+    views of the stored block, the latter multiplying the pair with its components swapped, so
+    each product is one numpy pass over both components. The passes run chunk by chunk of rows
+    (:func:`row_chunks`), which keeps each chunk in cache between passes. Every sum is formed in
+    the same order as component by component, so the results are the same bit for bit.
     """
 
     def __init__(self, blocks: list[tuple[tuple[int, ...], np.ndarray]], inverse: np.ndarray):
         self.blocks = []
+        self.chunks = row_chunks(inverse.shape[0], 2 * inverse.shape[1])
+        #: per block: (first component, [per chunk: coefficient views]); 1×1: (C,), 2×2: (D, O)
+        self._parts: list[tuple[int, list[tuple[np.ndarray, ...]]]] = []
         for idx, C in blocks:
             full = C[inverse]  # (Ny, Nkx, m, m)
             full = np.repeat(np.moveaxis(full, (-2, -1), (0, 1)), 2, axis=-1)
-            self.blocks.append((idx, np.ascontiguousarray(full)))
-
-    def apply(self, x: np.ndarray, out: np.ndarray, tmp: np.ndarray, accumulate: bool = False):
-        """out (+)= C x on float views (ncomp, Ny, 2 Nkx); ``out`` may be ``x``; tmp (2, …)."""
-        for idx, C in self.blocks:
+            full = np.ascontiguousarray(full)
+            self.blocks.append((idx, full))
             if len(idx) == 1:
-                (i,) = idx
-                if accumulate:
-                    np.multiply(C[0, 0], x[i], out=tmp[0])
-                    out[i] += tmp[0]
-                else:
-                    np.multiply(C[0, 0], x[i], out=out[i])
-                continue
-            i, j = idx
-            t0, t1 = tmp[0], tmp[1]
-            if out is x and not accumulate:  # in place: 6 passes, no copy back
-                np.multiply(C[0, 1], x[j], out=t0)
-                np.multiply(C[1, 0], x[i], out=t1)
-                x[i] *= C[0, 0]
-                x[i] += t0
-                x[j] *= C[1, 1]
-                x[j] += t1
-                continue
-            np.multiply(C[0, 0], x[i], out=t0)
-            np.multiply(C[0, 1], x[j], out=t1)
-            t0 += t1
-            np.multiply(C[1, 0], x[i], out=t1)
-            if accumulate:
-                out[i] += t0
-                t1 += C[1, 1] * x[j]
-                out[j] += t1
+                views = [(full[0, 0, r],) for r in self.chunks]
+            elif idx[1] == idx[0] + 1:
+                planes = full.reshape(4, *full.shape[2:])  # C00, C01, C10, C11
+                diag, off = planes[::3], planes[1:3]  # (C00, C11), (C01, C10)
+                views = [(diag[:, r], off[:, r]) for r in self.chunks]
             else:
-                np.multiply(C[1, 1], x[j], out=out[j])
-                out[j] += t1
-                out[i] = t0
+                raise ValueError(f"a 2x2 block must act on adjacent components, not {idx}")
+            self._parts.append((idx[0], views))
+
+    def apply(
+        self,
+        x: np.ndarray,
+        out: np.ndarray,
+        tmp: np.ndarray,
+        accumulate: bool = False,
+        base: np.ndarray | None = None,
+    ) -> None:
+        """out ← C x, out += C x (``accumulate``) or out ← base + C x, on float views
+        (ncomp, Ny, 2 Nkx); ``out`` may be ``x`` when neither accumulating nor given ``base``;
+        ``tmp``: work array (4, rows, 2 Nkx), rows ≥ the longest of :attr:`chunks`."""
+        add = accumulate or base is not None
+        src = out if base is None else base
+        for i, views in self._parts:
+            for r, cv in zip(self.chunks, views, strict=True):
+                n = r.stop - r.start
+                if len(cv) == 1:  # 1×1 block
+                    if add:
+                        np.multiply(cv[0], x[i, r], out=tmp[0, :n])
+                        np.add(src[i, r], tmp[0, :n], out=out[i, r])
+                    else:
+                        np.multiply(cv[0], x[i, r], out=out[i, r])
+                    continue
+                diag, off = cv
+                xp, op = x[i : i + 2, r], out[i : i + 2, r]
+                ta, tb = tmp[:2, :n], tmp[2:, :n]
+                np.multiply(off, xp[::-1], out=tb)  # first: op may be xp
+                if add:
+                    np.multiply(diag, xp, out=ta)
+                    ta += tb
+                    np.add(src[i : i + 2, r], ta, out=op)
+                else:
+                    np.multiply(diag, xp, out=op)
+                    op += tb
 
 
 class Stepper:
@@ -94,8 +125,9 @@ class Stepper:
         self._inverse = inverse.reshape(grid.k2.shape)
         self.symbol = model.linear_blocks(self.k2u)
         self.forcing = model.forcing()
-        self._tmp = np.empty((2, *grid.spectral_shape[:-1], 2 * grid.spectral_shape[-1]))
         self.L = BlockOperator(self.symbol, self._inverse)
+        rows = max(r.stop - r.start for r in self.L.chunks)
+        self._tmp = np.empty((4, rows, 2 * grid.spectral_shape[-1]))
 
     def _functions(self, funcs, scale: float = 1.0, h: float | None = None) -> list[BlockOperator]:
         """BlockOperators of f(h L) for each f, coefficients multiplied by ``scale``."""
@@ -207,9 +239,12 @@ class ETDRK4(Stepper):
         super().__init__(model, dt, **kw)
         s = self.fft.scale
         self.E, self.E2 = self._functions([np.exp, lambda z: np.exp(z / 2)])
-        self.Q, self.f1, self.f2, self.f3 = self._functions(
+        self.Q, self.f1, f2, self.f3 = self._functions(
             [lambda z: np.expm1(z / 2) / z, _etd_f1, _etd_f2, _etd_f3], scale=dt * s
         )
+        for _, C in f2.blocks:  # an exact doubling: 2f2·(Na + Nb) is f2·2(Na + Nb) bit for bit
+            C *= 2
+        self.f2x2 = f2
         shape = (model.ncomp, *model.grid.spectral_shape)
         self._v, self._a, self._e2v = (np.empty(shape, complex) for _ in range(3))
         self._Nv, self._Na, self._Nb, self._Nc = (self.fft.spectrum_buffer() for _ in range(4))
@@ -243,35 +278,35 @@ class ETDRK4(Stepper):
 
     def advance(self, X: np.ndarray, nsteps: int) -> None:
         """ETDRK4 steps in spectral space; one transform pair at each end of the chunk."""
-        fv, tmp = self.fview, self._tmp
+        tmp = self._tmp
         v, a, e2v = self._v, self._a, self._e2v
         Nv, Na, Nb, Nc = self._Nv, self._Na, self._Nb, self._Nc
+        fv, fa, fe2v, fNv, fNa, fNc = (self.fview(b) for b in (v, a, e2v, Nv, Na, Nc))
+        E, E2, Q, f1, f2x2, f3 = self.E, self.E2, self.Q, self.f1, self.f2x2, self.f3
         f = self.fft
         spec = f.spec
+        fspec = self.fview(spec)
         f.real[...] = X
         np.multiply(f.forward(), f.scale, out=v)
         for _ in range(nsteps):
             spec[...] = v
             self._N(Nv)
-            self.E2.apply(fv(v), fv(e2v), tmp)
-            a[...] = e2v
-            self.Q.apply(fv(Nv), fv(a), tmp, accumulate=True)
+            E2.apply(fv, fe2v, tmp)
+            Q.apply(fNv, fa, tmp, base=fe2v)
             spec[...] = a
             self._N(Na)
-            spec[...] = e2v
-            self.Q.apply(fv(Na), fv(spec), tmp, accumulate=True)
+            Q.apply(fNa, fspec, tmp, base=fe2v)
             self._N(Nb)
-            self.E2.apply(fv(a), fv(spec), tmp)
+            E2.apply(fa, fspec, tmp)
             np.multiply(Nb, 2, out=Nc)  # Nc is free until N(c) below
             Nc -= Nv
-            self.Q.apply(fv(Nc), fv(spec), tmp, accumulate=True)
+            Q.apply(fNc, fspec, tmp, accumulate=True)
             self._N(Nc)
-            self.E.apply(fv(v), fv(v), tmp)
-            self.f1.apply(fv(Nv), fv(v), tmp, accumulate=True)
+            E.apply(fv, fv, tmp)
+            f1.apply(fNv, fv, tmp, accumulate=True)
             Na += Nb
-            Na *= 2
-            self.f2.apply(fv(Na), fv(v), tmp, accumulate=True)
-            self.f3.apply(fv(Nc), fv(v), tmp, accumulate=True)
+            f2x2.apply(fNa, fv, tmp, accumulate=True)  # f2 · 2(N(a) + N(b))
+            f3.apply(fNc, fv, tmp, accumulate=True)
             self._hermitian(v)
         spec[...] = v
         X[...] = f.backward()
