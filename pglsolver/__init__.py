@@ -16,8 +16,10 @@ except PackageNotFoundError:  # running from a source tree that was not installe
 #: Bumped whenever a change alters the numbers a solve produces (steppers, models, defaults).
 #: The workflow's solve rule takes it as a param, so a bump reruns solves and nothing else.
 #: "2": run files carry stop_reason, t_start and the label history (label_time); a run
-#: continued from a run file continues its clock; the label-stability stop.
-NUMERICS_VERSION = "2"
+#: continued from a run file continues its clock; the label-stability stop. "3": the stop
+#: waits while a shrinking minority phase would vanish before the cap; a continued sweep
+#: point gets the seeded noise (``perturb``).
+NUMERICS_VERSION = "3"
 
 
 #: Lazy top-level names (PEP 562): ``import pglsolver`` stays light (a job imports only what

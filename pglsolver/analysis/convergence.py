@@ -109,7 +109,8 @@ class LabelStability(OnDiagnostics):
 
     Settled at time t: the observations over [t − W, t] (the earliest at or before t − W) have
     one class, and their confidence and :data:`SETTLE_FEATURES` (those of
-    :data:`NOISE_CLASSES` for ``none`` and ``flat``) stayed within ``label_tol``.
+    :data:`NOISE_CLASSES` for ``none`` and ``flat``) stayed within ``label_tol``, and the
+    minority phase is not shrinking at a rate that would empty it before the run's end.
     ``settings``: the classifier's (default ``ClassifierSettings()``; the study's overrides
     apply to the final label of the classify stage, not to this stop).
     """
@@ -138,10 +139,12 @@ class LabelStability(OnDiagnostics):
         self.slack = {"k_dom": 2 * math.pi / min(self.box), "mean_abs2": floor,
                       "a_sat": math.sqrt(floor)}  # fmt: skip
         self.settled_at: float | None = None
+        self.t_stop = num.t_end  # the run's end time (start() corrects it for a continued clock)
         self.series = Series(LABEL_DIM)
         self.seconds = 0.0  # wall time spent classifying in this segment
 
     def start(self, step: int, run: RunState) -> None:
+        self.t_stop = run.time(self.total)
         old = run.history.series.get(LABEL_DIM)
         if old is not None:  # resumed from a checkpoint: replay its observations
             self.series = old
@@ -182,8 +185,23 @@ class LabelStability(OnDiagnostics):
         for name in names:
             values, kind = data[f"label_{name}"][win], SETTLE_FEATURES[name]
             same = same and _spread_ok(values, kind, self.tol, self.slack.get(name, 0.0))
+        if same and "frac_minor" in names:
+            same = self._minority_lasts(data["label_frac_minor"][win], times[win])
         if same:
             self.settled_at, self.stop = float(times[-1]), True
+
+    def _minority_lasts(self, frac: list[float], times: np.ndarray) -> bool:
+        """False if the minority phase shrinks over the window at a rate that, kept up, empties
+        it before the run's end: a closed ψ± domain above line 7 shrinks at a constant rate
+        (its area by curvature flow) and the run left to its cap ends flat, so a stop now
+        would call it an interface (benchmarks/bench_resolution.py found 5 of 10 such points
+        at b = 4, L = 100 stopped as interfaces that the long run ends flat)."""
+        f = np.asarray(frac, dtype=float)
+        span = float(times[-1] - times[0])
+        if not np.isfinite(f).all() or span <= 0:
+            return True
+        slope = (f[-1] - f[0]) / span
+        return not (slope < 0 and f[-1] + slope * (self.t_stop - float(times[-1])) <= 0)
 
     def run_attrs(self) -> dict[str, Any]:
         codes = self.series.data.get("label_pattern") or []

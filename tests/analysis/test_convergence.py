@@ -150,6 +150,20 @@ def test_settle_rule_on_made_up_observations():
     assert _feed(_tracker(label_window_factor=0.01), rising) is None
 
 
+def test_a_shrinking_domain_is_not_settled_while_it_would_vanish_before_the_end():
+    """Interfaces (class 7 here) whose minority fraction falls by 0.01 per time unit: within
+    label_tol over the window, but at t = 3 it extrapolates to zero at t = 3 + 0.37/0.01 =
+    40 < t_end = 100, so the run goes on; at t_end = 30 the cap comes first and it stops at
+    t = 3 (the run left to its cap would end as interfaces too). A steady fraction stops."""
+    shrinking = [(t, 7, 0.9, {"frac_minor": 0.4 - 0.01 * t}) for t in range(30)]
+    tr = _tracker(label_window_factor=0.01)
+    t_settled = _feed(tr, shrinking)
+    assert t_settled is None or t_settled >= 30  # here: never, the fraction never levels
+    assert _feed(_tracker(label_window_factor=0.01, t_end=30.0), shrinking) == 3
+    steady = [(t, 7, 0.9, {"frac_minor": 0.4}) for t in range(6)]
+    assert _feed(_tracker(label_window_factor=0.01), steady) == 3
+
+
 def test_resumed_run_has_the_same_label_history_and_stop(tmp_path):
     p = dict(BOX, omega=2.0, gamma=2.9, init="noise", seed=3, t_end=60.0, label_every=2.0,
              label_window=10.0, checkpoint_every=3.0)  # fmt: skip
