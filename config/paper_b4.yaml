@@ -1,9 +1,11 @@
 # The paper's Fig. phase at publication resolution: b = 4, omega in [0, 3], gamma in [0.8, 4]
-# (31 x 33 = 1023 points, steps of 0.1), box L = 100 on N = 256, run to a steady state or
-# t = 5000. NOT run here: at most about 240 CPU hours (solve_resources(256, 5000, 0.1, "etdrk4",
-# points=1023, time_safety=1) of pglsolver.study.resources; docs/workflow.md, "Cost of
-# config/paper_b4.yaml"); run it on a cluster:
-#   snakemake --workflow-profile workflow/profiles/slurm --configfile config/paper_b4.yaml
+# (31 x 33 = 1023 points, steps of 0.1), box L = 100, from noise and from two straight
+# interfaces (2046 points). Numerics chosen by the resolution study (docs/resolution.md,
+# benchmarks/bench_resolution.py): N = 128, split step dt = 0.1, the label-stability stop with
+# a cap t = 1000 agreed with N = 256, ETDRK4 dt = 0.2 run to t = 1000 on 33 of 33 sampled
+# points at 1.6 % of its cost. Runs on 2 cores:
+#   snakemake --cores 2 --configfile config/paper_b4.yaml
+# (measured wall time, counts and figures: docs/paper_b4.md).
 study: paper_b4
 grid:
   omega: {start: 0.0, stop: 3.0, num: 31}
@@ -11,30 +13,31 @@ grid:
   b: [4.0]
   q: [0.0]
   Phi: [0.0]
-  init: [noise]
+  init: [noise, interface]
   seed: [1]
 model:
   name: pgle
 mesh:
   L: 100.0
-  N: 256
+  N: 128
 numerics:
-  stepper: etdrk4
+  stepper: split
   dt: 0.1
-  t_end: 5000.0
-  steady_tol: 1.0e-4
-  steady_window: 50.0
+  t_end: 1000.0
+  steady_tol: null
+convergence:
+  enabled: true
 theory:
   omega_points: 601
   line7_points: 31
 cube:
-  # 1023 fields of 256 x 256 float32 x 2 = 0.5 GB uncompressed; keep them (gallery)
+  # 2046 fields of 128 x 128 float32 x 2 = 0.27 GB before compression (the gallery needs them)
   fields: true
 resources:
-  batch_size: 1
+  batch_size: 16
   solve:
     threads: 1
-    mem_mb: 2000
-    # t = 5000 is 50 000 steps: 17 ms each by the cost model (14 min per point), 41-48 ms
-    # measured on a loaded 2-core machine (up to ~40 min; docs/workflow.md, "Cost of ...")
-    runtime: 120
+    mem_mb: 1000
+    # a batch of 16 points: ~1 CPU s per point on average, up to ~15 s for a point that runs
+    # to the cap (10 000 steps)
+    runtime: 30
