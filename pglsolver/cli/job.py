@@ -63,13 +63,29 @@ def _load(cube: str | os.PathLike) -> xr.Dataset:
         return ds.load()
 
 
+def _theory_lines(theory: Sequence[str | os.PathLike] | None) -> dict[float, xr.Dataset] | None:
+    """The study's theory files by b (None: none given, the figure computes its lines)."""
+    if not theory:
+        return None
+    lines = {}
+    for p in theory:
+        t = _load(p)
+        lines[float(t.attrs["b"])] = t
+    return lines
+
+
 def plot_hysteresis_file(
-    cube: str | os.PathLike, out: str | os.PathLike, axis: str = "gamma", dpi: int = 150
+    cube: str | os.PathLike,
+    out: str | os.PathLike,
+    axis: str = "gamma",
+    dpi: int = 150,
+    theory: Sequence[str | os.PathLike] | None = None,
 ) -> None:
-    """hysteresis.png of a hysteresis cube (:func:`pglsolver.figures.hysteresis_plot`)."""
+    """hysteresis.png of a hysteresis cube (:func:`pglsolver.figures.hysteresis_plot`), its
+    theory lines from the study's theory files where given."""
     from pglsolver.figures import hysteresis_plot
 
-    hysteresis_plot(_load(cube), out, axis=axis, dpi=dpi)
+    hysteresis_plot(_load(cube), out, axis=axis, dpi=dpi, theory=_theory_lines(theory))
 
 
 def plot_drift_file(cube: str | os.PathLike, out: str | os.PathLike, dpi: int = 150) -> None:
@@ -91,14 +107,8 @@ def plot_study(
     from pglsolver.figures import gallery, phase_diagram
 
     ds = _load(cube)
-    lines = None
-    if theory:
-        lines = {}
-        for p in theory:
-            t = _load(p)
-            lines[float(t.attrs["b"])] = t
     outs = [p for p in (phase_png, phase_svg) if p is not None]
-    phase_diagram(ds, outs, theory=lines, dpi=dpi)
+    phase_diagram(ds, outs, theory=_theory_lines(theory), dpi=dpi)
     if gallery_png is not None:
         gallery(ds, gallery_png, dpi=dpi)
 
@@ -133,6 +143,8 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("out")
         p.add_argument("--dpi", type=int, default=150)
     sub.choices["plot-hysteresis"].add_argument("--axis", default="gamma")
+    sub.choices["plot-hysteresis"].add_argument("--theory", nargs="*", default=None,
+                                                help="theory files (b~<b>.nc)")  # fmt: skip
     return ap
 
 
@@ -151,7 +163,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.stage == "drift":
             jobs.drift_point(args.state, args.out)
         elif args.stage == "plot-hysteresis":
-            plot_hysteresis_file(args.cube, args.out, axis=args.axis, dpi=args.dpi)
+            plot_hysteresis_file(args.cube, args.out, args.axis, args.dpi, args.theory)
         else:
             plot_drift_file(args.cube, args.out, dpi=args.dpi)
     return 0

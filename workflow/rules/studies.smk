@@ -6,7 +6,8 @@
 #                   (pglsolver.figures.drift.plot_velocity)
 rule hysteresis_plot:
     input:
-        CUBE,
+        cube=CUBE,
+        theory=THEORY_FILES,
     output:
         report(f"{STUDY}/hysteresis.png", caption="../report/hysteresis.rst", category="Hysteresis"),
     log:
@@ -20,8 +21,8 @@ rule hysteresis_plot:
     conda:
         "../envs/pglsolver.yaml"
     shell:
-        "python -m pglsolver.cli.job plot-hysteresis {input:q} {output:q}"
-        " --axis {params.axis} --dpi {params.dpi} --log {log:q}"
+        "python -m pglsolver.cli.job plot-hysteresis {input.cube:q} {output:q}"
+        " --theory {input.theory:q} --axis {params.axis} --dpi {params.dpi} --log {log:q}"
 
 
 rule drift_plot:
