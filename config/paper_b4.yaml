@@ -1,11 +1,12 @@
 # The paper's Fig. phase at publication resolution: b = 4, omega in [0, 3], gamma in [0.8, 4]
-# (31 x 33 = 1023 points, steps of 0.1), box L = 100, from noise and from two straight
-# interfaces (2046 points). Numerics chosen by the resolution study (docs/resolution.md,
+# (31 x 33 = 1023 points, steps of 0.1), box L = 100, from noise. Numerics chosen by the
+# resolution study (docs/resolution.md,
 # benchmarks/bench_resolution.py): N = 128, split step dt = 0.1, the label-stability stop with
 # a cap t = 1000 agreed with N = 256, ETDRK4 dt = 0.2 run to t = 1000 on 33 of 33 sampled
 # points at 1.6 % of its cost. Runs on 2 cores:
 #   snakemake --cores 2 --configfile config/paper_b4.yaml
-# (measured wall time, counts and figures: docs/paper_b4.md).
+# (measured wall time, counts and figures: docs/paper_b4.md; a second start, init: interface,
+# is not shipped: its label-stability stop fires before the interface instability grows).
 study: paper_b4
 grid:
   omega: {start: 0.0, stop: 3.0, num: 31}
@@ -13,7 +14,7 @@ grid:
   b: [4.0]
   q: [0.0]
   Phi: [0.0]
-  init: [noise, interface]
+  init: [noise]
   seed: [1]
 model:
   name: pgle
@@ -31,7 +32,7 @@ theory:
   omega_points: 601
   line7_points: 31
 cube:
-  # 2046 fields of 128 x 128 float32 x 2 = 0.27 GB before compression (the gallery needs them)
+  # 1023 fields of 128 x 128 float32 x 2 = 0.13 GB before compression (the gallery needs them)
   fields: true
 resources:
   batch_size: 16

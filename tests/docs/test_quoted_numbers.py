@@ -71,18 +71,18 @@ def phrases() -> list[tuple[str, str]]:
          f"{config('config.yaml')['resources']['batch_size']}"),
         ("README.md", "default: {no} × {ng} (ω, γ) at b = {b}, L = {L}, N = {N}, {stepper}"
          .format(**d)),
-        ("README.md", "({no} × {ng} points, L = {L}, N = {N}, t ≤ {t_end})".format(**p)),
+        ("README.md", "({no} × {ng} points, L = {L}, N = {N}, {stepper} dt = {dt}, t ≤ {t_end})"
+         .format(**p)),
         ("README.md", f"at most ≈ {cpu} CPU hours"),
         ("README.md", "at ω = {omin}, b = {b}".format(**h)),
         ("docs/workflow.md", ": {no} × {ng} points, ω ∈ [{omin}, {omax}], γ ∈ [{gmin}, {gmax}], "
          "b = {b}, L = {L}, N = {N}, {stepper}, dt = {dt}, t_end = {t_end}, steady tolerance "
          "{tol}".format(**d)),
         ("docs/workflow.md", "ω ∈ [{omin}, {omax}] and γ ∈ [{gmin}, {gmax}] in steps of 0.1 "
-         "({no} × {ng} = {n} points), L = {L}, N = {N}, {stepper} dt = {dt}, to a steady state "
+         "({no} × {ng} = {n} points), L = {L}, N = {N}, {stepper} dt = {dt}, to a settled label "
          "or t = {t_end}".format(n=p["no"] * p["ng"], **p)),
         ("docs/workflow.md", f"at ≈ {cpu} CPU hours"),
         ("docs/workflow.md", f"γ = {min(hyst):g} … {max(hyst):g}"),
-        ("config/paper_b4.yaml", f"at most about {cpu} CPU hours"),
         ("config/paper_b4.yaml", "({no} x {ng} = {n} points".format(n=p["no"] * p["ng"], **p)),
     ]  # fmt: skip
 
