@@ -15,6 +15,13 @@ class ParameterError(PglError, ValueError):
         super().__init__(f"{field}={value!r}: {reason}")
 
 
+class InapplicableStart(ParameterError):
+    """An initial state that does not exist at this point: ``flat``, ``interface`` and ``spot``
+    are built from the flat states ψ = ±√(s−1)e^{iθ} (eq1), which need s = √(γ² − ω²) > 1. Not
+    a failure: a study records the point as ``not_applicable`` (:data:`pglsolver.io.STATUS_FLAGS`).
+    """
+
+
 class RunFileError(PglError, ValueError):
     """A file is not a readable pglsolver run file (or plain psi file)."""
 

@@ -5,8 +5,8 @@ complex type), optional ``rho``, diagnostics on ``time``, optional snapshots on
 ``(t_snap, y, x)``, and every parameter as a global attribute. :func:`read_psi` also accepts a
 plain netCDF file holding only ``psi_re``, ``psi_im`` on ``(y, x)`` with coordinates ``x, y``.
 A study's point ``runs/<point>/`` holds :data:`STATE_FILE` (the run file, or the
-:func:`failure_record` of a failed solve), :data:`LABEL_FILE` (the classifier's label, or
-:func:`not_run_label`) and :data:`DRIFT_FILE` (:func:`drift_record`).
+:func:`failure_record` of a failed or not applicable solve), :data:`LABEL_FILE` (the
+classifier's label, or :func:`not_run_label`) and :data:`DRIFT_FILE` (:func:`drift_record`).
 
 Every write goes through :func:`write_atomic` / :func:`write_text_atomic` (temporaries named
 by host and PID, :func:`remove_stale_temporaries`); :func:`file_kind` tells the kinds of files
@@ -45,15 +45,20 @@ DRIFT_FILE = "drift.nc"
 #: file (yet). The solved states are :data:`SOLVED_STATUSES`.
 #: ``provisional``: the run hit its t_end cap while its label was still changing (the
 #: label-stability stop of a study); ``not_converged``: a steady-state tolerance was set and
-#: not reached by t_end.
+#: not reached by t_end. ``not_applicable``: the point's initial state does not exist there
+#: (:class:`~pglsolver.errors.InapplicableStart`: a start built from the flat states where
+#: s ≤ 1); nothing failed and nothing is retried.
 STATUS_FLAGS: dict[str, int] = {
     "not_run": -1,
     "ok": 0,
     "not_converged": 1,
     "failed": 2,
     "provisional": 3,
+    "not_applicable": 4,
 }
 SOLVED_STATUSES: tuple[str, ...] = ("ok", "not_converged", "provisional")
+#: The statuses of a state file without fields (a :func:`failure_record`).
+RECORD_STATUSES: tuple[str, ...] = ("failed", "not_applicable")
 
 FIELD_ATTRS: dict[str, dict[str, str]] = {
     "psi_re": {"long_name": "real part of the order parameter psi", "units": "1"},
@@ -295,7 +300,7 @@ def _open(path: str | os.PathLike) -> xr.Dataset:
 #: What :func:`file_kind` tells apart, with the words the CLI uses for them.
 FILE_KINDS: dict[str, str] = {
     "run": "a run file (pgl run, a study's state.nc)",
-    "failure": "a failure record (the state.nc of a failed solve)",
+    "failure": "a failure record (the state.nc of a failed or not applicable solve)",
     "cube": "a result cube (pgl merge: cube.nc)",
     "points": "a points file (pgl merge: points.nc)",
     "label": "a label file (label.nc)",
@@ -331,7 +336,7 @@ def file_kind(path: str | os.PathLike) -> str:
         return "label"
     if "gamma" in names and "line" in dims:
         return "theory"
-    if status == "failed" and "psi_re" not in names:
+    if status in RECORD_STATUSES and "psi_re" not in names:
         return "failure"
     if {"psi_re", "psi_im"} <= names:
         return "run" if "spec_json" in attrs or "numerics_version" in attrs else "psi"
@@ -413,22 +418,35 @@ def read_status(path: str | os.PathLike) -> dict[str, Any]:
         return run_status(ds.attrs)
 
 
-def failure_record(params: Mapping[str, Any], exc: BaseException, wall_time: float) -> xr.Dataset:
-    """The small file a failed solve leaves in place of its state: no fields, the reason."""
+def failure_record(
+    params: Mapping[str, Any], exc: BaseException, wall_time: float, status: str = "failed"
+) -> xr.Dataset:
+    """The small file a solve that made no state leaves in its place: no fields, the reason.
+
+    ``status``: ``failed``, or ``not_applicable`` (:class:`~pglsolver.errors.InapplicableStart`:
+    the point's initial state does not exist there).
+    """
+    if status not in RECORD_STATUSES:
+        raise ValueError(f"status={status!r}: a failure record is one of {RECORD_STATUSES}")
+    title = (
+        "pglsolver failure record (the solve of this point failed)"
+        if status == "failed"
+        else "pglsolver record of a point not solved: its initial state does not exist there"
+    )
     ds = xr.Dataset()
     ds.attrs = clean_attrs(
         {
             "Conventions": CONVENTIONS,
-            "title": "pglsolver failure record (the solve of this point failed)",
+            "title": title,
             **dict(params),
-            "status": "failed",
+            "status": status,
             "failure_type": type(exc).__name__,
             "failure_reason": str(exc),
             "t_reached": float("nan"),
             "wall_time": wall_time,
             "numerics_version": NUMERICS_VERSION,
             "pglsolver_version": __version__,
-            "history": history_line("pglsolver.study.jobs.solve_point (failed)"),
+            "history": history_line(f"pglsolver.study.jobs.solve_point ({status})"),
         }
     )
     return ds

@@ -8,6 +8,7 @@ import sys
 from collections.abc import Mapping
 from typing import Any
 
+from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.points import ALL_AXES, AXES, FLOAT_AXES, SWEEP, SWEEPS
 
 
@@ -26,7 +27,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     p.add_argument(f"--{SWEEP}", choices=SWEEPS, help="branch of a hysteresis cube")
     p.add_argument("--nearest", action="store_true", help="take the nearest grid value")
     p.add_argument("--pattern", help="keep the points of this class (e.g. hexagons)")
-    p.add_argument("--status", help="keep the points of this status (ok, not_converged, failed)")
+    p.add_argument(
+        "--status",
+        help=f"keep the points of this status (one of {', '.join(STATUS_FLAGS)}; not_applicable: "
+        "the start does not exist there, s <= 1)",
+    )
     p.add_argument(
         "--features",
         action="store_true",

@@ -2,6 +2,7 @@
 
 What it does, in order: reads the study config as the workflow does; deletes the failure
 records of failed points (with their label and drift files) so they are solved again; keeps
+the records of not applicable points (their start does not exist there: nothing to retry) and
 every finished point (:mod:`pglsolver.study.resume`: a batch rerun links it back instead of
 solving it); runs ``snakemake --unlock`` (a kill leaves the directory locked) and then
 ``snakemake --rerun-incomplete`` with ``--forcerun merge`` when a point has no state file (a
@@ -65,27 +66,30 @@ def snakefile(given: Path | None) -> Path:
 
 def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> dict[str, int]:
     """Delete failure records (``retry_failed``) and keep every finished point; the counts
-    ``{"finished", "failed", "missing"}`` (failed points are missing afterwards)."""
+    ``{"finished", "failed", "not_applicable", "missing"}`` (failed points are missing
+    afterwards; not_applicable records stay: their start does not exist, a rerun changes
+    nothing)."""
     from pglsolver.study import resume
     from pglsolver.study.config import grid, solve_params, study_dir
     from pglsolver.study.points import point_paths
 
     points = grid(cfg)
     runs = study_dir(cfg) / "runs"
-    counts = {"finished": 0, "failed": 0, "missing": 0}
+    counts = {"finished": 0, "failed": 0, "not_applicable": 0, "missing": 0}
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         state = runs / path / STATE_FILE
         if not state.is_file():
             counts["missing"] += 1
             continue
-        if read_status(state)["status"] == "failed":
+        status = read_status(state)["status"]
+        if status == "failed":
             counts["failed"] += 1
             if retry_failed and not dry_run:
                 for name in (STATE_FILE, LABEL_FILE, DRIFT_FILE):
                     (state.parent / name).unlink(missing_ok=True)
             continue
-        counts["finished"] += 1
-        if not dry_run:
+        counts["not_applicable" if status == "not_applicable" else "finished"] += 1
+        if not dry_run:  # not_applicable is final too; resume.keep decides what it links
             resume.keep(state, solve_params(cfg, point))
     return counts
 
@@ -111,7 +115,8 @@ def run(args: argparse.Namespace) -> int:
     holes = counts["missing"] + (0 if args.keep_failed else counts["failed"])
     print(
         f"{cfg['study']}: {counts['finished']} finished points kept, {counts['failed']} failed "
-        f"({'kept' if args.keep_failed else 'retried'}), {counts['missing']} without a state file"
+        f"({'kept' if args.keep_failed else 'retried'}), {counts['missing']} without a state "
+        f"file, {counts['not_applicable']} not applicable (kept: their start does not exist)"
     )
     base = [sys.executable, "-m", "snakemake", "-s", str(snakefile(args.snakefile))]
     base += ["--configfile", *map(str, args.config)]

@@ -9,8 +9,12 @@ K = 9/5 squares subcritical, the onset ε = 0 or γ = γ_c), any other plane non
 shape picks the drawing: a regular grid as cells (:func:`pglsolver.figures.style.edges`); a refined,
 irregular study (or a point form, ``points.nc``) as the Voronoi cells of its points with a
 marker on each point; a 1-D sweep or a drift study (one ω or one γ) as line plots with a class
-band (:func:`pglsolver.figures.sweep.sweep_figure`). Every form fades low-confidence points and
-hatches provisional / not converged ones (:func:`pglsolver.figures.style.mark_cells`).
+band (:func:`pglsolver.figures.sweep.sweep_figure`). Every form fades low-confidence points,
+hatches provisional / not converged ones, crosses failed ones and draws the points whose start
+does not exist (``not_applicable``: an interface or flat start where s ≤ 1) as plain light-grey
+cells with one legend entry (:func:`pglsolver.figures.style.mark_cells`). One panel per b and
+per value of every other axis that varies (``init: [noise, interface]``: two panels side by side,
+each titled with its init).
 """
 
 from __future__ import annotations
@@ -32,11 +36,13 @@ from pglsolver.figures.style import (
     LINE_STYLES,
     LOW_CONFIDENCE,
     MARK_COLOR,
+    NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
     STATUS_HATCH,
     edges,
     is_point_form,
     is_sweep,
+    legend_patterns,
     line_handle,
     line_number_bbox,
     mark_cells,
@@ -66,6 +72,7 @@ _NUMBER_GAP = 0.045
 _RASTER = 400
 _NOT_RUN = STATUS_FLAGS["not_run"]
 _FAILED = STATUS_FLAGS["failed"]
+_NOT_APPLICABLE = STATUS_FLAGS["not_applicable"]
 #: Axis labels of the plane.
 AXIS_LABELS = {
     "omega": r"detuning $\omega$",
@@ -106,9 +113,9 @@ def phase_diagram(
     with ``gamma(line, omega)`` (see :func:`pglsolver.theory.phase_lines`), None computes it. A
     density cube (attribute ``model``) gets :func:`density_lines` and never lines 1–7 (``theory``
     is not used). Failed solves are crossed, points with confidence < LOW_CONFIDENCE faded,
-    provisional ones hatched. A pgle cube with one ω or one γ goes to
-    :func:`pglsolver.figures.sweep.sweep_figure`. Saved to every path in ``out`` (the format
-    from the suffix).
+    provisional ones hatched, not_applicable ones plain light grey. A pgle cube with one ω or
+    one γ goes to :func:`pglsolver.figures.sweep.sweep_figure`. Saved to every path in ``out``
+    (the format from the suffix).
     """
     model = ds.attrs.get("model")
     x, y = plane_axes(ds)
@@ -237,7 +244,7 @@ def _draw_cells(
     ax.pcolormesh(oe, ge, pat, cmap=cmap, norm=norm, edgecolors="0.6", linewidth=0.3)
     status = sub["status"].transpose(y, x).values
     conf = _confidence(sub, (y, x))
-    return set(np.unique(pat).tolist()), mark_cells(ax, oe, ge, status, conf, (om, ga))
+    return legend_patterns(pat, status), mark_cells(ax, oe, ge, status, conf, (om, ga))
 
 
 def _confidence(sub: xr.Dataset, dims: tuple[str, ...]) -> np.ndarray:
@@ -259,25 +266,29 @@ def _draw_points(
     pat, st = sub["pattern"].values[keep].astype(int), st[keep]
     conf = np.nan_to_num(sub["confidence"].values[keep].astype(float), nan=1.0) \
         if "confidence" in sub else np.ones(om.size)  # fmt: skip
-    classed = st != _FAILED
-    marks: set[str] = {"failed"} if (~classed).any() else set()
+    na = st == _NOT_APPLICABLE  # plain light-grey cells, no marker
+    classed = (st != _FAILED) & ~na
+    marks: set[str] = {"failed"} if (~classed & ~na).any() else set()
+    marks |= {"not_applicable"} if na.any() else set()
     scale = np.array([max(xlim[1] - xlim[0], 1e-12), max(ylim[1] - ylim[0], 1e-12)])
-    if classed.any():
+    cells = classed | na
+    if cells.any():
         x = np.linspace(*xlim, _RASTER)
         y = np.linspace(*ylim, _RASTER)
         X, Y = np.meshgrid(x, y)
-        pts = np.column_stack([om[classed], ga[classed]]) / scale
+        pts = np.column_stack([om[cells], ga[cells]]) / scale
         _, idx = cKDTree(pts).query(np.column_stack([X.ravel(), Y.ravel()]) / scale)
         idx = idx.reshape(X.shape)
         colors = {c: to_rgba(PATTERN_COLORS[n]) for n, c in PATTERN_FLAGS.items()}
-        rgba = np.array([colors[c] for c in pat[classed]])
-        faded = conf[classed] < LOW_CONFIDENCE
+        rgba = np.array([colors[c] for c in pat[cells]])
+        faded = (conf[cells] < LOW_CONFIDENCE) & ~na[cells]
         rgba[faded, :3] = (1 - FADE) * rgba[faded, :3] + FADE
+        rgba[na[cells]] = to_rgba(NOT_APPLICABLE_COLOR)
         ax.imshow(rgba[idx], origin="lower", extent=(*xlim, *ylim), aspect="auto",
                   interpolation="nearest")  # fmt: skip
         marks |= {"low_confidence"} if faded.any() else set()
         for name, hatch in STATUS_HATCH.items():
-            mask = (st[classed] == STATUS_FLAGS[name])[idx]
+            mask = (st[cells] == STATUS_FLAGS[name])[idx]
             if mask.any():
                 ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none",
                             hatches=[hatch])  # fmt: skip
@@ -286,7 +297,8 @@ def _draw_points(
     ax.scatter(om[ok], ga[ok], s=12, c=MARK_COLOR, zorder=3)
     other = classed & ~ok
     ax.scatter(om[other], ga[other], s=16, facecolors="w", edgecolors=MARK_COLOR, zorder=3)
-    ax.plot(om[~classed], ga[~classed], "kx", ms=8, mew=1.5, zorder=3)
+    failed = ~classed & ~na
+    ax.plot(om[failed], ga[failed], "kx", ms=8, mew=1.5, zorder=3)
     return set(pat[classed].tolist()), marks
 
 

@@ -31,6 +31,7 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures.style import (
+    NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
     figure_axes,
     is_point_form,
@@ -65,7 +66,7 @@ _NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
             "rho0": "ρ0"}  # fmt: skip
 #: Statuses without a final state to draw (the tile is grey).
-_NO_STATE = (STATUS_FLAGS["not_run"], STATUS_FLAGS["failed"])
+_NO_STATE = (STATUS_FLAGS["not_run"], STATUS_FLAGS["failed"], STATUS_FLAGS["not_applicable"])
 
 
 def _tile_title(p: xr.Dataset, coords: str) -> str:
@@ -155,7 +156,7 @@ def _thin(ds: xr.Dataset) -> tuple[xr.Dataset, str]:
             # a stride that divides n - 1 keeps the last value too, if one is not much larger
             k = next((j for j in range(k, 2 * k) if (n - 1) % j == 0), k)
             keep[axis] = slice(0, None, k)
-            nth = f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10 if k > 20 else k, 'th')}"
+            nth = f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10 if k > 20 else k, 'th') }"
             notes.append(f"every {nth} {_SYMBOLS.get(axis, axis)}")
     if not keep:
         return ds, ""
@@ -182,6 +183,8 @@ def _draw_tile(
             title += f" ±{own:.2g}"
         else:
             shared = im
+    elif int(p["status"]) == STATUS_FLAGS["not_applicable"]:
+        ax.set_facecolor(NOT_APPLICABLE_COLOR)  # its start does not exist here (s <= 1)
     else:
         ax.set_facecolor(PATTERN_COLORS["not_run"])
     ax.set_title(title, fontsize=5.5, pad=1.5)

@@ -80,6 +80,10 @@ STATUS_LABELS: dict[str, str] = {
 }
 #: Colour of hatches and open markers.
 MARK_COLOR = "0.15"
+#: Fill of a ``not_applicable`` cell (its start does not exist there, s ≤ 1): a plain light
+#: grey, lighter than ``not_run``'s, no mark; and its legend entry.
+NOT_APPLICABLE_COLOR = "#efefef"
+NOT_APPLICABLE_LABEL = "no start state (s ≤ 1)"
 
 
 def edges(c: np.ndarray) -> np.ndarray:
@@ -177,13 +181,19 @@ def mark_cells(
     confidence: np.ndarray,
     centres: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> set[str]:
-    """Fade the low-confidence cells, hatch the provisional / not converged ones and cross the
-    failed ones (at ``centres`` = the points' (x, y), else mid-cell) of a
-    (len(ye) − 1, len(xe) − 1) grid; returns the marks drawn (legend keys)."""
+    """Fade the low-confidence cells, hatch the provisional / not converged ones, cross the
+    failed ones (at ``centres`` = the points' (x, y), else mid-cell) and fill the
+    not_applicable ones plain :data:`NOT_APPLICABLE_COLOR` of a (len(ye) − 1, len(xe) − 1)
+    grid; returns the marks drawn (legend keys)."""
     marks: set[str] = set()
     conf = np.nan_to_num(np.asarray(confidence, float), nan=1.0)
     for (i, j), st in np.ndenumerate(np.asarray(status)):
         xy, w, h = (xe[j], ye[i]), xe[j + 1] - xe[j], ye[i + 1] - ye[i]
+        if st == STATUS_FLAGS["not_applicable"]:
+            ax.add_patch(Rectangle(xy, w, h, fc=NOT_APPLICABLE_COLOR, ec="0.6", lw=0.3,
+                                   zorder=1.5))  # fmt: skip
+            marks.add("not_applicable")
+            continue
         if conf[i, j] < LOW_CONFIDENCE and st != STATUS_FLAGS["failed"]:
             ax.add_patch(Rectangle(xy, w, h, fc=(1, 1, 1, FADE), ec="none", zorder=1.5))
             marks.add("low_confidence")
@@ -211,7 +221,16 @@ def mark_handles(marks: set[str]) -> list[Any]:
             out.append(Patch(fc="w", ec=MARK_COLOR, hatch=hatch, label=STATUS_LABELS[name]))
     if "failed" in marks:
         out.append(plt.Line2D([], [], color="k", marker="x", ls="", label="failed solve"))
+    if "not_applicable" in marks:
+        out.append(Patch(fc=NOT_APPLICABLE_COLOR, ec="0.5", label=NOT_APPLICABLE_LABEL))
     return out
+
+
+def legend_patterns(pattern: np.ndarray, status: np.ndarray) -> set[int]:
+    """The pattern codes of the legend: those of the cells, less the ``not_run`` of
+    not_applicable cells (they have their own entry, :func:`mark_handles`)."""
+    shown = np.asarray(status) != STATUS_FLAGS["not_applicable"]
+    return set(np.unique(np.asarray(pattern)[shown]).tolist())
 
 
 def status_names(status: np.ndarray) -> np.ndarray:

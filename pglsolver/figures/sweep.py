@@ -28,6 +28,7 @@ from pglsolver.figures.style import (
     LINE_NAMES,
     LINE_STYLES,
     edges,
+    legend_patterns,
     line_handle,
     line_number_bbox,
     mark_cells,
@@ -134,7 +135,7 @@ def sweep_figure(
         top.axhline(0.0, color="0.6", lw=0.6)
     span = (float(ds[x_axis].min()), float(ds[x_axis].max()))
     shown = draw_theory((top, band), x_axis, span, {**fixed, **(rows[0] if rows else {})}, theory)
-    handles = pattern_handles(set(np.unique(pat).tolist())) + mark_handles(marks)
+    handles = pattern_handles(legend_patterns(pat, status)) + mark_handles(marks)
     handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in shown]
     if len(rows) > 1:
         top.legend(fontsize="small", title=", ".join(rows_axes), title_fontsize="small")

@@ -2,7 +2,10 @@
 
 All return the state X of shape (ncomp, Ny, Nx) in the model's real components. The flat states
 of eq1 are ψ = ±√(s−1) e^{iθ} with s² = γ² − ω² and θ = ½ atan2(ω, s)
-(:func:`pglsolver.theory.linear.flat_state`).
+(:func:`pglsolver.theory.linear.flat_state`). Where s ≤ 1 there are none: the starts built
+from them (``flat``, ``interface``, ``spot``; ``hexagons`` take their phase θ) raise
+:class:`~pglsolver.errors.InapplicableStart` (a study's point is then ``not_applicable``, not
+failed); ``noise`` exists everywhere.
 """
 
 from __future__ import annotations
@@ -11,7 +14,7 @@ import math
 
 import numpy as np
 
-from pglsolver.errors import ParameterError
+from pglsolver.errors import InapplicableStart, ParameterError
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import InitSpec, RunSpec
@@ -22,8 +25,10 @@ from pglsolver.theory.linear import flat_growth_rate, flat_state, trivial_growth
 def locked_frame(spec: RunSpec) -> tuple[float, float]:
     """(R, θ) of the flat states ψ = ±R e^{iθ} of the run's model (eq1); SH has A = ±1, θ = 0.
 
-    :class:`ParameterError` naming ``gamma`` where s ≤ 1 (no flat states), with the message of
-    :func:`pglsolver.theory.linear.flat_state`.
+    :class:`~pglsolver.errors.InapplicableStart` (a :class:`ParameterError`) naming ``gamma``
+    where s ≤ 1 (no flat states), with the message of :func:`pglsolver.theory.linear.flat_state`:
+    the starts built from them (``flat``, ``interface``, ``spot``, ``hexagons``) do not exist
+    there.
     """
     if spec.model == "sh":
         return 1.0, 0.0
@@ -32,7 +37,7 @@ def locked_frame(spec: RunSpec) -> tuple[float, float]:
         return flat_state(p.omega, p.gamma)
     except TheoryError as exc:
         reason = str(exc).removeprefix(f"gamma={p.gamma!r}: ")
-        raise ParameterError("gamma", p.gamma, reason) from None
+        raise InapplicableStart("gamma", p.gamma, reason) from None
 
 
 def _compose(spec: RunSpec, grid: Grid, A: np.ndarray) -> np.ndarray:

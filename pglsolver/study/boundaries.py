@@ -2,7 +2,8 @@
 
 On every line of constant ω (and b, q, Φ, init, seed, and sweep in a hysteresis cube) the
 solved points are walked upward in γ (:func:`pglsolver.study.refine.boundary_edges`: consecutive
-solved points, no edge across a failed one). At each change of class the table gives the γ of
+solved points, no edge across a failed or a not_applicable one: a point whose start does not
+exist, s ≤ 1, is no class and bounds none). At each change of class the table gives the γ of
 the last point of one class (``gamma_lo``) and of the first point of the next (``gamma_hi``),
 the class pair, and the theory line k = 1–7 of Fig. phase (:func:`pglsolver.theory.phase_lines`)
 whose γ_k(ω, b) lies nearest the midpoint of the two, with γ_k, the distance

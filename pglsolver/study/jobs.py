@@ -25,10 +25,11 @@ import xarray as xr
 
 from pglsolver import __version__
 from pglsolver.analysis.patterns import flag_attrs, pattern_code
-from pglsolver.errors import PglError
+from pglsolver.errors import InapplicableStart, PglError
 from pglsolver.io import (
     CONVENTIONS,
     LABEL_ENCODING,
+    RECORD_STATUSES,
     clean_attrs,
     drift_record,
     failure_record,
@@ -47,8 +48,11 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
 
     A blow-up, bad parameters or another :class:`~pglsolver.errors.PglError` (or a floating
     point error) does not raise: ``out`` then holds a failure record (attributes
-    ``status="failed"``, ``failure_reason``), so the workflow sees its output and goes on.
-    Returns ``{"status", "t_reached", "wall_time"}`` (plus ``failure_reason`` on failure).
+    ``status="failed"``, ``failure_reason``), so the workflow sees its output and goes on. A
+    start that does not exist at the point (:class:`~pglsolver.errors.InapplicableStart`: a
+    start built from the flat states where s ≤ 1) leaves the same record with
+    ``status="not_applicable"``: nothing failed.
+    Returns ``{"status", "t_reached", "wall_time"}`` (plus ``failure_reason`` without a state).
     """
     from pglsolver.numerics.params import RunSpec
     from pglsolver.numerics.solver import run
@@ -65,21 +69,19 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
 
             trackers = trackers_for(spec)
         ds = run(spec, out=out, trackers=trackers)
+    except InapplicableStart as exc:  # nothing failed: the start does not exist here
+        err, status, wall = exc, "not_applicable", time.perf_counter() - t0
+        log.info("not solved: the start does not exist here: %s", exc)
     except (PglError, ArithmeticError) as exc:
-        wall = time.perf_counter() - t0
+        err, status, wall = exc, "failed", time.perf_counter() - t0
         log.warning("solve failed after %.2f s: %s: %s", wall, type(exc).__name__, exc)
-        write_atomic(failure_record(params, exc, wall), out)
-        return {
-            "status": "failed",
-            "t_reached": float("nan"),
-            "wall_time": wall,
-            "failure_reason": str(exc),
-        }
-    info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
-    log.info(
-        "solve %s: t_reached=%s wall_time=%s", info["status"], info["t_reached"], info["wall_time"]
-    )
-    return info
+    else:
+        info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
+        log.info("solve %s: t_reached=%s wall_time=%s", *info.values())
+        return info
+    write_atomic(failure_record(params, err, wall, status=status), out)
+    return {"status": status, "t_reached": float("nan"), "wall_time": wall,
+            "failure_reason": str(err)}  # fmt: skip
 
 
 def solve_batch(
@@ -114,12 +116,15 @@ def classify_point(
 ) -> str:
     """Classify a state file into the label file ``out``; returns the pattern name.
 
-    A failure record gets a ``not_run`` label without calling the classifier.
+    A failure record (``failed`` or ``not_applicable``) gets a ``not_run`` label with its
+    status and reason without calling the classifier.
     """
     remove_stale_temporaries(out)
     st = read_status(state)
-    if st["status"] == "failed":
-        label = not_run_label(st["failure_reason"], pattern_code("not_run"), flag_attrs())
+    if st["status"] in RECORD_STATUSES:
+        label = not_run_label(
+            st["failure_reason"], pattern_code("not_run"), flag_attrs(), status=st["status"]
+        )
         write_atomic(label, out, encoding=LABEL_ENCODING)
         return "not_run"
     from pglsolver.analysis.classify import ClassifierSettings, classify_file
@@ -153,7 +158,7 @@ def drift_point(state: str | os.PathLike, out: str | os.PathLike) -> float:
     reason = ""
     v = se = float("nan")
     st = read_status(state)
-    if st["status"] == "failed":
+    if st["status"] in RECORD_STATUSES:
         reason = f"no run: {st['failure_reason']}"
     else:
         try:

@@ -24,7 +24,7 @@ import pandas as pd
 
 from pglsolver import NUMERICS_VERSION
 from pglsolver.errors import ParameterError, PglError, VersionError
-from pglsolver.io import STATE_FILE
+from pglsolver.io import RECORD_STATUSES, STATE_FILE
 from pglsolver.study.points import AXES, point_paths
 
 log = logging.getLogger(__name__)
@@ -148,7 +148,7 @@ def unlisted_states(points: pd.DataFrame, runs_dir: str | os.PathLike) -> list[P
             continue
         try:
             with netCDF4.Dataset(state, "r") as nc:
-                failed = "status" in nc.ncattrs() and nc.getncattr("status") == "failed"
+                failed = "status" in nc.ncattrs() and nc.getncattr("status") in RECORD_STATUSES
         except OSError:
             failed = True  # unreadable: nothing to keep
         if not failed:

@@ -37,12 +37,14 @@ def solved_path(out: str | os.PathLike, params: Mapping[str, Any]) -> Path:
 
 
 def _complete_solve(path: Path) -> bool:
-    """Whether ``path`` is a readable run file of a finished (not failed) solve."""
+    """Whether ``path`` is a readable run file of a finished (not failed) solve, or the record
+    of a point whose start does not exist (``not_applicable``: solving it again gives the same)."""
     import netCDF4
 
     try:
         with netCDF4.Dataset(path, "r") as nc:
-            return "psi_re" in nc.variables and nc.getncattr("status") != "failed"
+            status = nc.getncattr("status")
+            return status == "not_applicable" or ("psi_re" in nc.variables and status != "failed")
     except (OSError, RuntimeError, AttributeError):
         return False
 

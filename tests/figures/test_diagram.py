@@ -3,22 +3,28 @@
 import numpy as np
 import pytest
 import xarray as xr
-from matplotlib.colors import to_hex
+from matplotlib.colors import to_hex, to_rgba
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures import PATTERN_COLORS, gallery, hysteresis_plot, phase_diagram
-from pglsolver.figures.style import edges, panels, pattern_cmap
+from pglsolver.figures.style import (
+    NOT_APPLICABLE_COLOR,
+    NOT_APPLICABLE_LABEL,
+    edges,
+    panels,
+    pattern_cmap,
+)
 from pglsolver.io import STATUS_FLAGS
 
 OMEGA = [0.5, 1.0, 2.0]
 GAMMA = [1.0, 2.0]
 
 
-def cube(b=(4.0,), sweep=None) -> xr.Dataset:
+def cube(b=(4.0,), sweep=None, init=("noise",)) -> xr.Dataset:
     """Stripes everywhere but hexagons at (ω, γ) = (2, 2); the point (0.5, 1) failed."""
     extra = {"sweep": sweep} if sweep else {}
     coords = {"omega": OMEGA, "gamma": GAMMA, "b": list(b), "q": [0.0], "Phi": [0.0],
-              "init": ["noise"], "seed": [1], **extra}  # fmt: skip
+              "init": list(init), "seed": [1], **extra}  # fmt: skip
     shape = tuple(len(v) for v in coords.values())
     dims = tuple(coords)
     pat = np.full(shape, PATTERN_FLAGS["stripes"], np.int8)
@@ -44,6 +50,101 @@ def test_edges_halfway_between_centres_and_clipped_to_the_range():
 def test_panels_one_per_b():
     sels = panels(cube(b=(2.0, 4.0)))
     assert [float(s["b"]) for s in sels] == [2.0, 4.0]
+
+
+@pytest.fixture(scope="module")
+def lines():
+    """Lines 1–3 at b = 4 (no line 7: the figures below are about cells, not lines)."""
+    from pglsolver.theory.lines import phase_lines
+
+    return {4.0: phase_lines(np.linspace(0.5, 2.0, 7), 4.0, lines=(1, 2, 3))}
+
+
+def test_panels_one_per_init_side_by_side(tmp_path, lines):
+    """A study from two starts (init: [noise, interface]) draws two panels in one row, each
+    titled with its init; one init draws one panel whose title names none."""
+    ds = cube(init=("noise", "interface"))
+    sels = panels(ds)
+    assert [s["init"] for s in sels] == ["noise", "interface"]
+    assert all(float(s["b"]) == 4.0 for s in sels)
+    fig = phase_diagram(ds, tmp_path / "pd.png", theory=lines)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in axes] == ["b = 4, init = noise", "b = 4, init = interface"]
+    (x0, y0, _, h0), (x1, y1, _, h1) = (ax.get_position().bounds for ax in axes)
+    assert x1 > x0
+    assert y1 == pytest.approx(y0)
+    assert h1 == pytest.approx(h0)
+    one = phase_diagram(cube(), tmp_path / "one.png", theory=lines)
+    assert one.axes[0].get_title() == "b = 4"
+
+
+def na_cube() -> xr.Dataset:
+    """Two starts; the interface start does not exist at γ = 1 (not_applicable, pattern
+    not_run), every other point is solved (stripes, hexagons at (2, 2))."""
+    ds = cube(init=("noise", "interface"))
+    ds["status"][:] = STATUS_FLAGS["ok"]
+    ds["pattern"].loc[{"omega": 0.5, "gamma": 1.0}] = PATTERN_FLAGS["stripes"]
+    na = {"gamma": 1.0, "init": "interface"}
+    ds["status"].loc[na] = STATUS_FLAGS["not_applicable"]
+    ds["pattern"].loc[na] = PATTERN_FLAGS["not_run"]
+    return ds
+
+
+def _legend(fig) -> set[str]:
+    return {t.get_text() for t in fig.legends[0].get_texts()}
+
+
+def test_not_applicable_cells_are_plain_light_grey(tmp_path, lines):
+    """Plain cells of NOT_APPLICABLE_COLOR (one per not_applicable point, none in the noise
+    panel), no cross, one legend entry; no "not run" or "failed" entry for them."""
+    fig = phase_diagram(na_cube(), tmp_path / "pd.png", theory=lines)
+    noise, iface = fig.axes[:2]
+    grey = to_rgba(NOT_APPLICABLE_COLOR)
+
+    def grey_cells(ax):
+        return [p for p in ax.patches if p.get_facecolor() == grey]
+
+    assert grey_cells(noise) == []
+    cells = grey_cells(iface)
+    assert sorted(p.get_x() for p in cells) == [0.5, 0.75, 1.5]  # the γ = 1 row's cells
+    assert {p.get_y() for p in cells} == {1.0}
+    assert not [ln for ax in fig.axes for ln in ax.lines if ln.get_marker() == "x"]
+    labels = _legend(fig)
+    assert NOT_APPLICABLE_LABEL in labels
+    assert not {"not run", "failed solve"} & labels
+    assert {"stripes", "hexagons"} <= labels
+
+
+def test_not_applicable_points_of_a_point_form(tmp_path, lines):
+    """The Voronoi form: not_applicable points get light-grey cells, no marker of any kind."""
+    from pglsolver.study.cube import point_form
+
+    ds = na_cube()
+    pts = point_form(ds.assign_attrs(model="pgle"))
+    fig = phase_diagram(pts, tmp_path / "pts.png", theory=lines)
+    iface = fig.axes[1]
+    img = iface.images[0].get_array()
+    grey = np.array(to_rgba(NOT_APPLICABLE_COLOR))
+    assert np.isclose(img[2, :], grey).all(axis=-1).any()  # bottom rows: γ = 1
+    assert not np.isclose(img[-2, :], grey).all(axis=-1).any()  # top rows: γ = 2
+    marked = sum(len(c.get_offsets()) for c in iface.collections if len(c.get_offsets()))
+    assert marked == 3  # the three solved points of the panel (γ = 2)
+    assert not [ln for ln in iface.lines if ln.get_marker() == "x" and len(ln.get_xdata())]
+    assert NOT_APPLICABLE_LABEL in _legend(fig)
+    assert "failed solve" not in _legend(fig)
+
+
+def test_gallery_draws_not_applicable_tiles_grey(tmp_path):
+    ds = na_cube()
+    field = np.ones((*ds["pattern"].shape, 4, 4))
+    field[ds["status"].values == STATUS_FLAGS["not_applicable"]] = np.nan
+    ds["psi_re"] = ((*ds["pattern"].dims, "y", "x"), field)
+    fig = gallery(ds, tmp_path / "g.png")
+    axes = [ax for sf in fig.subfigs for ax in sf.axes if ax.get_title()]
+    na = [ax for ax in axes if ax.get_title().endswith("not applicable")]
+    assert len(na) == 3
+    assert not any(ax.images for ax in na)
+    assert all(to_hex(ax.get_facecolor()) == NOT_APPLICABLE_COLOR for ax in na)
 
 
 def test_pattern_cmap_colours_each_code():

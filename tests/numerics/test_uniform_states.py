@@ -6,7 +6,9 @@ import math
 import numpy as np
 import pytest
 
-from pglsolver.errors import ParameterError
+from pglsolver.errors import InapplicableStart, ParameterError
+from pglsolver.numerics.grid import Grid
+from pglsolver.numerics.initial import make_initial
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.solver import run
 
@@ -22,6 +24,23 @@ def test_no_flat_states_is_a_parameter_error():
         run(spec)
     assert e.value.field == "gamma"
     assert str(e.value).startswith("gamma=1.2: no flat states: s = ")
+
+
+@pytest.mark.parametrize("kind", ["flat", "interface", "spot", "hexagons"])
+def test_starts_from_the_flat_states_do_not_exist_below_s_1(kind):
+    """s = sqrt(1.2^2 - 1) = 0.66 <= 1: the starts built from the flat states (hexagons take
+    their phase) are not applicable there (InapplicableStart, still a ParameterError naming
+    gamma and s); noise is built, and at s > 1 every kind is."""
+    d = dict(omega=1.0, gamma=1.2, b=4, L=40, N=16, dt=0.1, t_end=1, stepper="split")
+    spec = RunSpec.from_dict({**d, "init": kind})
+    with pytest.raises(InapplicableStart, match=r"gamma=1\.2: .*s = sqrt\(gamma\^2") as e:
+        make_initial(spec, Grid(spec.domain))
+    assert isinstance(e.value, ParameterError)
+    assert e.value.field == "gamma"
+    spec = RunSpec.from_dict({**d, "init": "noise"})
+    assert np.isfinite(make_initial(spec, Grid(spec.domain))).all()
+    spec = RunSpec.from_dict({**d, "gamma": 2.5, "init": kind})  # s = 2.29
+    assert np.isfinite(make_initial(spec, Grid(spec.domain))).all()
 
 
 @pytest.mark.parametrize(("omega", "gamma", "b"), CASES)

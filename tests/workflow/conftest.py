@@ -17,7 +17,8 @@ SNAKEFILE = ROOT / "Snakefile"
 SNAKEMAKE = str(Path(sys.executable).with_name("snakemake"))
 
 #: 2 x 2 points from flat initial states, N = 16, t_end = 5: seconds in all. At omega=1,
-#: gamma=1.2 there is no flat state (s < 1), so that point's solve fails with ParameterError.
+#: gamma=1.2 there is no flat state (s < 1), so that point's start does not exist: its solve
+#: leaves a ``not_applicable`` record (InapplicableStart).
 TINY: dict = {
     "study": "tiny",
     "grid": {"omega": [0.5, 1.0], "gamma": [1.2, 2.5], "init": ["flat"], "seed": [1]},

@@ -16,7 +16,16 @@ from pathlib import Path
 import pytest
 import xarray as xr
 
-from pglsolver.io import LABEL_FILE, SOLVED_STATUSES, STATE_FILE, STATUS_FLAGS, read_status
+from pglsolver.errors import BlowUpError
+from pglsolver.io import (
+    LABEL_FILE,
+    SOLVED_STATUSES,
+    STATE_FILE,
+    STATUS_FLAGS,
+    failure_record,
+    read_status,
+    write_atomic,
+)
 
 from .conftest import (
     SNAKEFILE,
@@ -106,10 +115,16 @@ def test_a_dropped_refinement_fragment_is_refused(tiny_copy):
 def test_retry_fills_holes_and_retries_failed_points(tiny_copy):
     cfg = write_config(tiny_copy / "tiny.yaml", TINY)
     states = sorted(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
-    failed = [p for p in states if "omega~1.0/gamma~1.2" in str(p)]
-    hole = next(p for p in states if p not in failed)
+    inapplicable = [p for p in states if "omega~1.0/gamma~1.2" in str(p)]
+    solved = [p for p in states if p not in inapplicable]
+    failed, hole = solved[:1], solved[1]
+    with xr.open_dataset(failed[0]) as ds:  # as a blow-up would leave it
+        params = {k: v for k, v in ds.attrs.items() if k not in ("status", "history")}
+    when = failed[0].stat().st_mtime_ns  # the record is as old as the solve that left it
+    write_atomic(failure_record(params, BlowUpError("blew up (test)"), 0.0), failed[0])
+    os.utime(failed[0], ns=(when, when))
     hole.unlink()
-    others = [p for p in states if p not in failed and p != hole]
+    others = [p for p in states if p not in failed and p != hole]  # incl. the not_applicable
     kept = file_ids(others)
     proc = run_snakemake(tiny_copy, cfg, "-n")  # Snakemake alone does nothing, but says so
     assert "Nothing to be done" in proc.stdout
@@ -117,7 +132,8 @@ def test_retry_fills_holes_and_retries_failed_points(tiny_copy):
     record = file_ids(failed)
     proc = pgl_retry(tiny_copy, cfg)
     assert proc.returncode == 0, proc.stdout[-3000:]
-    assert "1 failed (retried), 1 without a state file" in proc.stdout
+    assert "1 failed (retried), 1 without a state file" in proc.stdout, proc.stdout[-3000:]
+    assert "1 not applicable" in proc.stdout, proc.stdout[-3000:]
     assert hole.is_file()
     assert file_ids(failed) != record
     assert file_ids(others) == kept  # finished points untouched

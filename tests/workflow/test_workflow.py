@@ -82,10 +82,10 @@ def test_labels_agree_with_the_classifier(tiny_study, tmp_path):
     assert checked == 3
 
 
-def test_failed_point_is_marked_and_others_are_kept(tiny_study):
+def test_point_without_start_is_marked_and_others_are_kept(tiny_study):
     with pglsolver.open_cube(_cube(tiny_study)) as ds:
         bad = ds.sel(FAILING_POINT).squeeze()
-        assert int(bad["status"]) == STATUS_FLAGS["failed"]
+        assert int(bad["status"]) == STATUS_FLAGS["not_applicable"]
         assert int(bad["pattern"]) == PATTERN_FLAGS["not_run"]
         assert "no flat states" in str(bad["failure_reason"].values)
         assert np.isnan(bad["psi_re"].values).all()
@@ -94,8 +94,8 @@ def test_failed_point_is_marked_and_others_are_kept(tiny_study):
     # the failure record stands in for state.nc, so Snakemake saw the output
     rec = next(_runs(tiny_study).glob(f"omega~1.0/gamma~1.2/**/{STATE_FILE}"))
     with xr.open_dataset(rec) as r:
-        assert r.attrs["status"] == "failed"
-        assert r.attrs["failure_type"] == "ParameterError"
+        assert r.attrs["status"] == "not_applicable"
+        assert r.attrs["failure_type"] == "InapplicableStart"
 
 
 def test_cube_passes_cf_checker(tiny_study, tmp_path):
@@ -172,8 +172,9 @@ def test_queries(tiny_study):
             query(ds, {"omega": 0.6})
         with pytest.raises(QueryError, match=r"outside the cube's range \[0.5, 1\]"):
             query(ds, {"omega": 3.0}, nearest=True)
-        failed = query(ds, status="failed")
-        assert failed[["omega", "gamma"]].values.tolist() == [[1.0, 1.2]]
+        inapplicable = query(ds, status="not_applicable")
+        assert inapplicable[["omega", "gamma"]].values.tolist() == [[1.0, 1.2]]
+        assert len(query(ds, status="failed")) == 0
         some = one["pattern"].iloc[0]
         by_class = query(ds, pattern=some)
         assert (by_class["pattern"] == some).all()
@@ -187,7 +188,8 @@ def test_query_cli(tiny_study):
                           "json"], capture_output=True, text=True, check=True)  # fmt: skip
     rows = json.loads(out.stdout)
     assert [(r["omega"], r["gamma"]) for r in rows] == [(0.5, 1.2)]
-    csv = subprocess.run([*pgl, "query", cube, "--status", "failed", "--format", "csv"],
+    csv = subprocess.run([*pgl, "query", cube, "--status", "not_applicable", "--format",
+                          "csv"],
                          capture_output=True, text=True, check=True)  # fmt: skip
     assert csv.stdout.splitlines()[0].startswith("omega,gamma,b,q,Phi,init,seed,pattern")
     assert len(csv.stdout.splitlines()) == 2
