@@ -18,8 +18,10 @@ except PackageNotFoundError:  # running from a source tree that was not installe
 #: "2": run files carry stop_reason, t_start and the label history (label_time); a run
 #: continued from a run file continues its clock; the label-stability stop. "3": the stop
 #: waits while a shrinking minority phase would vanish before the cap; a continued sweep
-#: point gets the seeded noise (``perturb``).
-NUMERICS_VERSION = "3"
+#: point gets the seeded noise (``perturb``). "4": an interface start's stop also waits for the
+#: walls' transverse modes (λ_max of eq16); a start that needs flat states where s ≤ 1 is
+#: recorded ``not_applicable`` instead of ``failed``.
+NUMERICS_VERSION = "4"
 
 
 #: Lazy top-level names (PEP 562): ``import pglsolver`` stays light (a job imports only what

@@ -20,14 +20,48 @@ transient (|ψ|² changes by e^{2W/τ} ≥ e^20: a pattern rising from below the
 "none" threshold cannot stay "none" over W). Near the lines σ → 0 and W grows without bound:
 critical slowing down, and the cap rightly calls the point provisional. ``label_window`` is a
 floor for points far from any line (it also covers the nonlinear stage, which no linear rate
-describes); q, the non-local term and the interface modes are left out of σ (an interface BVP
-per point costs more than the run).
+describes); q and the non-local term are left out of σ.
+
+An interface start of eq1 (``init: interface``) also has the walls' own modes
+(:func:`interface_rate`): λ_max, the largest growth rate of transverse modulations
+exp(λt + iky) of the straight interface (corrected eq16,
+:func:`pglsolver.theory.interface_stability.transverse_spectrum`) over the wavenumbers the box
+allows along the wall, k = 2πn/Ly, n ≥ 1. Where λ_max > 0 (negative surface tension σ_s,
+coef3: between line 3 and line 7) W becomes max(W, ``label_window_factor``/λ_max): the walls'
+undulation must have grown by e^10 before their label is trusted (without it such points
+stopped as "interface" at t ≈ 50, long before the decorated interface and the labyrinth of
+Fig. interf_fig). Near line 7 λ_max → 0+ and W → ∞: the cap calls the point provisional. A
+decaying wall mode (λ_max < 0, above line 7, only ~ −1e-3 there: λ ≈ −σ_s k², coef3) changes
+no label and leaves W alone. Where the interface cannot be computed (Newton fails just above
+line 3, where the flat state barely decays in space) the walls' time scale is unknown: W = ∞,
+so the run goes to its cap and is ``provisional``, and the run file says why
+(``interface_rate_failure``; with the flat state's W those runs stopped at t ≈ 50 on transients,
+e.g. "hexagons" below line 5). λ_max changes sign where σ_s does, at line 7
+(:func:`pglsolver.theory.interface_stability.line7`), up to the box's O(k_1²), k_1 = 2π/Ly
+(λ(k) = −σ_s k² + O(k⁴)): measured 0.01 below line 7 in γ at Ly = 100, 0.0025 at Ly = 200.
+
+The search is short, because the instability is long-wave (after eq16: λ > 0 in one band
+|k| < k_c, and at threshold the most unstable k is 0, so line 7 is σ_s = 0; for σ_s > 0 the
+paper finds λ(k) ≤ 0 for all k). Measured at b = 4 (ω = 0.9–3, γ in steps of 0.1 from line 3
+to 0.3 above line 7, Ly = 100, n = 1–32; tests/analysis/test_convergence.py): between lines 3
+and 7 λ(k) rises from k = 0 to one maximum and falls, k_c ≤ 0.57 (n ≤ 9), the maximum at
+n ≤ 7, λ_max ≤ 0.047; above line 7 every λ(k) < 0, the largest at n = 1, below −σ_s k_1²
+(the O(k⁴) term is negative) and within 15 % of it where σ_s ≥ 0.05. So
+:func:`interface_rate` solves no eigenproblem where σ_s ≥ 0 (λ_max is coef3's −σ_s k_1²,
+``interface_growth_method = "coef3"``); elsewhere it computes λ at n = 1, 2, … and stops at the
+first n where λ falls (past the band's maximum), :data:`INTERFACE_K_MAX` capping the search
+(``"eq16"``). Cost (2 shared cores under load): the interface (Newton) 0.02–0.2 s, σ_s ≈ 5 ms,
+one shift-invert eigen-solve per n 0.04–0.15 s; in all 0.03–0.2 s per point above line 7 (an
+interface start there settles at t ≈ 50, a ~0.3 s run), 0.15–0.75 s between lines 3 and 7,
+where the runs now last to the cap (~15 s at N = 128).
 """
 
 from __future__ import annotations
 
+import logging
 import math
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -44,6 +78,8 @@ from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
 from pglsolver.numerics.trackers import OnDiagnostics, RunState, Tracker
 from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
+
+log = logging.getLogger(__name__)
 
 #: The run file's dimension of the label history.
 LABEL_DIM = "label_time"
@@ -85,12 +121,83 @@ def linear_rate(spec: RunSpec) -> float | None:
     return float(np.max(rate))
 
 
-def settle_window(num: Numerics, rate: float | None) -> float:
-    """W = max(label_window, label_window_factor / |σ|) (inf where σ = 0)."""
+#: Largest wavenumber along the walls :func:`interface_rate` searches: about twice the widest
+#: unstable band measured at b = 4 (k_c ≤ 0.57, module docs); the search stops earlier, at the
+#: band's maximum.
+INTERFACE_K_MAX = 1.0
+
+
+@dataclass(frozen=True)
+class InterfaceRate:
+    """The walls' transverse growth rate of an interface start (:func:`interface_rate`).
+
+    ``rate``: λ_max over the box modes, ``mode``: its n (k = 2πn/Ly), ``surface_tension``: σ_s
+    (coef3), ``method``: ``"eq16"`` (eigenvalues) or ``"coef3"`` (−σ_s k_1², where σ_s ≥ 0);
+    NaN, n = 0 and ``method`` "" where not computed, ``failure`` then says why.
+    """
+
+    rate: float
+    surface_tension: float
+    mode: int
+    method: str = ""
+    failure: str = ""
+
+
+def interface_rate(spec: RunSpec) -> InterfaceRate | None:
+    """λ_max of the two straight interfaces of an ``init: interface`` start of eq1 (module docs).
+
+    σ_s of the interface :func:`~pglsolver.theory.interface_profile.interface_fd`
+    (:func:`~pglsolver.theory.interface_stability.surface_tension`, coef3); where σ_s ≥ 0 no
+    wall mode grows and λ_max is coef3's −σ_s k_1² (k_1 = 2π/Ly, no eigen-solve), else λ(k) of
+    :func:`~pglsolver.theory.interface_stability.transverse_spectrum` (eq16) at k = 2πn/Ly for
+    n = 1, 2, … up to the first n where λ falls, n ≤ Ly·INTERFACE_K_MAX/2π and n ≤ Ny/2. None
+    for other models and starts; NaN with the reason where s ≤ 1 or the interface or its
+    spectrum cannot be computed (the window is then infinite: :func:`settle_window`); None
+    too where s ≤ 1 (no flat states: that start does not exist, ``make_initial`` refuses it).
+    """
+    if spec.model != "pgle" or spec.init.kind != "interface":
+        return None
+    if spec.params.gamma**2 - spec.params.omega**2 <= 1:
+        return None
+    from pglsolver.theory import TheoryError
+    from pglsolver.theory.interface_profile import interface_fd
+    from pglsolver.theory.interface_stability import surface_tension, transverse_spectrum
+
+    p, d = spec.params, spec.domain
+    n_max = max(1, min(d.Ny // 2, int(INTERFACE_K_MAX * d.Ly / (2 * math.pi))))
+    k1 = 2 * math.pi / d.Ly
+    try:
+        iface = interface_fd(p.omega, p.gamma, p.b)  # TheoryError where s <= 1
+        sigma_s = surface_tension(iface)
+        if sigma_s >= 0:  # above line 7: lambda = -sigma_s k^2 + O(k^4) falls from k = 0 on
+            return InterfaceRate(-sigma_s * k1 * k1, sigma_s, 1, "coef3")
+        best, mode = -math.inf, 0
+        for n in range(1, n_max + 1):
+            lam = float(transverse_spectrum(n * k1, iface))
+            if lam <= best:
+                break  # past the band's maximum
+            best, mode = lam, n
+    except (TheoryError, RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        reason = f"{type(exc).__name__}: {exc}"
+        log.warning("interface start: no transverse growth rate (%s): runs to its cap", reason)
+        return InterfaceRate(math.nan, math.nan, 0, failure=reason)
+    return InterfaceRate(best, sigma_s, mode, "eq16")
+
+
+def settle_window(num: Numerics, rate: float | None, interface: float | None = None) -> float:
+    """W = max(label_window, label_window_factor / |σ|) (inf where σ = 0), and at least
+    label_window_factor / λ_max where the interfaces' rate ``interface`` = λ_max > 0 (inf where
+    it is NaN: the walls' rate could not be computed)."""
     if rate is None:
-        return num.label_window
-    scale = math.inf if rate == 0 else num.label_window_factor / abs(rate)
-    return max(num.label_window, scale)
+        window = num.label_window
+    else:
+        scale = math.inf if rate == 0 else num.label_window_factor / abs(rate)
+        window = max(num.label_window, scale)
+    if interface is not None and math.isnan(interface):
+        window = math.inf
+    elif interface is not None and interface > 0:
+        window = max(window, num.label_window_factor / interface)
+    return window
 
 
 def _spread_ok(values: list[float], kind: str, tol: float, extra: float = 0.0) -> bool:
@@ -126,7 +233,9 @@ class LabelStability(OnDiagnostics):
         super().__init__(num.steps(num.label_every), num.steps(num.t_end))
         self.tol = num.label_tol
         self.rate = linear_rate(spec)
-        self.window = settle_window(num, self.rate)
+        self.interface = interface_rate(spec)
+        lam = None if self.interface is None else self.interface.rate
+        self.window = settle_window(num, self.rate, lam)
         self.box = (spec.domain.Lx, spec.domain.Ly)
         point = theory_point(spec.to_dict())  # the classifier gets (ω, γ, b) where they apply
         self.point = (
@@ -208,10 +317,23 @@ class LabelStability(OnDiagnostics):
         return {
             "label_window_effective": self.window,
             "linear_rate": math.nan if self.rate is None else self.rate,
+            **_interface_attrs(self.interface),
             "label_settled_at": math.nan if self.settled_at is None else self.settled_at,
             "label_last": pattern_name(codes[-1]) if codes else "",
             "label_wall_time": self.seconds,
         }
+
+
+def _interface_attrs(rate: InterfaceRate | None) -> dict[str, Any]:
+    """Run-file attributes of :func:`interface_rate` (NaN, 0 and "" where not computed)."""
+    r = rate or InterfaceRate(math.nan, math.nan, 0)
+    return {
+        "interface_growth_rate": r.rate,
+        "interface_growth_mode": r.mode,
+        "interface_growth_method": r.method,
+        "interface_surface_tension": r.surface_tension,
+        "interface_rate_failure": r.failure,
+    }
 
 
 def _series_attrs(t: LabelStability) -> dict[str, dict[str, Any]]:
@@ -236,10 +358,13 @@ def trackers_for(spec: RunSpec, settings: ClassifierSettings | None = None) -> l
 
 
 __all__ = [
+    "INTERFACE_K_MAX",
     "LABEL_DIM",
     "NOISE_CLASSES",
     "SETTLE_FEATURES",
+    "InterfaceRate",
     "LabelStability",
+    "interface_rate",
     "linear_rate",
     "settle_window",
     "trackers_for",

@@ -11,7 +11,9 @@ from pglsolver.analysis.convergence import (
     LABEL_DIM,
     SETTLE_FEATURES,
     LabelStability,
+    interface_rate,
     linear_rate,
+    settle_window,
     trackers_for,
 )
 from pglsolver.analysis.features import FEATURE_INFO
@@ -204,3 +206,119 @@ def test_study_config_passes_the_convergence_block():
     assert off_spec.numerics.label_every is None
     with pytest.raises(ParameterError, match=r"convergence\.label_every"):
         load_config({**base, "convergence": {"enabled": True, "label_every": -1}})
+
+
+# --- the interfaces' own transverse modes in the window of an interface start -----------------
+
+#: b = 4, the study's box: an interface start between lines 3 and 7 and one above line 7
+IFACE = dict(b=4.0, L=100.0, N=64, dt=0.1, stepper="split", init="interface", seed=1,
+             t_end=1000.0, label_every=10.0)  # fmt: skip
+
+
+def _spec(**kw):
+    return RunSpec.from_dict({**IFACE, **kw})
+
+
+@pytest.fixture(scope="module")
+def gamma7():
+    """Line 7 (sigma_s = 0) at b = 4, omega = 1.3 and 2.5."""
+    from pglsolver.theory.interface_stability import line7
+
+    return {omega: float(line7(omega, 4.0)) for omega in (1.3, 2.5)}
+
+
+def test_interface_rate_changes_sign_at_line7(gamma7):
+    """lambda_max > 0 below line 7 (sigma_s < 0, coef3), < 0 on and above it; it changes sign
+    within the box's O(k_1^2) of line7(omega, 4) (lambda = -sigma_s k^2 + O(k^4)): within 0.02
+    in gamma at Ly = 100 and within 0.005 at Ly = 200, below the line."""
+    for omega, g7 in gamma7.items():
+        for ly, tol in ((100.0, 0.02), (200.0, 0.005)):
+            below = interface_rate(_spec(omega=omega, gamma=g7 - tol, Ly=ly))
+            on = interface_rate(_spec(omega=omega, gamma=g7 - 1e-4, Ly=ly))  # sigma_s < 0
+            assert (below.method, on.method) == ("eq16", "eq16")
+            assert below.rate > 0 > on.rate, (omega, ly, below, on)
+            assert below.surface_tension < 0
+            assert -1e-3 < on.surface_tension < 0
+
+
+def test_above_line7_no_wall_mode_grows(gamma7):
+    """Above line 7 (sigma_s > 0) every box mode decays, the slowest at n = 1, below coef3's
+    -sigma_s k_1^2 and close to it: what interface_rate records there without an eigen-solve."""
+    from pglsolver.theory.interface_profile import interface_fd
+    from pglsolver.theory.interface_stability import transverse_spectrum
+
+    k = 2 * math.pi * np.arange(1, 17) / 100.0
+    for omega, g7 in gamma7.items():
+        gamma = g7 + 0.3
+        r = interface_rate(_spec(omega=omega, gamma=gamma))
+        assert (r.method, r.mode) == ("coef3", 1)
+        assert r.surface_tension > 0.05
+        assert r.rate == pytest.approx(-r.surface_tension * k[0] ** 2)
+        lam = transverse_spectrum(k, interface_fd(omega, gamma, 4.0))
+        assert (lam < 0).all()
+        assert int(np.argmax(lam)) == 0
+        assert lam[0] < r.rate
+        assert lam[0] == pytest.approx(r.rate, rel=0.15)
+
+
+def test_interface_rate_is_the_maximum_over_the_box_modes():
+    """The search stops past the band's maximum; it finds what all modes n = 1..16 give."""
+    from pglsolver.theory.interface_profile import interface_fd
+    from pglsolver.theory.interface_stability import transverse_spectrum
+
+    r = interface_rate(_spec(omega=2.1, gamma=2.8))
+    lam = transverse_spectrum(2 * math.pi * np.arange(1, 17) / 100.0, interface_fd(2.1, 2.8, 4.0))
+    assert lam.max() > 0.01  # well inside the unstable band
+    assert r.rate == pytest.approx(lam.max(), rel=1e-6)
+    assert r.mode == int(np.argmax(lam)) + 1 > 1
+    assert r.method == "eq16"
+
+
+def test_interface_start_window_is_set_by_the_wall_modes():
+    """Between lines 3 and 7 the window of an interface start is factor/lambda_max (> the noise
+    start's); above line 7 (lambda_max < 0) it is the noise start's; a start without flat
+    states (s <= 1) or another init has no interface rate; where the walls' rate cannot be
+    computed the window is infinite (the run goes to its cap, provisional)."""
+    between = LabelStability(_spec(omega=2.1, gamma=2.9))
+    noise = LabelStability(_spec(omega=2.1, gamma=2.9, init="noise"))
+    lam = between.interface.rate
+    assert lam > 0
+    assert between.window == pytest.approx(max(noise.window, 10.0 / lam))
+    assert between.window >= 10.0 / lam > noise.window
+    attrs = between.run_attrs()
+    assert attrs["interface_growth_rate"] == lam
+    assert attrs["label_window_effective"] == between.window
+    assert attrs["interface_rate_failure"] == ""
+    above = LabelStability(_spec(omega=2.1, gamma=3.5))
+    assert above.interface.rate < 0
+    assert above.run_attrs()["interface_growth_method"] == "coef3"
+    assert above.window == LabelStability(_spec(omega=2.1, gamma=3.5, init="noise")).window
+    assert math.isnan(noise.run_attrs()["interface_growth_rate"])
+    no_flat = LabelStability(_spec(omega=2.1, gamma=2.2))  # s = 0.66
+    assert no_flat.interface is None
+    assert math.isnan(no_flat.run_attrs()["interface_growth_rate"])
+    assert no_flat.window == LabelStability(_spec(omega=2.1, gamma=2.2, init="noise")).window
+    assert settle_window(_spec(omega=2.1, gamma=2.9).numerics, 0.1, math.nan) == math.inf
+
+
+def test_interface_start_is_not_stopped_before_the_wall_instability_grows(monkeypatch):
+    """omega = 2.5, gamma = 3.3 (between lines 3 and 7), L = 40: with the flat state's window
+    alone (W = 50) the run stops as "interface" at t ~ 50; with the walls' rate (lambda_max ~
+    0.02 at n = 2, W ~ 500) it goes on, and the walls decorate before t = 320."""
+    from pglsolver.analysis import convergence
+
+    p = dict(IFACE, omega=2.5, gamma=3.3, L=40.0, N=64, t_end=320.0, label_every=4.0)
+    ds = _run(p)
+    assert ds.attrs["interface_growth_mode"] == 2
+    assert ds.attrs["label_window_effective"] == pytest.approx(
+        10.0 / ds.attrs["interface_growth_rate"]
+    )
+    assert ds.attrs["status"] == "provisional"
+    assert ds.attrs["stop_reason"] == "t_end"
+    codes = ds["label_pattern"].values
+    assert codes[0] == PATTERN_FLAGS["interface"]
+    assert (codes != PATTERN_FLAGS["interface"]).any()  # the instability grew before the cap
+    monkeypatch.setattr(convergence, "interface_rate", lambda spec: None)
+    old = _run(p)  # the window of the flat state alone
+    assert old.attrs["label_last"] == "interface"
+    assert old.attrs["t_reached"] < 100.0
