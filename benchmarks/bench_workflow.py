@@ -19,9 +19,9 @@ Scale mode (issue 14): a grid of ``--scale`` very short runs with ``resources.ba
 
 It prints the DAG build time (median of ``--dry-runs`` ``snakemake -n``), the all-in overhead per
 point ((T_snakemake --cores C - T_loop) / points, the loop doing the same solve, classify and
-merge in one process), the merge on its own (``merge_study`` in a fresh Python: its time and
-the peak RSS of that process, median of ``--merges``) and that ``open_cube`` gives dask arrays
-(time of the call). Target: overhead <= 0.1 s per point.
+merge in one process), the merge on its own (``merge_study`` in a fresh Python: its wall and CPU
+time, CPU ms a point, and the peak RSS of that process, median of ``--merges``) and that
+``open_cube`` gives dask arrays (time of the call). Target: overhead <= 0.1 s per point.
 """
 
 from __future__ import annotations
@@ -154,10 +154,10 @@ from pglsolver.study.config import load_config
 from pglsolver.study.jobs import merge_study
 c = load_config(yaml.safe_load(open("bench.yaml")))
 rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-t1 = time.perf_counter()
+t1, c1 = time.perf_counter(), time.process_time()
 merge_study(c, "merge/cube.nc", points_out="merge/points.nc")
-t2 = time.perf_counter()
-print(json.dumps({"import_s": t1 - t0, "merge_s": t2 - t1,
+t2, c2 = time.perf_counter(), time.process_time()
+print(json.dumps({"import_s": t1 - t0, "merge_s": t2 - t1, "merge_cpu_s": c2 - c1,
                   "rss_before_mb": rss0 / 1024,
                   "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
@@ -179,7 +179,8 @@ print(json.dumps({"dask_import_s": t1 - t0, "open_s": t2 - t1, "pattern_chunks":
 
 def merge_alone(workdir: Path) -> dict:
     """``merge_study`` of the solved study in ``workdir`` in a fresh Python (to merge/): the
-    merge's time, the peak RSS of that process, its wall time all-in (interpreter, imports)."""
+    merge's wall and CPU time, the peak RSS of that process, its wall time all-in (interpreter,
+    imports)."""
     t0 = time.perf_counter()
     out = subprocess.run([sys.executable, "-c", _MERGE], cwd=workdir, check=True,
                          capture_output=True, text=True)  # fmt: skip
@@ -263,7 +264,8 @@ def scale_main(args: argparse.Namespace) -> int:
               f"{r['snakemake_cpu_s']:>6.1f} s {r['overhead_per_point_s']:>18.3f} s "
               f"{r['cpu_overhead_per_point_s']:>6.3f} s   (target <= 0.1)")  # fmt: skip
     m, o = res["merge"], res["open"]
-    print(f"merge alone: {m['merge_s']:.2f} s in merge_study, {m['job_s']:.2f} s all-in, peak RSS "
+    print(f"merge alone: {m['merge_s']:.2f} s in merge_study ({m['merge_cpu_s']:.2f} s CPU, "
+          f"{1e3 * m['merge_cpu_s'] / n:.1f} ms CPU a point), {m['job_s']:.2f} s all-in, peak RSS "
           f"{m['peak_rss_mb']:.0f} MB ({m['rss_before_mb']:.0f} MB after the imports)")  # fmt: skip
     print(f"open_cube: {o['open_s']:.3f} s (dask imported before: {o['dask_import_s']:.2f} s); "
           f"pattern dask-backed: {o['dask']} (chunks {o['pattern_chunks']}); every variable "

@@ -524,3 +524,49 @@ def read_drift(path: str | os.PathLike) -> tuple[float, float, str]:
             float(ds["v_stderr"].values),
             str(ds.attrs.get("drift_reason", "")),
         )
+
+
+# --- fast reads of the few values a merge needs (netCDF4 directly, no xarray Dataset) ---------
+
+#: Attributes xarray's decoding moves out of ``attrs`` of a variable :func:`nc_read` decodes
+#: itself (the others go through xarray).
+_CF_ENCODING_ATTRS = frozenset({"_FillValue", "coordinates"})
+_TIMEDELTA_UNITS = frozenset(
+    {"days", "hours", "minutes", "seconds", "milliseconds", "microseconds", "nanoseconds"}
+)
+
+
+def nc_read(
+    var: Any, index: Any = Ellipsis, *, attrs: bool = True
+) -> tuple[np.ndarray, dict[str, Any] | None]:
+    """Values (``var[index]``) and (``attrs``) attributes of a ``netCDF4.Variable`` exactly as
+    :func:`xarray.open_dataset` decodes them, without building a Dataset (several times faster
+    for the few values of a small file).
+
+    Numbers without scaling or time units take the fast path (a float equal to ``_FillValue``
+    becomes NaN, the encoding attributes are dropped); anything else goes through xarray's own
+    ``decode_cf_variable``.
+    """
+    names = var.ncattrs()
+    var.set_auto_maskandscale(False)
+    raw = np.asarray(var[index])
+    units = str(var.getncattr("units")) if "units" in names else ""
+    plain = (
+        raw.dtype.kind in "fiu"
+        and not {"missing_value", "scale_factor", "add_offset", "_Unsigned"} & set(names)
+        and (raw.dtype.kind == "f" or "_FillValue" not in names)
+        and " since " not in units
+        and units not in _TIMEDELTA_UNITS
+    )
+    if not plain:
+        raw_attrs = {k: var.getncattr(k) for k in names}
+        dims = [f"dim_{i}" for i in range(raw.ndim)]  # decoding is elementwise
+        v = xr.conventions.decode_cf_variable(var.name, xr.Variable(dims, raw, raw_attrs))
+        return np.asarray(v.values), (dict(v.attrs) if attrs else None)
+    if "_FillValue" in names:
+        fill = var.getncattr("_FillValue")
+        if not np.isnan(fill):
+            raw = np.where(raw == fill, np.nan, raw)
+    if not attrs:
+        return raw, None
+    return raw, {k: var.getncattr(k) for k in names if k not in _CF_ENCODING_ATTRS}

@@ -159,37 +159,35 @@ def label_dataset(label: Label, attrs: dict[str, Any]) -> xr.Dataset:
 
     ``attrs`` are the run file's global attributes (parameters), copied into the label file.
     """
-    ds = xr.Dataset()
-    ds["pattern"] = xr.DataArray(np.int8(pattern_code(label.pattern)), attrs=flag_attrs())
-    ds["confidence"] = xr.DataArray(
-        np.float64(label.confidence),
-        attrs={"long_name": "confidence of the pattern label", "units": "1",
-               "valid_range": np.array([0.0, 1.0])},
-    )  # fmt: skip
-    ds["converged"] = xr.DataArray(
-        np.int8(converged(attrs)),
-        attrs={"long_name": "run converged: status attribute of the run file is ok",
-               "flag_values": np.array([0, 1], dtype=np.int8),
-               "flag_meanings": "not_converged converged"},
-    )  # fmt: skip
+    data: dict[str, tuple] = {
+        "pattern": ((), np.int8(pattern_code(label.pattern)), flag_attrs()),
+        "confidence": ((), np.float64(label.confidence),
+                       {"long_name": "confidence of the pattern label", "units": "1",
+                        "valid_range": np.array([0.0, 1.0])}),
+        "converged": ((), np.int8(converged(attrs)),
+                      {"long_name": "run converged: status attribute of the run file is ok",
+                       "flag_values": np.array([0, 1], dtype=np.int8),
+                       "flag_meanings": "not_converged converged"}),
+    }  # fmt: skip
     for name, value in label.features.items():
         long_name, units = FEATURE_INFO.get(name, (name, "1"))
-        ds[f"feature_{name}"] = xr.DataArray(
-            np.float64(value), attrs={"long_name": long_name, "units": units}
-        )
+        data[f"feature_{name}"] = ((), np.float64(value), {"long_name": long_name, "units": units})
     run_attrs = {k: v for k, v in attrs.items() if k not in ("Conventions", "history", "title")}
-    ds.attrs = clean_attrs(
-        {
-            "Conventions": CONVENTIONS,
-            "title": "pattern label of a pglsolver run",
-            "history": history_line("pgl classify"),
-            "label_reason": label.reason,
-            "classifier_version": CLASSIFIER_VERSION,
-            "label_patterns": " ".join(PATTERNS),
-            **{f"run_{k}" if k in ("source",) else k: v for k, v in run_attrs.items()},
-        }
+    # the Dataset in one go: one merge of all variables (~1 ms), not one per variable (~35 ms)
+    return xr.Dataset(
+        data,
+        attrs=clean_attrs(
+            {
+                "Conventions": CONVENTIONS,
+                "title": "pattern label of a pglsolver run",
+                "history": history_line("pgl classify"),
+                "label_reason": label.reason,
+                "classifier_version": CLASSIFIER_VERSION,
+                "label_patterns": " ".join(PATTERNS),
+                **{f"run_{k}" if k in ("source",) else k: v for k, v in run_attrs.items()},
+            }
+        ),
     )
-    return ds
 
 
 def classify_file(
