@@ -15,6 +15,12 @@ agreement. The cheapest setting with agreement >= 98 % is the one to use.
     python benchmarks/bench_resolution.py               # 33 points, every setting, 2 processes
     python benchmarks/bench_resolution.py --per-region 4 --settings ref n128_split_dt0.2
     python benchmarks/bench_resolution.py --report-only       # the table from the saved results
+    python benchmarks/bench_resolution.py --init interface --per-region 4 \
+        --settings ref n128_split_dt0.1_stop --out docs/resolution/interface.jsonl
+
+``--init interface`` starts every point from two straight interfaces instead of noise (the
+second start of paper_b4); only points with flat states (s > 1) are drawn, since elsewhere
+that start does not exist.
 
 Results are kept point by point in ``--out`` (JSON lines), so an interrupted study resumes
 where it stopped; ``--report-only`` prints the markdown table of docs/resolution.md. Costs are
@@ -86,19 +92,24 @@ def region(omega: float, gamma: float, b: float) -> str:
     return REGIONS[3]
 
 
-def sample_points(per_region: int, seed: int = 14) -> list[dict]:
+def sample_points(per_region: int, seed: int = 14, init: str = "noise") -> list[dict]:
     """``per_region`` grid points of paper_b4 from each region, drawn with a fixed seed (a
-    third of that below line 1, where every setting finds ψ → 0)."""
+    third of that below line 1, where every setting finds ψ → 0), started from ``init``
+    (``interface``: only points with flat states, s > 1)."""
     from pglsolver.study.config import grid
 
     cfg = paper_config()
-    pts = grid(cfg).to_dict("records")
+    pts = [p for p in grid(cfg).to_dict("records") if p["init"] == "noise"]  # one per (ω, γ)
+    if init != "noise":
+        pts = [dict(p, init=init) for p in pts if p["gamma"] ** 2 - p["omega"] ** 2 > 1]
     rng = np.random.default_rng(seed)
     by_region: dict[str, list[dict]] = {r: [] for r in REGIONS}
     for p in pts:
         by_region[region(float(p["omega"]), float(p["gamma"]), float(p["b"]))].append(p)
     out = []
     for r in REGIONS:
+        if not by_region[r]:
+            continue
         n = max(1, per_region // 3) if r == REGIONS[0] else per_region
         idx = rng.choice(len(by_region[r]), size=min(n, len(by_region[r])), replace=False)
         out += [dict(by_region[r][i], region=r) for i in sorted(idx)]
@@ -136,6 +147,7 @@ def solve_one(task: tuple[str, dict]) -> dict:
         "setting": name,
         "omega": float(point["omega"]),
         "gamma": float(point["gamma"]),
+        "init": str(point.get("init", "noise")),
         "region": point["region"],
         "pattern": pattern,
         "status": st["status"],
@@ -146,13 +158,15 @@ def solve_one(task: tuple[str, dict]) -> dict:
 
 
 def key(r: dict) -> tuple:
-    return (r["setting"], round(r["omega"], 6), round(r["gamma"], 6))
+    return (r["setting"], round(float(r["omega"]), 6), round(float(r["gamma"]), 6))
 
 
-def load(out: Path) -> dict[tuple, dict]:
+def load(out: Path, init: str = "noise") -> dict[tuple, dict]:
+    """The saved results of start ``init`` (records without ``init`` are noise starts)."""
     if not out.exists():
         return {}
-    return {key(r): r for r in map(json.loads, out.read_text().splitlines()) if r}
+    rows = (r for r in map(json.loads, out.read_text().splitlines()) if r)
+    return {key(r): r for r in rows if r.get("init", "noise") == init}
 
 
 def report(results: dict[tuple, dict], names: list[str]) -> str:
@@ -205,20 +219,16 @@ def main() -> None:
     ap.add_argument(
         "--out", type=Path, default=ROOT / "benchmarks" / "results" / "resolution.jsonl"
     )
+    ap.add_argument("--init", choices=["noise", "interface"], default="noise")
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args()
     names = ["ref", *[n for n in a.settings if n != "ref"]]
     if not a.report_only:
         a.out.parent.mkdir(parents=True, exist_ok=True)
-        done = load(a.out)
-        points = sample_points(a.per_region)
+        done = load(a.out, a.init)
+        points = sample_points(a.per_region, init=a.init)
         # the expensive reference first
-        tasks = [
-            (n, p)
-            for n in names
-            for p in points
-            if (n, round(float(p["omega"]), 6), round(float(p["gamma"]), 6)) not in done
-        ]
+        tasks = [(n, p) for n in names for p in points if key({"setting": n, **p}) not in done]
         print(f"{len(points)} points x {len(names)} settings: {len(tasks)} runs to do "
               f"(load {os.getloadavg()[0]:.2f})", flush=True)  # fmt: skip
         t0 = time.perf_counter()
@@ -229,7 +239,7 @@ def main() -> None:
                 print(f"[{i}/{len(tasks)} {time.perf_counter() - t0:.0f} s] {r['setting']} "
                       f"ω={r['omega']:g} γ={r['gamma']:g}: {r['pattern']} ({r['status']}, "
                       f"t={r['t_reached']:g}, {r['solve_cpu']:.1f} s)", flush=True)  # fmt: skip
-    print(report(load(a.out), names))
+    print(report(load(a.out, a.init), names))
     print(f"\nload {os.getloadavg()[0]:.2f}")
 
 
