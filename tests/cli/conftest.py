@@ -17,28 +17,36 @@ BASE = {
 }
 
 
-@pytest.fixture(scope="session")
-def solved_study(tmp_path_factory) -> Path:
-    """The folder holding ``study.yaml`` and ``results/clitiny/{runs,cube.nc,points.nc}``."""
+def build_study(work: Path, cfg: dict) -> dict[str, dict]:
+    """Write ``cfg`` to ``work/study.yaml`` and solve, classify and merge every point there
+    through the job functions (no Snakemake); each point's solve_point info by its path."""
     from pglsolver.study.config import grid, load_config, run_params, study_dir
     from pglsolver.study.jobs import classify_point, merge_study, solve_point
     from pglsolver.study.points import point_paths
 
-    work = tmp_path_factory.mktemp("cli_study")
-    (work / "study.yaml").write_text(yaml.safe_dump(BASE, sort_keys=False))
+    (work / "study.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     old = Path.cwd()
     os.chdir(work)
     try:
-        cfg = load_config("study.yaml")
-        pts = grid(cfg)
+        loaded = load_config("study.yaml")
+        pts = grid(loaded)
+        infos = {}
         for path, point in zip(point_paths(pts), pts.to_dict("records"), strict=True):
-            d = study_dir(cfg) / "runs" / path
+            d = study_dir(loaded) / "runs" / path
             d.mkdir(parents=True)
-            solve_point(run_params(cfg, point), d / "state.nc")
+            infos[path] = solve_point(run_params(loaded, point), d / "state.nc")
             classify_point(d / "state.nc", d / "label.nc")
-        merge_study(cfg, study_dir(cfg) / "cube.nc", study_dir(cfg) / "points.nc")
+        merge_study(loaded, study_dir(loaded) / "cube.nc", study_dir(loaded) / "points.nc")
     finally:
         os.chdir(old)
+    return infos
+
+
+@pytest.fixture(scope="session")
+def solved_study(tmp_path_factory) -> Path:
+    """The folder holding ``study.yaml`` and ``results/clitiny/{runs,cube.nc,points.nc}``."""
+    work = tmp_path_factory.mktemp("cli_study")
+    build_study(work, BASE)
     return work
 
 

@@ -6,18 +6,17 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 import xarray as xr
-import yaml
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.io import STATE_FILE, STATUS_FLAGS, failure_record, file_kind, read_status
 from pglsolver.study.cube import open_cube
+from tests.cli.conftest import build_study
 
 #: 2 x 2 (omega, gamma) x 2 inits, N = 16, t = 0.5. s <= 1 at gamma = 1.0 (s = 0.87, 0): the
 #: interface start does not exist there, the noise start does; gamma = 2.5 has flat states.
@@ -34,27 +33,9 @@ NA = {"gamma": 1.0, "init": "interface"}
 @pytest.fixture(scope="module")
 def study(tmp_path_factory) -> Path:
     """The folder holding ``study.yaml`` and ``results/natiny/{runs,cube.nc,points.nc}``."""
-    from pglsolver.study.config import grid, load_config, run_params, study_dir
-    from pglsolver.study.jobs import classify_point, merge_study, solve_point
-    from pglsolver.study.points import point_paths
-
     work = tmp_path_factory.mktemp("na_study")
-    (work / "study.yaml").write_text(yaml.safe_dump(TINY, sort_keys=False))
-    old = Path.cwd()
-    os.chdir(work)
-    try:
-        cfg = load_config("study.yaml")
-        pts = grid(cfg)
-        infos = {}
-        for path, point in zip(point_paths(pts), pts.to_dict("records"), strict=True):
-            d = study_dir(cfg) / "runs" / path
-            d.mkdir(parents=True)
-            infos[path] = solve_point(run_params(cfg, point), d / STATE_FILE)
-            classify_point(d / STATE_FILE, d / "label.nc")
-        merge_study(cfg, study_dir(cfg) / "cube.nc", study_dir(cfg) / "points.nc")
-        (work / "infos.json").write_text(json.dumps(infos))
-    finally:
-        os.chdir(old)
+    infos = build_study(work, TINY)
+    (work / "infos.json").write_text(json.dumps(infos))
     return work
 
 
