@@ -103,6 +103,11 @@ NOISE_CLASSES: dict[str, tuple[str, ...]] = {
 }
 
 
+def _has_flat_states(p: Any) -> bool:
+    """Whether eq1 has flat states at the point: s² = γ² − ω² > 1."""
+    return p.gamma**2 - p.omega**2 > 1
+
+
 def linear_rate(spec: RunSpec) -> float | None:
     """σ: the largest linear growth rate of the base state over the box's lattice modes.
 
@@ -116,7 +121,7 @@ def linear_rate(spec: RunSpec) -> float | None:
     mx = 2 * math.pi * np.arange(d.Nx // 2 + 1) / d.Lx
     my = 2 * math.pi * np.arange(d.Ny // 2 + 1) / d.Ly
     k = np.unique(np.hypot(*np.meshgrid(mx, my)))
-    flat = p.gamma**2 - p.omega**2 > 1
+    flat = _has_flat_states(p)
     rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
     return float(np.max(rate))
 
@@ -157,7 +162,7 @@ def interface_rate(spec: RunSpec) -> InterfaceRate | None:
     """
     if spec.model != "pgle" or spec.init.kind != "interface":
         return None
-    if spec.params.gamma**2 - spec.params.omega**2 <= 1:
+    if not _has_flat_states(spec.params):
         return None
     from pglsolver.theory import TheoryError
     from pglsolver.theory.interface_profile import interface_fd

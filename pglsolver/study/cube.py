@@ -44,6 +44,7 @@ from pglsolver.io import (
     DRIFT_ATTRS,
     DRIFT_FILE,
     LABEL_FILE,
+    RECORD_STATUSES,
     STATE_FILE,
     STATUS_FLAGS,
     clean_attrs,
@@ -218,7 +219,7 @@ def _read_point(
         rec.update(run_status(attrs))
         rec["run"] = {n: float(attrs[n]) for n in DERIVED_AXES.values() if n in attrs}
         rec["start"] = start_of(attrs.get("init"))
-        if fields and "psi_re" in nc.variables and rec["status"] != "failed":
+        if fields and "psi_re" in nc.variables and rec["status"] not in RECORD_STATUSES:
             if seen.shape is None:
                 seen.xy = tuple(nc_read(nc[n], attrs=False)[0] for n in ("x", "y"))
                 seen.shape = nc["psi_re"].shape
@@ -232,7 +233,7 @@ def _read_point(
     if rec["status"] not in STATUS_FLAGS:
         rec["failure_reason"] = f"unknown status {rec['status']!r} in {state}"
         rec["status"] = "failed"
-    if rec["status"] != "failed" and label.is_file():
+    if rec["status"] not in RECORD_STATUSES and label.is_file():  # a record's label: not_run
         with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
             rec["pattern"] = pattern_name(int(nc_read(lab["pattern"], attrs=False)[0]))
             rec["confidence"] = float(nc_read(lab["confidence"], attrs=False)[0])
