@@ -29,10 +29,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import xarray as xr
 
 from pglsolver import NUMERICS_VERSION, __version__
+from pglsolver._lazy import lazy_import
 from pglsolver.errors import OutputPathError, RunFileError
+
+xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 CONVENTIONS = "CF-1.10"
 

@@ -27,9 +27,10 @@ import os
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-import xarray as xr
-
+from pglsolver._lazy import lazy_import
 from pglsolver.study import jobs
+
+xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 log = logging.getLogger(__name__)
 

@@ -8,7 +8,9 @@ from pathlib import Path
 from pglsolver.cli.checks import add_allow_large, finite, input_file, output_file, size
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
-from pglsolver.numerics._fft import PLANNERS
+from pglsolver.numerics._fft import PLANNERS, PRECISIONS
+from pglsolver.numerics.kernels import ENV as KERNELS_ENV
+from pglsolver.numerics.kernels import KERNELS
 from pglsolver.numerics.models import MODELS, W_NORMS
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics, RunSpec
 from pglsolver.numerics.solver import run
@@ -45,6 +47,20 @@ FLAGS: list[tuple[str, str, type, str]] = [
         "stepper",
         str,
         f"time stepper: {', '.join(SCHEMES)} (default {DEFAULT_STEPPER}; {_STEPPER_HELP})",
+    ),
+    (
+        "--precision",
+        "precision",
+        str,
+        f"dtype of the fields while stepping: {', '.join(PRECISIONS)} (default "
+        f"{Numerics.precision}; float32 uses single-precision FFTW)",
+    ),
+    (
+        "--kernels",
+        "kernels",
+        str,
+        f"pointwise work: {', '.join(KERNELS)} (default {Numerics.kernels}: compiled with numba "
+        f"where installed, unless {KERNELS_ENV}=numpy; equal to round-off)",
     ),
     ("--diag-every", "diag_every", float, "time between diagnostics samples (default 1)"),
     ("--steady-tol", "steady_tol", float, "stop once ||d_t psi||/||psi|| < tol (default: off)"),
@@ -152,20 +168,21 @@ def main(args: argparse.Namespace) -> int:
         {key: getattr(args, key) for _, key, _, _ in FLAGS if getattr(args, key) is not None}
     )
     spec = check_inputs(args, params)
-    from pglsolver.analysis.convergence import trackers_for  # the classifier: not at import
+    trackers = []
+    if spec.numerics.label_every is not None:
+        # the classifier (and scipy) only for the label-stability stop: start-up of the rest
+        from pglsolver.analysis.convergence import trackers_for
 
+        trackers = trackers_for(spec)
     ds = run(
-        spec,
-        out=args.output,
-        checkpoint=args.checkpoint,
-        progress=args.progress,
-        trackers=trackers_for(spec),
+        spec, out=args.output, checkpoint=args.checkpoint, progress=args.progress, trackers=trackers
     )
     a = ds.attrs
     pars = " ".join(f"{k}={v:g}" for k, v in vars(spec.params).items() if isinstance(v, float))
     print(
         f"{args.output}: {spec.model} {pars} mesh={spec.domain.Nx}x{spec.domain.Ny} "
-        f"{spec.numerics.stepper} dt={spec.numerics.dt:g} t={a['t_reached']:g} "
+        f"{spec.numerics.stepper} {spec.numerics.precision} dt={spec.numerics.dt:g} "
+        f"t={a['t_reached']:g} "
         f"status={a['status']} <|psi|^2>={float(ds['mean_abs2'][-1]):.4g} "
         f"wall={a['wall_time']:.2f}s"
     )

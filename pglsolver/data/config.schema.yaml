@@ -211,6 +211,14 @@ properties:
         description: "time stepper (a scheme of pglsolver.numerics.steppers.SCHEMES)"
       dt: {type: number, exclusiveMinimum: 0, default: 0.1, description: "time step"}
       t_end: {type: number, exclusiveMinimum: 0, default: 300.0, description: "final time (unless steady earlier)"}
+      precision:
+        # enum and default injected from pglsolver.numerics (_fft.PRECISIONS, Numerics.precision)
+        type: string
+        description: "dtype of the fields while stepping: float64, or float32 (single-precision FFTW and fields; changes results beyond round-off, so changing it reruns the solves)"
+      kernels:
+        # enum and default injected from pglsolver.numerics (kernels.KERNELS, Numerics.kernels)
+        type: string
+        description: "pointwise work of the steppers: auto (compiled with numba where installed, unless PGLSOLVER_KERNELS=numpy), numpy (the reference) or numba; the two agree to round-off"
       steady_tol:
         description: "stop once ||d_t psi||/||psi|| < steady_tol for steady_window; null: run to t_end"
         type: [number, "null"]

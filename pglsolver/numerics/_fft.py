@@ -1,7 +1,9 @@
 """The only module that imports pyFFTW: batched 2-D real transforms with plans made once.
 
 Plans default to ``FFTW_ESTIMATE``, which does not time candidate algorithms, so repeated runs
-give identical results bit for bit; ``measure``/``patient`` planning is opt-in.
+give identical results bit for bit; ``measure``/``patient`` planning is opt-in. Transforms are
+in double precision (float64/complex128) or, asked for, single (float32/complex64: FFTW's
+``fftwf`` plans).
 """
 
 from __future__ import annotations
@@ -35,6 +37,8 @@ pyfftw = _import_pyfftw()
 _FLAGS = {"estimate": "FFTW_ESTIMATE", "measure": "FFTW_MEASURE", "patient": "FFTW_PATIENT"}
 #: planner names (``Numerics.planner``, ``--planner``); "estimate" is reproducible bit for bit
 PLANNERS = tuple(_FLAGS)
+#: real dtype -> complex dtype of its spectra (``Numerics.precision``, ``--precision``)
+PRECISIONS = {"float64": "complex128", "float32": "complex64"}
 
 
 class RealFFT2:
@@ -44,16 +48,23 @@ class RealFFT2:
     :meth:`forward` maps ``real`` → ``spec`` and :meth:`backward` maps ``spec`` → ``real``
     *unnormalised* (multiply by :attr:`scale` = 1/(Nx·Ny) to invert) and destroys ``spec``.
     The hot loops work on these arrays in place; :meth:`rfft`/:meth:`irfft` are the safe,
-    normalised, copying versions.
+    normalised, copying versions. ``dtype``: the real dtype, a key of :data:`PRECISIONS`.
     """
 
     def __init__(
-        self, shape: tuple[int, int], batch: int = 1, threads: int = 1, planner: str = "estimate"
+        self,
+        shape: tuple[int, int],
+        batch: int = 1,
+        threads: int = 1,
+        planner: str = "estimate",
+        dtype: str | np.dtype = "float64",
     ) -> None:
         ny, nx = shape
         flag = _FLAGS[planner]
-        self.real = pyfftw.empty_aligned((batch, ny, nx), dtype="float64")
-        self.spec = pyfftw.empty_aligned((batch, ny, nx // 2 + 1), dtype="complex128")
+        self.dtype = np.dtype(dtype)
+        self.cdtype = np.dtype(PRECISIONS[self.dtype.name])
+        self.real = pyfftw.empty_aligned((batch, ny, nx), dtype=self.dtype)
+        self.spec = pyfftw.empty_aligned((batch, ny, nx // 2 + 1), dtype=self.cdtype)
         self.real[...] = 0.0
         self.spec[...] = 0.0
         self._fwd = pyfftw.FFTW(
@@ -77,7 +88,7 @@ class RealFFT2:
 
     def spectrum_buffer(self) -> np.ndarray:
         """A new aligned array of the spectrum's shape (for :meth:`forward_plan`)."""
-        out = pyfftw.empty_aligned(self.spec.shape, dtype="complex128")
+        out = pyfftw.empty_aligned(self.spec.shape, dtype=self.cdtype)
         out[...] = 0.0
         return out
 

@@ -18,8 +18,9 @@ from dataclasses import asdict, dataclass, field, fields
 from typing import Any
 
 from pglsolver.errors import ParameterError
-from pglsolver.numerics._fft import PLANNERS
+from pglsolver.numerics._fft import PLANNERS, PRECISIONS
 from pglsolver.numerics.grid import Domain
+from pglsolver.numerics.kernels import KERNELS
 from pglsolver.numerics.models import MODELS, ModelParams
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 from pglsolver.numerics.validate import choice, integer, nonneg, positive, set_field
@@ -37,6 +38,12 @@ class Numerics:
     ``t_end`` is the time this run integrates at most (a run continued from a run file starts
     its clock at the file's ``t_reached`` and ends by ``t_reached + t_end``).
 
+    ``precision``: the dtype of the fields while stepping (a key of
+    :data:`~pglsolver.numerics._fft.PRECISIONS`: float64, or float32 with single-precision
+    FFTW; it changes the results, so it identifies a solve as ``dt`` does). ``kernels``: the
+    implementation of the pointwise work (:data:`~pglsolver.numerics.kernels.KERNELS`: ``auto``
+    takes the compiled one where numba is installed; it changes results only at round-off).
+
     ``label_every`` (None: off) switches on the label-stability stop: the field is classified
     every ``label_every`` and the run stops once its label and deciding features stayed within
     ``label_tol`` for a window of max(``label_window``, ``label_window_factor`` / |σ|), σ the
@@ -48,6 +55,8 @@ class Numerics:
     dt: float
     t_end: float
     stepper: str = DEFAULT_STEPPER
+    precision: str = "float64"
+    kernels: str = "auto"
     diag_every: float = 1.0
     steady_tol: float | None = None
     steady_window: float = 30.0
@@ -66,6 +75,8 @@ class Numerics:
         set_field(self, "dt", positive("dt", self.dt))
         set_field(self, "t_end", positive("t_end", self.t_end))
         choice("stepper", self.stepper, tuple(SCHEMES))
+        choice("precision", self.precision, tuple(PRECISIONS))
+        choice("kernels", self.kernels, KERNELS)
         set_field(self, "diag_every", positive("diag_every", self.diag_every))
         for name in ("steady_tol", "snapshot_every", "checkpoint_every", "label_every"):
             if getattr(self, name) is not None:

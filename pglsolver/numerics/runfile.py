@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from pglsolver import NUMERICS_VERSION, __version__
+from pglsolver._lazy import lazy_import
 from pglsolver.errors import ParameterError, RunFileError
 from pglsolver.io import read_psi, run_dataset
 from pglsolver.numerics.diagnostics import DIAGNOSTICS
@@ -26,6 +26,8 @@ from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import add_noise
 from pglsolver.numerics.params import INIT_KINDS, RunSpec
 from pglsolver.numerics.steppers import SCHEMES
+
+xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 
 @dataclass

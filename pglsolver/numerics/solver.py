@@ -18,9 +18,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
-import xarray as xr
 
 from pglsolver import __version__
+from pglsolver._lazy import lazy_import
 from pglsolver.errors import ParameterError
 from pglsolver.io import history_line, write_atomic
 from pglsolver.numerics.grid import Grid
@@ -40,7 +40,37 @@ from pglsolver.numerics.trackers import (
     Tracker,
 )
 
+xr = lazy_import("xarray")  # imported on first use: runs step before it loads
+
 log = logging.getLogger(__name__)
+
+
+def process_age() -> float | None:
+    """Seconds since this process started (Linux ``/proc``, 10 ms resolution; None elsewhere):
+    the start-up a run's first step waits for, logged once per process."""
+    try:
+        with open("/proc/self/stat") as f:
+            ticks = float(f.read().rsplit(")", 1)[1].split()[19])  # field 22, starttime
+        with open("/proc/uptime") as f:
+            uptime = float(f.read().split()[0])
+        return uptime - ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+_STARTED = False
+
+
+def _log_startup() -> None:
+    """Log, at the first run of a process, how long after its start the first step begins
+    (``resources --measure`` and ``benchmarks/bench_solver.py`` read it)."""
+    global _STARTED
+    if not _STARTED:
+        _STARTED = True
+        age = process_age()
+        if age is not None:
+            cpu = time.process_time()  # the load-independent part of it
+            log.info("first step %.3f s after the process started (%.3f s CPU)", age, cpu)
 
 
 def advance(run: RunState, step: int, total: int, trackers: Sequence[Tracker]) -> int:
@@ -134,7 +164,9 @@ def run(
         X, t0 = load_field(spec.init.kind, spec, grid)
     else:
         X = make_initial(spec, grid)
-    model = build_model(spec.model, spec.params, grid, num.threads, num.planner)
+    model = build_model(
+        spec.model, spec.params, grid, num.threads, num.planner, num.precision, num.kernels
+    )
     stepper = build_stepper(
         num.stepper,
         model,
@@ -157,6 +189,7 @@ def run(
         with np.errstate(all="ignore"):  # a blow-up must reach the BlowUp tracker, not raise
             for tracker in observers:
                 tracker.start(step, state)
+            _log_startup()
             step = advance(state, step, total, observers)
     finally:
         for tracker in observers:
@@ -171,6 +204,7 @@ def run(
         "t_start": t0,
         "t_reached": state.time(step),
         "steps": step,
+        "kernels_used": "numpy" if model.kern is None else "numba",
     }
     for tracker in observers:
         attrs.update(tracker.run_attrs())

@@ -9,6 +9,11 @@ Both schemes treat the linear part exactly through matrix functions of the per-k
 - ``etdrk4``: the exponential time-differencing Runge–Kutta scheme of Cox & Matthews
   (J. Comput. Phys. 176, 430, 2002) with the φ-functions of Kassam & Trefethen (2005) evaluated
   as matrix functions of the 2×2 blocks by contour integrals, fourth order.
+
+Both run in the model's precision (float64, or float32 fields with complex64 spectra: the
+matrix functions are computed in float64 and rounded once) and with the model's kernels: the
+numpy passes below (the reference) or the compiled single passes of
+:mod:`pglsolver.numerics.kernels` (the same operations in the same order, to round-off).
 """
 
 from __future__ import annotations
@@ -44,27 +49,52 @@ class BlockOperator:
     each product is one numpy pass over both components. The passes run chunk by chunk of rows
     (:func:`row_chunks`), which keeps each chunk in cache between passes. Every sum is formed in
     the same order as component by component, so the results are the same bit for bit.
+
+    With compiled kernels (``kern``) each block is kept once per mode instead, as planes
+    (m·m, Ny, Nkx) (:attr:`planes`), and each product is one compiled pass
+    (:mod:`pglsolver.numerics.kernels._compiled`). Coefficients are rounded to ``dtype``.
     """
 
-    def __init__(self, blocks: list[tuple[tuple[int, ...], np.ndarray]], inverse: np.ndarray):
+    def __init__(
+        self,
+        blocks: list[tuple[tuple[int, ...], np.ndarray]],
+        inverse: np.ndarray,
+        dtype: np.dtype | type = np.float64,
+        kern=None,
+    ):
+        self.kern = kern
         self.blocks = []
+        #: compiled path: per block (first component, m, planes (m·m, Ny, Nkx))
+        self.planes: list[tuple[int, int, np.ndarray]] = []
         self.chunks = row_chunks(inverse.shape[0], 2 * inverse.shape[1])
         #: per block: (first component, [per chunk: coefficient views]); 1×1: (C,), 2×2: (D, O)
         self._parts: list[tuple[int, list[tuple[np.ndarray, ...]]]] = []
         for idx, C in blocks:
+            if len(idx) == 2 and idx[1] != idx[0] + 1:
+                raise ValueError(f"a 2x2 block must act on adjacent components, not {idx}")
             full = C[inverse]  # (Ny, Nkx, m, m)
+            if kern is not None:
+                m = len(idx)
+                planes = np.moveaxis(full, (-2, -1), (0, 1)).reshape(m * m, *inverse.shape)
+                self.planes.append((idx[0], m, np.ascontiguousarray(planes, dtype=dtype)))
+                continue
             full = np.repeat(np.moveaxis(full, (-2, -1), (0, 1)), 2, axis=-1)
-            full = np.ascontiguousarray(full)
+            full = np.ascontiguousarray(full, dtype=dtype)
             self.blocks.append((idx, full))
             if len(idx) == 1:
                 views = [(full[0, 0, r],) for r in self.chunks]
-            elif idx[1] == idx[0] + 1:
+            else:
                 planes = full.reshape(4, *full.shape[2:])  # C00, C01, C10, C11
                 diag, off = planes[::3], planes[1:3]  # (C00, C11), (C01, C10)
                 views = [(diag[:, r], off[:, r]) for r in self.chunks]
-            else:
-                raise ValueError(f"a 2x2 block must act on adjacent components, not {idx}")
             self._parts.append((idx[0], views))
+
+    def double(self) -> None:
+        """Multiply every coefficient by 2 in place (exact: a power of two)."""
+        for _, C in self.blocks:
+            C *= 2
+        for _, _, P in self.planes:
+            P *= 2
 
     def apply(
         self,
@@ -79,6 +109,11 @@ class BlockOperator:
         ``tmp``: work array (4, rows, 2 Nkx), rows ≥ the longest of :attr:`chunks`."""
         add = accumulate or base is not None
         src = out if base is None else base
+        if self.kern is not None:
+            for i, m, P in self.planes:
+                op = self.kern.op2 if m == 2 else self.kern.op1
+                op(P, x[i : i + m], out[i : i + m], src[i : i + m], add)
+            return
         for i, views in self._parts:
             for r, cv in zip(self.chunks, views, strict=True):
                 n = r.stop - r.start
@@ -120,14 +155,19 @@ class Stepper:
         self.dt = dt
         self.npts = contour_points
         grid = model.grid
-        self.fft = RealFFT2(grid.shape, model.ncomp, threads, planner)
+        #: the fields' real dtype and the kernels (None: numpy), both the model's
+        self.dtype, self.kern = model.dtype, model.kern
+        self.fft = RealFFT2(grid.shape, model.ncomp, threads, planner, self.dtype)
         self.k2u, inverse = np.unique(grid.k2, return_inverse=True)
         self._inverse = inverse.reshape(grid.k2.shape)
         self.symbol = model.linear_blocks(self.k2u)
         self.forcing = model.forcing()
-        self.L = BlockOperator(self.symbol, self._inverse)
+        self.L = self._operator(self.symbol)
         rows = max(r.stop - r.start for r in self.L.chunks)
-        self._tmp = np.empty((4, rows, 2 * grid.spectral_shape[-1]))
+        self._tmp = np.empty((4, rows, 2 * grid.spectral_shape[-1]), self.dtype)
+
+    def _operator(self, blocks) -> BlockOperator:
+        return BlockOperator(blocks, self._inverse, self.dtype, self.kern)
 
     def _functions(self, funcs, scale: float = 1.0, h: float | None = None) -> list[BlockOperator]:
         """BlockOperators of f(h L) for each f, coefficients multiplied by ``scale``."""
@@ -136,7 +176,7 @@ class Stepper:
         ops = []
         for n in range(len(funcs)):
             blocks = [(idx, scale * per_block[b][n]) for b, (idx, _) in enumerate(self.symbol)]
-            ops.append(BlockOperator(blocks, self._inverse))
+            ops.append(self._operator(blocks))
         return ops
 
     def _k0_function(self, f, h: float) -> np.ndarray:
@@ -150,7 +190,7 @@ class Stepper:
     @staticmethod
     def fview(a: np.ndarray) -> np.ndarray:
         """Float view of a complex spectrum (…, Nkx) → (…, 2 Nkx)."""
-        return a.view(np.float64)
+        return a.view(a.real.dtype)
 
     def time_derivative(self, X: np.ndarray) -> np.ndarray:
         """∂t X = L X + N(X) + F at the state X (ncomp, Ny, Nx), for diagnostics."""
@@ -242,11 +282,10 @@ class ETDRK4(Stepper):
         self.Q, self.f1, f2, self.f3 = self._functions(
             [lambda z: np.expm1(z / 2) / z, _etd_f1, _etd_f2, _etd_f3], scale=dt * s
         )
-        for _, C in f2.blocks:  # an exact doubling: 2f2·(Na + Nb) is f2·2(Na + Nb) bit for bit
-            C *= 2
+        f2.double()  # an exact doubling: 2f2·(Na + Nb) is f2·2(Na + Nb) bit for bit
         self.f2x2 = f2
         shape = (model.ncomp, *model.grid.spectral_shape)
-        self._v, self._a, self._e2v = (np.empty(shape, complex) for _ in range(3))
+        self._v, self._a, self._e2v = (np.empty(shape, self.fft.cdtype) for _ in range(3))
         self._Nv, self._Na, self._Nb, self._Nc = (self.fft.spectrum_buffer() for _ in range(4))
         self._fwd = {
             id(b): self.fft.forward_plan(b) for b in (self._Nv, self._Na, self._Nb, self._Nc)
@@ -278,6 +317,9 @@ class ETDRK4(Stepper):
 
     def advance(self, X: np.ndarray, nsteps: int) -> None:
         """ETDRK4 steps in spectral space; one transform pair at each end of the chunk."""
+        if self.kern is not None:
+            self._advance_compiled(X, nsteps)
+            return
         tmp = self._tmp
         v, a, e2v = self._v, self._a, self._e2v
         Nv, Na, Nb, Nc = self._Nv, self._Na, self._Nb, self._Nc
@@ -307,6 +349,45 @@ class ETDRK4(Stepper):
             Na += Nb
             f2x2.apply(fNa, fv, tmp, accumulate=True)  # f2 · 2(N(a) + N(b))
             f3.apply(fNc, fv, tmp, accumulate=True)
+            self._hermitian(v)
+        spec[...] = v
+        X[...] = f.backward()
+
+    def _advance_compiled(self, X: np.ndarray, nsteps: int) -> None:
+        """:meth:`advance` with the stage combinations fused per block (compiled kernels):
+        a = E2 v + Q N(v); b = E2 v + Q N(a); c = E2 a + Q (2N(b) − N(v));
+        v ← E v + f1 N(v) + 2 f2 (N(a) + N(b)) + f3 N(c), each one pass."""
+        k = self.kern
+        v, a, e2v = self._v, self._a, self._e2v
+        Nv, Na, Nb, Nc = self._Nv, self._Na, self._Nb, self._Nc
+        fv, fa, fe2v, fNv, fNa, fNb, fNc = map(self.fview, (v, a, e2v, Nv, Na, Nb, Nc))
+        f = self.fft
+        spec = f.spec
+        fspec = self.fview(spec)
+        two = self.dtype.type(2)
+        parts = list(zip(*(op.planes for op in (self.E, self.E2, self.Q, self.f1, self.f2x2,
+                                                 self.f3)), strict=True))  # fmt: skip
+        f.real[...] = X
+        np.multiply(f.forward(), f.scale, out=v)
+        for _ in range(nsteps):
+            spec[...] = v
+            self._N(Nv)
+            for (i, m, _), (_, _, E2), (_, _, Q), *_ in parts:
+                s = slice(i, i + m)
+                (k.etd_a2 if m == 2 else k.etd_a1)(E2, Q, fv[s], fNv[s], fe2v[s], fa[s])
+            spec[...] = a
+            self._N(Na)
+            self.Q.apply(fNa, fspec, self._tmp, base=fe2v)
+            self._N(Nb)
+            for (i, m, _), (_, _, E2), (_, _, Q), *_ in parts:
+                s = slice(i, i + m)
+                etd_c = k.etd_c2 if m == 2 else k.etd_c1
+                etd_c(E2, Q, fa[s], fNb[s], fNv[s], fNc[s], fspec[s], two)
+            self._N(Nc)
+            for (i, m, E), _, _, (_, _, F1), (_, _, F2), (_, _, F3) in parts:
+                s = slice(i, i + m)
+                etd_v = k.etd_v2 if m == 2 else k.etd_v1
+                etd_v(E, F1, F2, F3, fv[s], fNv[s], fNa[s], fNb[s], fNc[s])
             self._hermitian(v)
         spec[...] = v
         X[...] = f.backward()
@@ -361,5 +442,6 @@ DEFAULT_STEPPER = "etdrk4"
 
 
 def build_stepper(name: str, model: Model, dt: float, **kw) -> Stepper:
-    """Instantiate the scheme registered under ``name`` for ``model`` and step ``dt``."""
+    """Instantiate the scheme registered under ``name`` for ``model`` and step ``dt`` (in the
+    model's precision, with its kernels)."""
     return SCHEMES[name].cls(model, dt, **kw)

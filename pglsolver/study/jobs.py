@@ -21,9 +21,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import xarray as xr
 
 from pglsolver import __version__
+from pglsolver._lazy import lazy_import
 from pglsolver.analysis.patterns import flag_attrs, pattern_code
 from pglsolver.errors import InapplicableStart, PglError
 from pglsolver.io import (
@@ -39,6 +39,8 @@ from pglsolver.io import (
     remove_stale_temporaries,
     write_atomic,
 )
+
+xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 log = logging.getLogger(__name__)
 

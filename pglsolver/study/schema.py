@@ -20,6 +20,8 @@ import yaml
 
 from pglsolver.errors import ParameterError
 from pglsolver.io import write_text_atomic
+from pglsolver.numerics._fft import PRECISIONS
+from pglsolver.numerics.kernels import KERNELS
 from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
@@ -144,6 +146,8 @@ def schema() -> dict[str, Any]:
     props["grid"]["properties"]["init"]["default"] = [run_default(InitSpec, "kind")]
     props["grid"]["properties"]["seed"]["default"] = [run_default(InitSpec, "seed")]
     props["numerics"]["properties"]["stepper"].update(enum=list(SCHEMES), default=DEFAULT_STEPPER)
+    for key, names in (("precision", list(PRECISIONS)), ("kernels", list(KERNELS))):
+        props["numerics"]["properties"][key].update(enum=names, default=run_default(Numerics, key))
     sch["$defs"]["point"]["properties"]["init"]["enum"] = list(INIT_KINDS)
     props["grid"]["properties"]["init"]["items"]["enum"] = list(INIT_KINDS)
     props["hysteresis"]["properties"]["down_start"]["enum"] = ["continue", *INIT_KINDS]

@@ -20,10 +20,19 @@ ModelParams = PGLEParams | SHParams | DensityParams
 
 
 def build_model(
-    name: str, params: object, grid: Grid, threads: int = 1, planner: str = "estimate"
+    name: str,
+    params: object,
+    grid: Grid,
+    threads: int = 1,
+    planner: str = "estimate",
+    precision: str = "float64",
+    kernels: str = "auto",
 ) -> Model:
-    """Instantiate the model registered under ``name``."""
-    return MODELS[name](params, grid, threads=threads, planner=planner)
+    """Instantiate the model registered under ``name`` (``precision``: dtype of its fields;
+    ``kernels``: :data:`pglsolver.numerics.kernels.KERNELS`)."""
+    return MODELS[name](
+        params, grid, threads=threads, planner=planner, precision=precision, kernels=kernels
+    )
 
 
 __all__ = [

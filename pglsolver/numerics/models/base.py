@@ -4,6 +4,10 @@ The state X has shape (ncomp, Ny, Nx) (real components). The linear part is bloc
 components, each block a real (m × m) matrix function of k² (m ≤ 2), evaluated only on the
 distinct values of k²; the nonlinear part N(X) is evaluated in real space; a constant forcing F
 (ncomp,) acts on the k = 0 mode and is handled exactly by the steppers.
+
+A model works in one precision (``precision``: the dtype of the fields its steppers hold,
+float64 or float32) and with one implementation of its pointwise work (``kern``: None for the
+numpy reference, else the compiled kernels of :mod:`pglsolver.numerics.kernels`).
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import numpy as np
 
 from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.grid import Grid
+from pglsolver.numerics.kernels import load as load_kernels
 
 Block = tuple[tuple[int, ...], np.ndarray]
 
@@ -28,11 +33,23 @@ class Model:
     #: True when :meth:`nonlinear_flow` solves the nonlinear sub-problem exactly.
     exact_flow: bool = False
 
-    def __init__(self, params: object, grid: Grid, threads: int = 1, planner: str = "estimate"):
+    def __init__(
+        self,
+        params: object,
+        grid: Grid,
+        threads: int = 1,
+        planner: str = "estimate",
+        precision: str = "float64",
+        kernels: str = "auto",
+    ):
         self.params = params
         self.grid = grid
         self.threads = threads
         self.planner = planner
+        #: real dtype of the fields (float64 or float32); spectra are the matching complex
+        self.dtype = np.dtype(precision)
+        #: the compiled kernels, or None: the numpy reference (:func:`kernels.load`)
+        self.kern = load_kernels(kernels)
         self._ffts: dict[int, RealFFT2] = {}
 
     @property
@@ -43,13 +60,15 @@ class Model:
     def fft(self, batch: int) -> RealFFT2:
         """A model-private transform of ``batch`` fields (plans made once, on first use)."""
         if batch not in self._ffts:
-            self._ffts[batch] = RealFFT2(self.grid.shape, batch, self.threads, self.planner)
+            self._ffts[batch] = RealFFT2(
+                self.grid.shape, batch, self.threads, self.planner, self.dtype
+            )
         return self._ffts[batch]
 
     def derivative_wavenumbers(self) -> tuple[np.ndarray, np.ndarray]:
         """kx, ky for odd derivatives: the Nyquist modes are zeroed (they have no sign)."""
-        kx = self.grid.kx.copy()
-        ky = self.grid.ky.copy()
+        kx = self.grid.kx.astype(self.dtype)
+        ky = self.grid.ky.astype(self.dtype)
         kx[..., -1] = 0.0
         ky[self.grid.domain.Ny // 2, ...] = 0.0
         return kx, ky

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pglsolver.numerics.models.base import Block, Model
-from pglsolver.numerics.models.pgle import pgle_symbol
+from pglsolver.numerics.models.pgle import _fview, pgle_symbol
 from pglsolver.numerics.validate import finite, positive, set_field
 
 
@@ -44,9 +44,13 @@ class DensityModel(Model):
     params_class = DensityParams
     components = ("psi_re", "psi_im", "rho")
 
-    def __init__(self, params: DensityParams, grid, threads: int = 1, planner: str = "estimate"):
-        super().__init__(params, grid, threads, planner)
+    def __init__(self, params: DensityParams, grid, threads: int = 1, planner: str = "estimate",
+                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
+        super().__init__(params, grid, threads, planner, precision, kernels)
         self._dkx, self._dky = self.derivative_wavenumbers()
+        if self.kern is not None:  # full planes for the compiled derivatives
+            self._kxy = [np.ascontiguousarray(np.broadcast_to(k, grid.spectral_shape))
+                         for k in (self._dkx, self._dky)]  # fmt: skip
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """The 2×2 PGLE block for ψ and −β k² for ρ."""
@@ -55,6 +59,8 @@ class DensityModel(Model):
 
     def nonlinear(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
         """N = (−(|ψ|² + ρ)ψ, ζ ∇·(ρ ∇|ψ|²))."""
+        if self.kern is not None:
+            return self._nonlinear_compiled(X, out)
         a = X[0] ** 2 + X[1] ** 2
         damp = a + X[2]
         np.multiply(-damp, X[0], out=out[0])
@@ -69,4 +75,16 @@ class DensityModel(Model):
         fh = f2.forward()
         f1.spec[0] = 1j * self._dkx * fh[0] + 1j * self._dky * fh[1]
         out[2] = f1.backward()[0] * f1.scale
+        return out
+
+    def _nonlinear_compiled(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
+        """:meth:`nonlinear` with the compiled kernels (the same operations, fused)."""
+        k, (kx, ky) = self.kern, self._kxy
+        f1, f2 = self.fft(1), self.fft(2)
+        k.density_local(X, out, f1.real[0])
+        k.grad_spectra(_fview(f1.forward()), kx, ky, _fview(f2.spec))
+        flux = f2.backward()
+        k.scale_by_field(flux, X[2], self.dtype.type(self.params.zeta * f2.scale))
+        k.divergence_spectrum(_fview(f2.forward()), kx, ky, _fview(f1.spec)[0])
+        np.multiply(f1.backward()[0], f1.scale, out=out[2])
         return out

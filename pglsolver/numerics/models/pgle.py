@@ -10,6 +10,12 @@ import numpy as np
 from pglsolver.numerics.models.base import Block, Model
 from pglsolver.numerics.validate import choice, finite, positive, set_field
 
+
+def _fview(a: np.ndarray) -> np.ndarray:
+    """Float view (…, 2 Nkx) of a complex spectrum (…, Nkx), for the compiled kernels."""
+    return a.view(a.real.dtype)
+
+
 #: normalisations of the non-local coupling w (eq. w): "area" divides by S, "none" does not
 W_NORMS = ("area", "none")
 
@@ -90,15 +96,20 @@ class PGLE(Model):
     components = ("psi_re", "psi_im")
     exact_flow = True
 
-    def __init__(self, params: PGLEParams, grid, threads: int = 1, planner: str = "estimate"):
-        super().__init__(params, grid, threads, planner)
+    def __init__(self, params: PGLEParams, grid, threads: int = 1, planner: str = "estimate",
+                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
+        super().__init__(params, grid, threads, planner, precision, kernels)
         p = params
         self._kernel = None
-        self._buf = np.empty(grid.shape)
+        self._buf = np.empty(grid.shape, self.dtype)
         if p.eps != 0.0:
             norm = p.eps / grid.area if p.w_norm == "area" else p.eps
-            self._kernel = norm * np.pi * p.r0**2 * np.exp(-grid.k2 * p.r0**2 / 4)
+            kernel = norm * np.pi * p.r0**2 * np.exp(-grid.k2 * p.r0**2 / 4)
+            self._kernel = kernel.astype(self.dtype, copy=False)
             self._dkx, self._dky = self.derivative_wavenumbers()
+            if self.kern is not None:  # full planes for the compiled gradient
+                self._kxy = [np.ascontiguousarray(np.broadcast_to(k, grid.spectral_shape))
+                             for k in (self._dkx, self._dky)]  # fmt: skip
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """The 2×2 symbol of eq1 at each k² (K,) → (K, 2, 2)."""
@@ -117,17 +128,27 @@ class PGLE(Model):
         f2, f4, f1 = self.fft(2), self.fft(4), self.fft(1)
         f2.real[...] = X
         xh = f2.forward()
-        for c in range(2):
-            f4.spec[2 * c] = 1j * self._dkx * xh[c]
-            f4.spec[2 * c + 1] = 1j * self._dky * xh[c]
-        g = f4.backward()
-        f1.real[0] = np.einsum("ijk,ijk->jk", g, g) * f4.scale**2
+        if self.kern is not None:
+            self.kern.grad_spectra(_fview(xh), *self._kxy, _fview(f4.spec))
+            self.kern.sum_squares(f4.backward(), self.dtype.type(f4.scale**2), f1.real[0])
+        else:
+            for c in range(2):
+                f4.spec[2 * c] = 1j * self._dkx * xh[c]
+                f4.spec[2 * c + 1] = 1j * self._dky * xh[c]
+            g = f4.backward()
+            f1.real[0] = np.einsum("ijk,ijk->jk", g, g) * f4.scale**2
         gh = f1.forward()
         gh[0] *= self._kernel
         return f1.backward()[0] * f1.scale
 
     def nonlinear(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
         """N = w ψ* − |ψ|²ψ in real components."""
+        if self.kern is not None:
+            if self._kernel is None:
+                self.kern.pgle_n(X, out)
+            else:
+                self.kern.pgle_nw(X, self.w(X), out)
+            return out
         r = X[0] ** 2 + X[1] ** 2
         if self._kernel is not None:
             w = self.w(X)
@@ -140,6 +161,10 @@ class PGLE(Model):
 
     def _cubic_flow(self, X: np.ndarray, h: float) -> None:
         """Exact solution of ∂tψ = −|ψ|²ψ: ψ(h) = ψ / sqrt(1 + 2h|ψ|²)."""
+        if self.kern is not None:
+            one = self.dtype.type(1)
+            self.kern.cubic_flow(X, self.dtype.type(2 * h), one)
+            return
         t = np.einsum("ijk,ijk->jk", X, X, out=self._buf)
         t *= 2 * h
         t += 1.0
@@ -168,6 +193,10 @@ class PGLE(Model):
         self._frozen_flow(X, self.w(half), h)
 
     def _frozen_flow(self, X: np.ndarray, w: np.ndarray, h: float) -> None:
+        if self.kern is not None:
+            t = self.dtype.type
+            self.kern.frozen_flow(X, w, t(h / 2), t(2 * h), t(1))
+            return
         self._w_flow(X, w, h / 2)
         self._cubic_flow(X, h)
         self._w_flow(X, w, h / 2)

@@ -39,9 +39,15 @@ class SwiftHohenberg(Model):
 
     def nonlinear(self, X: np.ndarray, out: np.ndarray) -> np.ndarray:
         """N = −A³."""
+        if self.kern is not None:
+            self.kern.sh_n(X, out)
+            return out
         np.multiply(-X[0] * X[0], X[0], out=out[0])
         return out
 
     def nonlinear_flow(self, X: np.ndarray, h: float) -> None:
         """Exact: A(h) = A / sqrt(1 + 2h A²)."""
+        if self.kern is not None:
+            self.kern.sh_flow(X, self.dtype.type(2 * h), self.dtype.type(1))
+            return
         X[0] /= np.sqrt(1 + 2 * h * X[0] ** 2)

@@ -1,0 +1,160 @@
+"""The compiled kernels against the numpy reference, the float32 path, and the fallback.
+
+Every model (eq1 with the forcing of eq_11, eq1 with the non-local w, sh1, eq0a/eq0b) × both
+steppers × both precisions is stepped 20 times on an N = 16 or 32 mesh by both implementations
+from the same state. The compiled kernels do the reference's operations in the same order, so
+the only differences allowed are those of the math library: the w flow's exp (numpy's SIMD exp
+and LLVM's differ by an ulp) amplified over 20 steps. Tolerance: max |Δ| ≤ 1e-12 · max |X| in
+float64 (measured: 0 everywhere but the w split step, 5e-16) and ≤ 2e-5 · max |X| in float32
+(measured: 0, and 9e-7 for the w split step), i.e. a few hundred ulps, far below any
+difference a scheme or a wrong operand makes (a changed coefficient or a lost term moves the
+field by ≥ 1e-3 here). The compiled functions are compiled once per process (numba caches them
+on disk), and the meshes are small, so these tests add seconds, not minutes.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from pglsolver.errors import ParameterError
+from pglsolver.numerics import kernels
+from pglsolver.numerics.grid import Grid
+from pglsolver.numerics.initial import make_initial
+from pglsolver.numerics.models import build_model
+from pglsolver.numerics.params import RunSpec
+from pglsolver.numerics.solver import run
+from pglsolver.numerics.steppers import SCHEMES, build_stepper
+
+pytest.importorskip("numba")
+
+#: one parameter set per model (and eq1 with q, Φ and with w), in noisy states that evolve
+MODELS = {
+    "pgle_forced": {"model": "pgle", "omega": 1.0, "gamma": 2.5, "b": 4.0, "q": 0.1, "Phi": 0.3},
+    "pgle_w": {"model": "pgle", "omega": 1.0, "gamma": 2.5, "b": 4.0, "eps": 0.002,
+               "w_norm": "none", "r0": 3.0},
+    "sh": {"model": "sh", "delta": 3.0},
+    "density": {"model": "density", "omega": 1.0, "gamma": 2.0, "b": 2.0, "zeta": 1.0,
+                "beta": 1.0, "rho0": 1.0},
+}  # fmt: skip
+MESH = {"pgle_forced": 32, "pgle_w": 16, "sh": 32, "density": 16}
+TOL = {"float64": 1e-12, "float32": 2e-5}
+STEPS, DT = 20, 0.05
+
+
+def _spec(name: str, **kw) -> RunSpec:
+    d = {**MODELS[name], "L": 20.0, "N": MESH[name], "dt": DT, "t_end": 1.0, "noise": 0.3}
+    return RunSpec.from_dict({**d, "seed": 2, **kw})
+
+
+def _step(spec: RunSpec, stepper: str, precision: str, kern: str) -> tuple[np.ndarray, object]:
+    grid = Grid(spec.domain)
+    X = make_initial(spec, grid)
+    model = build_model(spec.model, spec.params, grid, precision=precision, kernels=kern)
+    st = build_stepper(stepper, model, DT)
+    st.advance(X, STEPS)
+    return X, st
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+@pytest.mark.parametrize("stepper", list(SCHEMES))
+@pytest.mark.parametrize("name", list(MODELS))
+def test_compiled_equals_numpy(name, stepper, precision):
+    spec = _spec(name)
+    ref, st_ref = _step(spec, stepper, precision, "numpy")
+    got, st = _step(spec, stepper, precision, "numba")
+    assert st_ref.kern is None
+    assert st.kern is not None
+    assert st.fft.real.dtype == np.dtype(precision)
+    scale = np.abs(ref).max()
+    assert np.all(np.isfinite(got))
+    assert np.abs(got - ref).max() <= TOL[precision] * scale
+    X0 = make_initial(spec, Grid(spec.domain))
+    assert np.abs(ref - X0).max() > 1e-3 * scale  # the runs moved: the comparison means something
+
+
+@pytest.mark.parametrize("stepper", list(SCHEMES))
+@pytest.mark.parametrize("name", list(MODELS))
+def test_float32_is_single_precision(name, stepper):
+    """float32 differs from float64 by single-precision rounding: above float64's round-off
+    (so the path really is float32) and at most ~1e-4 relative after 20 steps."""
+    spec = _spec(name)
+    X64, _ = _step(spec, stepper, "float64", "auto")
+    X32, st = _step(spec, stepper, "float32", "auto")
+    assert st.fft.spec.dtype == np.complex64
+    err = np.linalg.norm(X32 - X64) / np.linalg.norm(X64)
+    assert 1e-10 < err < 1e-4
+
+
+def test_precision_is_recorded_and_validated(tmp_path):
+    spec = _spec("pgle_forced", precision="float32", t_end=0.25)
+    assert spec.to_dict()["precision"] == "float32"  # a run setting, like dt and the stepper
+    ds = run(spec, out=tmp_path / "r.nc")
+    assert ds.attrs["precision"] == "float32"
+    assert ds["psi_re"].dtype == np.float64  # the file keeps float64 fields, rounded once
+    with pytest.raises(ParameterError, match="precision"):
+        _spec("pgle_forced", precision="float16")
+    with pytest.raises(ParameterError, match="kernels"):
+        _spec("pgle_forced", kernels="fortran")
+
+
+def test_env_forces_numpy(monkeypatch):
+    monkeypatch.setenv(kernels.ENV, "numpy")
+    assert kernels.resolve("auto") == "numpy"
+    assert kernels.resolve("numba") == "numba"  # an explicit request wins over the environment
+    _, st = _step(_spec("sh"), "split", "float64", "auto")
+    assert st.kern is None
+    monkeypatch.setenv(kernels.ENV, "cuda")
+    with pytest.raises(ParameterError, match=kernels.ENV):
+        kernels.resolve("auto")
+
+
+def test_without_numba_runs_numpy(monkeypatch, tmp_path):
+    """numba missing (masked in sys.modules, as if not installed): ``auto`` runs the numpy
+    path, writes the same fields as a forced-numpy run, and an explicit ``numba`` is refused."""
+    monkeypatch.delenv(kernels.ENV, raising=False)
+    monkeypatch.setattr(kernels, "_COMPILED", None)
+    monkeypatch.setitem(sys.modules, "numba", None)
+    monkeypatch.setitem(sys.modules, "pglsolver.numerics.kernels._compiled", None)
+    assert not kernels.available()
+    spec = _spec("pgle_forced", t_end=0.5)
+    ds = run(spec, out=tmp_path / "auto.nc")
+    assert ds.attrs["kernels_used"] == "numpy"
+    ref = run(_spec("pgle_forced", t_end=0.5, kernels="numpy"))
+    assert np.array_equal(ds["psi_re"].values, ref["psi_re"].values)
+    with pytest.raises(ParameterError, match="kernels"):
+        build_model("sh", _spec("sh").params, Grid(_spec("sh").domain), kernels="numba")
+
+
+def test_broken_numba_falls_back(monkeypatch):
+    """numba found but failing to import: ``auto`` warns and uses numpy; ``numba`` raises."""
+    monkeypatch.delenv(kernels.ENV, raising=False)
+    monkeypatch.setattr(kernels, "_COMPILED", None)
+    monkeypatch.setattr(kernels, "available", lambda: True)
+    monkeypatch.setitem(sys.modules, "pglsolver.numerics.kernels._compiled", None)
+    assert kernels.load("auto") is None
+    with pytest.raises(ParameterError, match="fails to import"):
+        kernels.load("numba")
+
+
+def test_cache_dir(monkeypatch, tmp_path):
+    """NUMBA_CACHE_DIR wins; else the package's __pycache__ where writable; else the user's
+    cache; else a per-user folder of the temporary directory."""
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "given"))
+    assert kernels.cache_dir() == tmp_path / "given"
+    monkeypatch.delenv("NUMBA_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    own = kernels.cache_dir()
+    assert own.name == "__pycache__" or own == tmp_path / "xdg" / "pglsolver" / "numba"
+    real = kernels._writable
+    monkeypatch.setattr(kernels, "_writable", lambda p: "__pycache__" not in str(p) and real(p))
+    assert kernels.cache_dir() == tmp_path / "xdg" / "pglsolver" / "numba"
+    monkeypatch.setattr(kernels, "_writable", lambda p: False)
+    import tempfile
+
+    last = kernels.cache_dir()
+    assert last.parent == Path(tempfile.gettempdir())
+    assert last.name.startswith("pglsolver-numba-")
