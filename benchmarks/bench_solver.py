@@ -1,6 +1,7 @@
-"""Solver speed: work–precision, ms per step, baselines, start-up and memory.
+"""Solver speed: work–precision, ms per step, baselines, kernels, precision, start-up, memory.
 
     python benchmarks/bench_solver.py [--quick] [--long] [--clock cpu] [--out benchmarks/results]
+        [--no-process]
 
 All timings are medians of ``--repeats`` runs; ratios are against baselines measured in the
 same process: the "FFT floor" (one forward + one inverse transform of the (Re ψ, Im ψ) pair
@@ -11,14 +12,26 @@ half linear steps per step, each a pair of rfft2/irfft2 per component) and the f
 the best plain numpy).
 Set-up (ω = 2, b = 4, γ = 2.9, L = 100, N = 256, to t = 50) follows issue 2; the fixed
 initial state is seeded noise evolved to t = 100 (see :func:`initial_state`).
+
+Issue 20's additions: every stepper is timed with the compiled kernels (``numba``, the default
+where installed) and the numpy reference (``numpy``), in float64 and float32 (the float32 rows
+give their error against the float64 reference, at the same point); ms per step at N = 128 and
+256 (and 512) for each; start-up before the first step of a ``pgl run`` in a fresh process,
+numpy and numba kernels, numba cold (an empty cache folder: it compiles) and warm; a whole
+``pgl run`` (N = 256, t = 200, split, dt = 0.05) as a process against the fused numpy script as
+a process (:data:`NUMPY_SCRIPT`). The load average is printed before and after: on a shared
+machine the ratios are the figures to read.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import re
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -74,11 +87,18 @@ def initial_state(N: int) -> np.ndarray:
     return _STATES[N].copy()
 
 
-def solve(stepper: str, dt: float, N: int = 256, t_end: float = T_END) -> np.ndarray:
+def solve(
+    stepper: str,
+    dt: float,
+    N: int = 256,
+    t_end: float = T_END,
+    kernels: str = "auto",
+    precision: str = "float64",
+) -> np.ndarray:
     """Final field of the stepper alone (no diagnostics), from the fixed initial state."""
     s = spec(N, dt, t_end)
     grid = Grid(s.domain)
-    model = build_model("pgle", s.params, grid)
+    model = build_model("pgle", s.params, grid, precision=precision, kernels=kernels)
     st = build_stepper(stepper, model, dt)
     X = initial_state(N)
     st.advance(X, round(t_end / dt))
@@ -148,36 +168,58 @@ def rel_err(X: np.ndarray, ref: np.ndarray) -> float:
     return float(np.linalg.norm(X - ref) / np.linalg.norm(ref))
 
 
+#: kernels × precisions timed per step: (suffix of the result key, kernels, precision); the
+#: unsuffixed keys are the default (compiled where numba is installed), float64
+VARIANTS = (
+    ("", "auto", "float64"),
+    ("_numpy", "numpy", "float64"),
+    ("_f32", "auto", "float32"),
+    ("_numpy_f32", "numpy", "float32"),
+)
+
+
 def ms_per_step(N: int, repeats: int, steps: int = 40) -> dict[str, float]:
     X0 = initial_state(N)
     grid = Grid(spec(N).domain)
-    f = RealFFT2(grid.shape, 2)
-    f.real[...] = X0
+    out = {}
+    for suffix, dtype in (("", "float64"), ("_f32", "float32")):
+        f = RealFFT2(grid.shape, 2, dtype=dtype)
+        f.real[...] = X0
 
-    def floor():
-        for _ in range(steps):
-            f.forward()
-            f.backward()
-            f.real[...] = X0
+        def floor(f=f):
+            for _ in range(steps):
+                f.forward()
+                f.backward()
+                f.real[...] = X0
 
-    out = {"fft_floor": median_time(floor, repeats) / steps * 1e3}
+        out[f"fft_floor{suffix}"] = median_time(floor, repeats) / steps * 1e3
     for name, dt in (("split", 0.05), ("etdrk4", 0.25)):
-        model = build_model("pgle", spec(N).params, grid)
-        st = build_stepper(name, model, dt)
-        X = X0.copy()
-        st.advance(X, 2)
-        out[name] = median_time(lambda st=st, X=X: st.advance(X, steps), repeats) / steps * 1e3
+        for suffix, kernels, precision in VARIANTS:
+            model = build_model(
+                "pgle", spec(N).params, grid, precision=precision, kernels=kernels
+            )
+            st = build_stepper(name, model, dt)
+            X = X0.copy()
+            st.advance(X, 2)
+            t = median_time(lambda st=st, X=X: st.advance(X, steps), repeats)
+            out[name + suffix] = t / steps * 1e3
     for name, (fn, dt) in BASELINES.items():
         out[name] = median_time(lambda fn=fn, dt=dt: fn(dt, N, steps * dt), repeats) / steps * 1e3
     return out
 
 
 def targets(table: list[dict], ms: dict[int, dict[str, float]]) -> dict[str, dict]:
-    """The speed targets of issue 14: split within 1.3× the FFT floor at N = 256 (the largest
-    N measured with ``--quick``), ETDRK4 at error ≤ 2e-4 in ≤ 0.4× the fused numpy baseline."""
-    n = 256 if 256 in ms else max(ms)
-    split = ms[n]["split"] / ms[n]["fft_floor"]
-    out = {f"split_over_floor_N{n}": {"value": round(split, 3), "target": 1.3, "met": split <= 1.3}}
+    """The speed targets of issue 20 (default kernels): split within 1.15× the FFT floor at
+    N = 128 and 256 (float64); ETDRK4 at error ≤ 2e-4 in ≤ 0.35× the fused numpy baseline;
+    a float32 split step ≥ 1.8× faster than a float64 one at N = 128."""
+    out = {}
+    for n in sorted(ms):
+        split = ms[n]["split"] / ms[n]["fft_floor"]
+        out[f"split_over_floor_N{n}"] = {"value": round(split, 3), "target": 1.15,
+                                         "met": split <= 1.15}  # fmt: skip
+    n = 128 if 128 in ms else min(ms)
+    gain = ms[n]["split"] / ms[n]["split_f32"]
+    out[f"split_f64_over_f32_N{n}"] = {"value": round(gain, 3), "target": 1.8, "met": gain >= 1.8}
     ok = [r for r in table if r["stepper"] == "etdrk4" and r["rel_err"] <= 2e-4]
     if ok:
         best = min(ok, key=lambda r: r["wall_s"])
@@ -186,10 +228,111 @@ def targets(table: list[dict], ms: dict[int, dict[str, float]]) -> dict[str, dic
             "rel_err": best["rel_err"],
             "value": round(best["wall_vs_numpy_fused"], 3),
             "vs_numpy_split": round(best["wall_vs_numpy_split"], 3),
-            "target": 0.4,
-            "met": best["wall_vs_numpy_fused"] <= 0.4,
+            "target": 0.35,
+            "met": best["wall_vs_numpy_fused"] <= 0.35,
         }
     return out
+
+
+#: the whole-run comparison of issue 20: a ``pgl run`` of this against :data:`NUMPY_SCRIPT`
+PROCESS_RUN = {"omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 100.0, "N": 256, "dt": 0.05,
+               "t_end": 200.0, "stepper": "split"}  # fmt: skip
+
+#: the fused numpy Strang split step (:func:`numpy_fused`) as a stand-alone script: numpy only,
+#: its own seeded noise start, the final field saved (``.npy``), as a user would write it
+NUMPY_SCRIPT = """
+import sys
+import numpy as np
+om, ga, b, L, N, dt, t_end = (float(a) for a in sys.argv[1:8])
+N = int(N)
+k = 2 * np.pi * np.fft.fftfreq(N, L / N)
+kx = 2 * np.pi * np.fft.rfftfreq(N, L / N)
+k2 = kx[None, :] ** 2 + k[:, None] ** 2
+M = np.empty(k2.shape + (2, 2))
+M[..., 0, 0], M[..., 0, 1] = ga - 1 - k2, -om + b * k2
+M[..., 1, 0], M[..., 1, 1] = om - b * k2, -ga - 1 - k2
+def prop(h):
+    w, V = np.linalg.eig(h * M)
+    E = (V * np.exp(w)[..., None, :]) @ np.linalg.inv(V)
+    return np.moveaxis(E.real, (-2, -1), (0, 1))
+Eh, Ef = prop(dt / 2), prop(dt)
+X = 0.01 * np.random.default_rng(1).standard_normal((2, N, N))
+def linear(X, E):
+    Xh = np.fft.rfft2(X)
+    Y = np.empty_like(Xh)
+    np.multiply(E[0, 0], Xh[0], out=Y[0]); Y[0] += E[0, 1] * Xh[1]
+    np.multiply(E[1, 0], Xh[0], out=Y[1]); Y[1] += E[1, 1] * Xh[1]
+    return np.fft.irfft2(Y, s=(N, N))
+steps = round(t_end / dt)
+X = linear(X, Eh)
+for n in range(steps):
+    X *= 1 / np.sqrt(1 + 2 * dt * (X[0] * X[0] + X[1] * X[1]))
+    X = linear(X, Eh if n == steps - 1 else Ef)
+np.save(sys.argv[8], X)
+"""
+
+
+def _pgl(args: list[str], env: dict | None = None) -> tuple[float, float | None, float | None]:
+    """(wall s, first-step s after process start, its CPU s) of ``pgl run ARGS`` in a fresh
+    process, the start-up read from the solver's log line."""
+    t = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "pglsolver.cli", "run", *args],
+                          capture_output=True, text=True, check=True, env=env)  # fmt: skip
+    wall = time.perf_counter() - t
+    m = re.search(r"first step ([\d.]+) s after the process started \(([\d.]+) s CPU\)",
+                  proc.stderr)  # fmt: skip
+    return wall, (float(m[1]) if m else None), (float(m[2]) if m else None)
+
+
+def _flags(d: dict) -> list[str]:
+    return [a for k, v in d.items() for a in (f"--{k.replace('_', '-')}", str(v))]
+
+
+def startup(repeats: int) -> dict[str, float]:
+    """Start-up before the first step of ``pgl run`` (N = 256, split, one step) in fresh
+    processes: wall and CPU seconds, medians; numpy kernels, numba warm (cached) and numba cold
+    (each repeat in an empty NUMBA_CACHE_DIR, so it compiles)."""
+    run = _flags({**PROCESS_RUN, "t_end": 0.05})
+    out: dict[str, float] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        cases = {"numpy": ({"PGLSOLVER_KERNELS": "numpy"}, False),
+                 "numba_warm": ({"PGLSOLVER_KERNELS": "numba"}, False),
+                 "numba_cold": ({"PGLSOLVER_KERNELS": "numba"}, True)}  # fmt: skip
+        _pgl([*run, "-o", f"{tmp}/w.nc"], {**os.environ, "PGLSOLVER_KERNELS": "numba"})  # warm
+        for name, (extra, cold) in cases.items():
+            walls, cpus = [], []
+            for i in range(repeats):
+                env = {**os.environ, **extra}
+                if cold:
+                    env["NUMBA_CACHE_DIR"] = f"{tmp}/cache{i}"
+                _, age, cpu = _pgl([*run, "-o", f"{tmp}/s.nc"], env)
+                walls.append(age)
+                cpus.append(cpu)
+            out[f"startup_{name}_s"] = float(np.median(walls))
+            out[f"startup_{name}_cpu_s"] = float(np.median(cpus))
+    return out
+
+
+def process_runs(repeats: int) -> dict[str, float]:
+    """A whole ``pgl run`` of :data:`PROCESS_RUN` (default and numpy kernels) and the numpy
+    script :data:`NUMPY_SCRIPT`, each as a process: wall seconds, medians."""
+    out: dict[str, list[float]] = {"pgl_run": [], "pgl_run_numpy": [], "numpy_script": []}
+    p = PROCESS_RUN
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(repeats):
+            out["pgl_run"].append(_pgl([*_flags(p), "-o", f"{tmp}/a.nc"])[0])
+            env = {**os.environ, "PGLSOLVER_KERNELS": "numpy"}
+            out["pgl_run_numpy"].append(_pgl([*_flags(p), "-o", f"{tmp}/b.nc"], env)[0])
+            argv = [str(p[k]) for k in ("omega", "gamma", "b", "L", "N", "dt", "t_end")]
+            t = time.perf_counter()
+            subprocess.run([sys.executable, "-c", NUMPY_SCRIPT, *argv, f"{tmp}/c.npy"],
+                           check=True)  # fmt: skip
+            out["numpy_script"].append(time.perf_counter() - t)
+    res = {f"process_{k}_s": float(np.median(v)) for k, v in out.items()}
+    res["process_pgl_run_vs_numpy_script"] = (
+        res["process_pgl_run_s"] / res["process_numpy_script_s"]
+    )
+    return res
 
 
 #: the run whose peak memory is measured (split: the scheme it always measured)
@@ -225,6 +368,9 @@ def main() -> None:
         "--clock", choices=("wall", "cpu"), default="wall", help="cpu: process time (shared host)"
     )
     ap.add_argument("--out", type=Path, default=Path("benchmarks/results"))
+    ap.add_argument(
+        "--no-process", action="store_true", help="skip the start-up and whole-run processes"
+    )
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     N = 128 if a.quick else 256
@@ -234,14 +380,27 @@ def main() -> None:
     # ru_maxrss of a child it spawns, so measured after the N = 512 timings it read 305 MB.
     results.update(startup_and_memory())
 
+    results["load_before"] = os.getloadavg()
+    if not a.no_process:
+        results.update(startup(a.repeats))
     ref = solve("etdrk4", 0.01, N)
     table = []
     dts = {"split": [0.1, 0.05, 0.025, 0.0125], "etdrk4": [0.5, 0.4, 0.3, 0.25, 0.125]}
-    for name, dlist in dts.items():
-        for dt in dlist:
-            X = solve(name, dt, N)
-            wall = median_time(lambda name=name, dt=dt: solve(name, dt, N), a.repeats)
-            table.append({"stepper": name, "dt": dt, "wall_s": wall, "rel_err": rel_err(X, ref)})
+    #: (row suffix, kernels, precision, dts of the row): the default rows, the numpy reference
+    #: and float32 at the dts that reach ~3e-3 (split) and ~2e-4 (etdrk4)
+    variants = [("", "auto", "float64", dts), ("_numpy", "numpy", "float64", dts),
+                ("_f32", "auto", "float32", {"split": [0.05], "etdrk4": [0.4, 0.25]})]  # fmt: skip
+    for suffix, kernels, precision, dmap in variants:
+        for name, dlist in dmap.items():
+            for dt in dlist:
+                run = (name, dt, N, T_END, kernels, precision)
+                X = solve(*run)
+                wall = median_time(lambda run=run: solve(*run), a.repeats)
+                row = {"stepper": name + suffix, "dt": dt, "wall_s": wall,
+                       "rel_err": rel_err(X, ref)}  # fmt: skip
+                if precision == "float32":  # against the same stepper and dt in float64
+                    row["err_vs_float64"] = rel_err(X, solve(name, dt, N, T_END, kernels))
+                table.append(row)
     walls = {}
     for name, (fn, dt) in BASELINES.items():
         Xb = fn(dt, N)
@@ -257,28 +416,45 @@ def main() -> None:
         n: ms_per_step(n, a.repeats) for n in ((64, 128) if a.quick else (128, 256, 512))
     }
     results["targets"] = targets(table, results["ms_per_step"])
+    if not a.no_process:
+        results.update(process_runs(a.repeats))
+        results["targets"]["pgl_run_vs_numpy_script"] = {
+            "value": round(results["process_pgl_run_vs_numpy_script"], 3),
+            "target": 0.5,
+            "met": results["process_pgl_run_vs_numpy_script"] <= 0.5,
+        }
+    results["load_after"] = os.getloadavg()
     if a.long:
         for name, dt in (("etdrk4", 0.25), ("split", 0.05)):
             t = median_time(lambda name=name, dt=dt: solve(name, dt, 256, 2000.0), 1)
             results[f"labyrinth_t2000_{name}_dt{dt}_s"] = t
 
+    print(f"load average (1, 5, 15 min): before {results['load_before']}, "
+          f"after {results['load_after']}; clock {a.clock}")  # fmt: skip
     print(f"work-precision, N={N}, t={T_END} (error vs ETDRK4 dt=0.01):")
     print(
-        f"{'stepper':12s} {'dt':>7s} {'wall s':>8s} {'rel err':>10s} {'/split':>7s} {'/fused':>7s}"
+        f"{'stepper':18s} {'dt':>7s} {'wall s':>8s} {'rel err':>10s} {'/split':>7s} "
+        f"{'/fused':>7s} {'vs f64':>9s}"
     )
     for r in table:
+        f64 = f"{r['err_vs_float64']:9.2e}" if "err_vs_float64" in r else ""
         print(
-            f"{r['stepper']:12s} {r['dt']:7.4g} {r['wall_s']:8.3f} {r['rel_err']:10.2e} "
-            f"{r['wall_vs_numpy_split']:7.2f} {r['wall_vs_numpy_fused']:7.2f}"
+            f"{r['stepper']:18s} {r['dt']:7.4g} {r['wall_s']:8.3f} {r['rel_err']:10.2e} "
+            f"{r['wall_vs_numpy_split']:7.2f} {r['wall_vs_numpy_fused']:7.2f} {f64}"
         )
-    print("ms per step (median):")
+    print("ms per step (median); suffixes: _numpy the reference kernels, _f32 float32:")
     for n, d in results["ms_per_step"].items():
         print(
             f"  N={n}: "
             + ", ".join(f"{k}={v:.3f}" for k, v in d.items())
             + f"; split/floor={d['split'] / d['fft_floor']:.2f}"
+            + f", split_numpy/floor={d['split_numpy'] / d['fft_floor']:.2f}"
             + f", numpy_fused/floor={d['numpy_fused'] / d['fft_floor']:.2f}"
+            + f", split f64/f32={d['split'] / d['split_f32']:.2f}"
+            + f", etdrk4 f64/f32={d['etdrk4'] / d['etdrk4_f32']:.2f}"
         )
+    for k in sorted(k for k in results if k.startswith(("startup_", "process_"))):
+        print(f"{k}: {results[k]:.3f}")
     for k, v in results["targets"].items():
         print(f"target {k}: {v}")
     print(
@@ -299,7 +475,9 @@ def _plot(table: list[dict], path: Path, clock: str = "wall") -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(5, 4))
-    marks = (("split", "o-"), ("etdrk4", "s-"), ("numpy_split", "k*"), ("numpy_fused", "kx"))
+    marks = (("split", "o-"), ("etdrk4", "s-"), ("split_numpy", "o:"), ("etdrk4_numpy", "s:"),
+             ("split_f32", "^"), ("etdrk4_f32", "v"), ("numpy_split", "k*"),
+             ("numpy_fused", "kx"))  # fmt: skip
     for name, marker in marks:
         rows = [r for r in table if r["stepper"] == name]
         ax.loglog([r["wall_s"] for r in rows], [r["rel_err"] for r in rows], marker, label=name)

@@ -48,6 +48,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
+import re
 import statistics
 import subprocess
 import sys
@@ -191,6 +193,25 @@ def _timed_solve(N: int, stepper: str, dt: float, n: int, tmp: Path) -> tuple[fl
     return wall, float(proc.stderr.strip().splitlines()[-1]) / 1024
 
 
+_FIRST_STEP = re.compile(r"first step ([\d.]+) s after the process started \(([\d.]+) s CPU\)")
+
+
+def first_step(N: int, stepper: str, repeats: int = 3) -> dict[str, float]:
+    """Start-up of a solve job before its first step (medians of ``repeats`` fresh jobs):
+    ``first_step_s`` wall and ``first_step_cpu_s`` CPU seconds after the process started, as
+    the solver logs them (``pglsolver.numerics.solver``)."""
+    walls, cpus = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for _ in range(repeats):
+            _timed_solve(N, stepper, 0.05, 1, Path(tmp))
+            m = _FIRST_STEP.search((Path(tmp) / "s.log").read_text())
+            if m is None:
+                raise ValueError("the job's log has no 'first step' line (not Linux /proc?)")
+            walls.append(float(m[1]))
+            cpus.append(float(m[2]))
+    return {"first_step_s": statistics.median(walls), "first_step_cpu_s": statistics.median(cpus)}
+
+
 def main(argv: list[str] | None = None) -> int:
     """``python -m pglsolver.study.resources``: print a job's request or ``--measure`` costs."""
     ap = argparse.ArgumentParser(
@@ -205,12 +226,15 @@ def main(argv: list[str] | None = None) -> int:
     if not args.measure:
         print(solve_resources(args.N, args.t_end, args.dt, args.stepper))
         return 0
+    print(f"load average {os.getloadavg()}", flush=True)
     for stepper in sorted(COSTS):
         for N in (128, 256, 512):
             m = measure(N, stepper)
             per = m["step_s"] / (N * N * math.log2(N))
+            f = first_step(N, stepper)
             print(
-                f"{stepper:7s} N={N:4d}  start-up {m['startup_s']:.2f} s  "
+                f"{stepper:7s} N={N:4d}  first step after {f['first_step_s']:.2f} s "
+                f"({f['first_step_cpu_s']:.2f} s CPU)  start-up {m['startup_s']:.2f} s  "
                 f"step {m['step_s'] * 1e3:.2f} ms ({per * 1e9:.1f} ns/point/log2N)  "
                 f"peak {m['peak_mb']:.0f} MB  (model: {COSTS[stepper]})",
                 flush=True,
