@@ -17,6 +17,8 @@ agreement. The cheapest setting with agreement >= 98 % is the one to use.
     python benchmarks/bench_resolution.py --report-only       # the table from the saved results
     python benchmarks/bench_resolution.py --init interface --per-region 4 \
         --settings ref n128_split_dt0.1_stop --out docs/resolution/interface.jsonl
+    python benchmarks/bench_resolution.py --settings n128_split_dt0.1_stop_f32 \
+        --out docs/resolution/results.jsonl        # float32 next to the saved float64 runs
 
 ``--init interface`` starts every point from two straight interfaces instead of noise (the
 second start of paper_b4); only points with flat states (s > 1) are drawn, since elsewhere
@@ -53,7 +55,11 @@ SETTINGS: dict[str, tuple[int, str, float, bool, float]] = {
     "n128_split_dt0.2_stop": (128, "split", 0.2, True, 1000.0),
     "n128_split_dt0.2_cap500": (128, "split", 0.2, True, 500.0),
     "n64_split_dt0.2_stop": (64, "split", 0.2, True, 1000.0),
+    "n128_split_dt0.1_stop_f32": (128, "split", 0.1, True, 1000.0),
 }
+#: settings solved in single precision (``numerics.precision``; every other one is float64):
+#: issue 20, float32 may become a study's default only where it changes no label
+FLOAT32 = {"n128_split_dt0.1_stop_f32"}
 REGIONS = ("below line 1", "lines 1-3", "lines 3-7", "above line 7")
 
 
@@ -122,6 +128,7 @@ def setting_config(name: str) -> dict:
     cfg = paper_config()
     cfg["mesh"]["N"] = N
     cfg["numerics"].update(stepper=stepper, dt=dt, t_end=t_end, steady_tol=None)
+    cfg["numerics"]["precision"] = "float32" if name in FLOAT32 else "float64"
     cfg["convergence"]["enabled"] = stop
     return cfg
 
