@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from pglsolver.errors import ParameterError
-from pglsolver.numerics import kernels
+from pglsolver.numerics import kernels, steppers
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
 from pglsolver.numerics.models import build_model
@@ -158,3 +158,23 @@ def test_cache_dir(monkeypatch, tmp_path):
     last = kernels.cache_dir()
     assert last.parent == Path(tempfile.gettempdir())
     assert last.name.startswith("pglsolver-numba-")
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_block_operator_compiled_equals_chunked(rng, dtype):
+    """The compiled 2×2 and 1×1 products against the numpy row-chunked ones, in each mode
+    (out = Cx in place, out += Cx, out = base + Cx): the same sums in the same order."""
+    K, ny, nk = 9, 10, 7
+    inverse = rng.integers(0, K, size=(ny, nk))
+    blocks = [((0, 1), rng.standard_normal((K, 2, 2))), ((2,), rng.standard_normal((K, 1, 1)))]
+    ref = steppers.BlockOperator(blocks, inverse, dtype)
+    got = steppers.BlockOperator(blocks, inverse, dtype, kernels.compiled())
+    x, y, base = (rng.standard_normal((3, ny, 2 * nk)).astype(dtype) for _ in range(3))
+    tmp = np.empty((4, ny, 2 * nk), dtype)
+    for kw in ({}, {"accumulate": True}, {"base": base}):
+        outs = []
+        for op in (ref, got):
+            out = x.copy() if not kw else y.copy()
+            op.apply(x.copy() if kw else out, out, tmp, **kw)
+            outs.append(out)
+        assert np.array_equal(*outs), kw
