@@ -18,7 +18,10 @@ from pglsolver import __version__
 from pglsolver.errors import PglError
 
 #: Subcommand modules inside this package, in the order ``pgl --help`` lists them.
-SUBCOMMANDS = ["run", "merge", "query", "plot", "theory", "classify", "drift", "refine", "retry"]
+SUBCOMMANDS = [
+    "run", "merge", "query", "plot", "explore", "show", "theory", "classify", "drift", "refine",
+    "retry",
+]  # fmt: skip
 
 #: Exit codes: bad input or an expected failure (one line on stderr), interrupted by Ctrl-C.
 EXIT_ERROR = 2
@@ -46,7 +49,16 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return f"{text} (default: %(default)s)"
 
 
-class _Parser(argparse.ArgumentParser):
+class _OneLineParser(argparse.ArgumentParser):
+    """A parser whose errors (an unknown flag, a missing or malformed value) are one line
+    ``pgl COMMAND: error: ...`` on stderr and exit code 2, as every other bad input."""
+
+    def error(self, message: str):  # type: ignore[override]
+        text = " ".join(message.split())
+        self.exit(EXIT_ERROR, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+
+class _Parser(_OneLineParser):
     """Subcommand parser: :class:`HelpFormatter` and the units note under every ``--help``."""
 
     def __init__(self, *args, **kwargs) -> None:
@@ -57,7 +69,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     """The top-level parser with every subcommand registered."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="pgl",
         description="Parametric Ginzburg-Landau parameter studies (pglsolver).",
         formatter_class=HelpFormatter,
@@ -71,6 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     for name in SUBCOMMANDS:
         importlib.import_module(f"pglsolver.cli.{name}").add_parser(sub)
+    parser.subcommands = sub.choices  # name -> parser, for errors found after parsing
     return parser
 
 
@@ -99,7 +112,10 @@ def _quiet_broken_pipe() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pgl``; returns the exit code (2 for bad input or an expected failure)."""
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # named by the subcommand that was given them, in one line
+        parser.subcommands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(asctime)s %(name)s %(levelname)s: %(message)s",

@@ -21,6 +21,7 @@ if __name__ == "__main__":
 
 import argparse
 import contextlib
+import functools
 import json
 import logging
 import os
@@ -111,6 +112,33 @@ def plot_study(
     phase_diagram(ds, outs, theory=_theory_lines(theory), dpi=dpi)
     if gallery_png is not None:
         gallery(ds, gallery_png, dpi=dpi)
+
+
+def write_explorer_file(
+    cube: str | os.PathLike,
+    out: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None = None,
+    thumb: int | None = None,
+) -> None:
+    """The explorer page of a cube (:func:`pglsolver.figures.explorer.write_explorer`), each
+    point with the `pgl run` line of the cube's study config (none without one); its theory
+    lines from ``theory`` files, else from the study's ``theory/b~*.nc`` beside the cube."""
+    import yaml
+
+    from pglsolver.cli.query import run_command
+    from pglsolver.figures.explorer import THUMB, write_explorer
+    from pglsolver.study.config import load_config
+
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        text = ds.attrs.get("study_config")
+    command = None
+    if text:
+        cfg = load_config(yaml.safe_load(text))
+        command = functools.partial(run_command, cfg)
+    if theory is None:
+        theory = sorted((Path(cube).parent / "theory").glob("b~*.nc"))
+    write_explorer(cube, out, command=command, thumb=thumb or THUMB,
+                   theory=_theory_lines(theory))  # fmt: skip
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -9,7 +9,26 @@ from collections.abc import Mapping
 from typing import Any
 
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.points import ALL_AXES, AXES, FLOAT_AXES, SWEEP, SWEEPS
+from pglsolver.study.points import ALL_AXES, SWEEP, SWEEPS
+
+#: What each axis flag of ``pgl query`` / ``pgl show`` selects, in words.
+AXIS_HELP: dict[str, str] = {
+    "omega": "frequency detuning omega (the term i omega psi of the parametric "
+    "Ginzburg-Landau equation)",
+    "gamma": "forcing amplitude gamma (the term gamma psi*)",
+    "epsilon": "distance above onset epsilon = gamma/gamma_c - 1 (a density study's axis)",
+    "b": "dispersion ratio b (the term (1 + i b) lap psi)",
+    "q": "amplitude q of the added subharmonic forcing q exp(i Phi)",
+    "Phi": "phase Phi of the subharmonic forcing, radians",
+    "eps": "amplitude of the non-local coupling w",
+    "r0": "range of the non-local coupling w",
+    "zeta": "transport coefficient zeta of the layer thickness (density model)",
+    "beta": "diffusion beta of the layer thickness (density model)",
+    "rho0": "mean layer thickness rho0 (density model)",
+    "K": "coupling K = zeta rho0 / beta (density model)",
+    "init": "start of the run (noise, interface, flat, ...)",
+    "seed": "seed of the initial noise",
+}
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -20,11 +39,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         description="Select points of a cube by axis values (exact grid values, or the nearest "
         "with --nearest) and/or by class; print them as a table, CSV or JSON.",
     )
-    p.add_argument("cube", help="result cube (netCDF)")
-    for a in AXES:
-        kind = float if a in FLOAT_AXES else int if a == "seed" else str
-        p.add_argument(f"--{a}", type=kind, help=f"value of {a}")
-    p.add_argument(f"--{SWEEP}", choices=SWEEPS, help="branch of a hysteresis cube")
+    p.add_argument("cube", help="result cube (netCDF, cube.nc)")
+    add_axis_flags(p)
     p.add_argument("--nearest", action="store_true", help="take the nearest grid value")
     p.add_argument("--pattern", help="keep the points of this class (e.g. hexagons)")
     p.add_argument(
@@ -36,7 +52,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "--features",
         action="store_true",
         help="print every column: the classifier's features too (default: the point, pattern, "
-        "confidence, status, t_reached, failure_reason)",
+        "confidence, status, t_reached, failure_reason, run_file)",
     )
     p.add_argument(
         "--format",
@@ -53,6 +69,27 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     )
     p.set_defaults(func=run)
     return p
+
+
+def add_axis_flags(p: argparse.ArgumentParser) -> None:
+    """One flag per possible cube axis (:data:`~pglsolver.study.points.ALL_AXES`: the grid axes,
+    epsilon and the model axes such as K) and ``--sweep``; a flag of an axis the cube lacks is
+    refused by the query with the cube's axes named."""
+    for a in ALL_AXES:
+        kind = int if a == "seed" else str if a == "init" else float
+        p.add_argument(f"--{a}", type=kind, help=f"value of {AXIS_HELP.get(a, a)}")
+    p.add_argument(f"--{SWEEP}", choices=SWEEPS, help="branch of a hysteresis cube")
+
+
+def axis_selection(args: argparse.Namespace) -> dict[str, Any]:
+    """The axis values given on the command line (finite numbers checked)."""
+    from pglsolver.cli.checks import finite
+
+    sel = {a: getattr(args, a) for a in (*ALL_AXES, SWEEP) if getattr(args, a, None) is not None}
+    for a, v in sel.items():
+        if isinstance(v, float):
+            finite(a, v)
+    return sel
 
 
 def run_command(config: Mapping[str, Any], point: Mapping[str, Any], out: str = "run.nc") -> str:
@@ -89,16 +126,14 @@ def run_command(config: Mapping[str, Any], point: Mapping[str, Any], out: str = 
 
 def run(args: argparse.Namespace) -> int:
     """Print the matching points; exit code 1 (and a line on stderr) when none match."""
-    from pglsolver.cli.checks import finite
     from pglsolver.study.cube import open_cube
-    from pglsolver.study.query import essentials, query
+    from pglsolver.study.query import essentials, query, run_files
 
-    sel = {a: getattr(args, a) for a in (*AXES, SWEEP) if getattr(args, a) is not None}
-    for a in FLOAT_AXES:
-        finite(a, sel.get(a))
+    sel = axis_selection(args)
     with open_cube(args.cube) as ds:
         df = query(ds, sel, pattern=args.pattern, status=args.status, nearest=args.nearest)
         study_config = ds.attrs.get("study_config")
+    df["run_file"] = run_files(df, args.cube)
     if args.as_command and len(df):
         import yaml
 

@@ -20,26 +20,73 @@ _STEPPER_HELP = "; ".join(f"{s.name}: order {s.order}, {s.citation}" for s in SC
 #: (flag, key, type, help). Every RunSpec key has a flag; the key is the YAML name too.
 FLAGS: list[tuple[str, str, type, str]] = [
     ("--model", "model", str, f"equation: {', '.join(MODELS)} (default pgle)"),
-    ("--omega", "omega", float, "frequency detuning omega (eq1)"),
-    ("--gamma", "gamma", float, "forcing amplitude gamma (gamma0 with the non-local term)"),
-    ("--b", "b", float, "dispersion/diffusion ratio b (eq1)"),
-    ("--q", "q", float, "subharmonic forcing amplitude q (eq_11, default 0)"),
-    ("--Phi", "Phi", float, "subharmonic forcing phase Phi in radians, frame of eq1 (default 0)"),
-    ("--eps", "eps", float, "non-local coupling amplitude epsilon (eq. w, default 0: off)"),
-    ("--r0", "r0", float, "non-local coupling range r0 (eq. w, default 40)"),
+    (
+        "--omega",
+        "omega",
+        float,
+        "REQUIRED (pgle, density): frequency detuning omega, the term i omega psi of the "
+        "parametric Ginzburg-Landau equation d_t psi = gamma psi* - (1 - i omega) psi + (1 + i b) "
+        "lap psi - |psi|^2 psi (paper label eq1)",
+    ),
+    (
+        "--gamma",
+        "gamma",
+        float,
+        "REQUIRED (pgle, density): forcing amplitude gamma, the term gamma psi* (gamma0 with "
+        "the non-local term)",
+    ),
+    (
+        "--b",
+        "b",
+        float,
+        "REQUIRED (pgle, density): dispersion/diffusion ratio b, the term (1 + i b) lap psi",
+    ),
+    (
+        "--q",
+        "q",
+        float,
+        "amplitude q of the added subharmonic forcing q exp(i Phi) (paper label eq_11; default 0)",
+    ),
+    (
+        "--Phi",
+        "Phi",
+        float,
+        "phase Phi of the subharmonic forcing q exp(i Phi), in radians, in the frame of psi "
+        "(default 0)",
+    ),
+    (
+        "--eps",
+        "eps",
+        float,
+        "amplitude epsilon of the non-local coupling w = (epsilon/S) int exp(-|r-r'|^2/r0^2) "
+        "|grad psi|^2 dr' (paper label w; default 0: off)",
+    ),
+    ("--r0", "r0", float, "range r0 of the non-local coupling w (default 40)"),
     ("--w-norm", "w_norm", str, f"non-local normalisation: {', '.join(W_NORMS)} (default area)"),
-    ("--delta", "delta", float, "Swift-Hohenberg coefficient delta (sh1)"),
-    ("--zeta", "zeta", float, "density model transport coefficient zeta (eq0b)"),
-    ("--beta", "beta", float, "density model diffusion beta (eq0b)"),
+    (
+        "--delta",
+        "delta",
+        float,
+        "REQUIRED (sh): coefficient delta of the Swift-Hohenberg equation d_t A = A - A^3 - "
+        "delta lap A - lap^2 A (paper label sh1)",
+    ),
+    (
+        "--zeta",
+        "zeta",
+        float,
+        "REQUIRED (density): transport coefficient zeta of the layer thickness, d_t rho = "
+        "zeta div(rho grad |psi|^2) + beta lap rho (paper label eq0b)",
+    ),
+    ("--beta", "beta", float, "REQUIRED (density): diffusion beta of the layer thickness rho"),
     ("--rho0", "rho0", float, "density model mean thickness rho0 (default 0)"),
-    ("--L", "L", float, "side of the square box (or --Lx/--Ly)"),
+    ("--L", "L", float, "REQUIRED (or --Lx and --Ly): side of the square periodic box"),
     ("--Lx", "Lx", float, "box side along x"),
     ("--Ly", "Ly", float, "box side along y"),
-    ("--N", "N", int, "mesh points per side, even, >= 8 (or --Nx/--Ny)"),
+    ("--N", "N", int, "REQUIRED (or --Nx and --Ny): mesh points per side, even, >= 8"),
     ("--Nx", "Nx", int, "mesh points along x"),
     ("--Ny", "Ny", int, "mesh points along y"),
-    ("--dt", "dt", float, "time step"),
-    ("--t-end", "t_end", float, "final time"),
+    ("--dt", "dt", float, "REQUIRED: time step"),
+    ("--t-end", "t_end", float, "REQUIRED: final time (the cap with --label-every)"),
     (
         "--stepper",
         "stepper",
@@ -100,8 +147,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "run",
         help="solve one parameter point and write a run file",
-        description="Solve eq1 (or sh1, eq0a/eq0b) once. Every parameter is a flag; --config "
-        "reads them from a YAML mapping with the same names (flags win over the file).",
+        description="Solve the parametric Ginzburg-Landau equation (--model pgle; or the "
+        "Swift-Hohenberg equation, sh, or psi coupled to the layer thickness, density) once. "
+        "Every parameter is a flag; --config reads them from a YAML mapping with the same names "
+        "(flags win over the file). Flags marked REQUIRED must be given, as flags or in "
+        "--config: --omega --gamma --b --L --N --dt --t-end and -o for the default model "
+        "(--zeta --beta too for density; --delta and no --omega/--gamma/--b for sh).",
     )
     p.add_argument(
         "--config",
@@ -110,7 +161,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     )
     for flag, key, typ, help_ in FLAGS:
         p.add_argument(flag, dest=key, type=typ, default=None, help=help_)
-    p.add_argument("-o", "--output", type=Path, required=True, help="run file to write (.nc)")
+    p.add_argument(
+        "-o", "--output", type=Path, required=True, help="REQUIRED: run file to write (.nc)"
+    )
     p.add_argument("--checkpoint", type=Path, help="checkpoint file (resumed from if present)")
     p.add_argument(
         "--progress",

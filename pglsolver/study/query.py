@@ -6,7 +6,9 @@
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,10 +21,12 @@ from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.cube import cube_axes
 from pglsolver.study.points import FLOAT_AXES
 
-__all__ = ["ESSENTIALS", "QueryError", "essentials", "query", "select"]
+__all__ = ["ESSENTIALS", "QueryError", "essentials", "query", "run_files", "select"]
 
 #: The columns ``pgl query`` prints by default (after the axes); the features on request.
-ESSENTIALS: tuple[str, ...] = ("pattern", "confidence", "status", "t_reached", "failure_reason")
+ESSENTIALS: tuple[str, ...] = (
+    "pattern", "confidence", "status", "t_reached", "failure_reason", "run_file",
+)  # fmt: skip
 
 
 def _match(ds: xr.Dataset, name: str, value: Any, nearest: bool) -> Any:
@@ -98,6 +102,20 @@ def query(
         df = df[df["status"] == status]
     lead = [*axes, "pattern", "confidence", "status"]
     return df[lead + [c for c in df.columns if c not in lead]].reset_index(drop=True)
+
+
+def run_files(df: pd.DataFrame, cube: str | os.PathLike) -> list[str]:
+    """The run file (``runs/<point>/state.nc`` beside the cube) of each row of a :func:`query`
+    table; an empty string where the point has none (not_run, or the run files were removed)."""
+    from pglsolver.study.points import point_path
+
+    axes = cube_axes(df)
+    runs = Path(cube).parent / "runs"
+    out = []
+    for _, row in df.iterrows():
+        f = runs / point_path({a: row[a] for a in axes}) / "state.nc"
+        out.append(str(f) if f.is_file() else "")
+    return out
 
 
 def essentials(df: pd.DataFrame) -> pd.DataFrame:

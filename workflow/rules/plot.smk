@@ -1,7 +1,9 @@
 # Phase diagram (classes on the omega-gamma plane with theory lines 1-7), gallery of the final
 # Re psi, and the boundary table (each class change along gamma against the nearest theory
 # line, pglsolver.study.boundaries: boundaries.csv, boundaries.md), drawn from the cube alone
-# (pglsolver.figures.diagram): `snakemake phase_diagram`. A density study: classes over its
+# (pglsolver.figures.diagram), and explorer.html, the self-contained page that shows every
+# point's field, label, status and `pgl run` line (pglsolver.figures.explorer, `pgl explore`):
+# `snakemake phase_diagram`. A density study: classes over its
 # (K, epsilon) plane with the density theory's lines, no lines 1-7 and an empty boundary table.
 rule phase_diagram:
     input:
@@ -13,6 +15,7 @@ rule phase_diagram:
         gallery=report(FIGURES[2], caption="../report/gallery.rst", category="Gallery"),
         boundaries_csv=f"{STUDY}/boundaries.csv",
         boundaries_md=f"{STUDY}/boundaries.md",
+        explorer=f"{STUDY}/explorer.html",
     log:
         f"{LOGS}/phase_diagram.log",
     params:
