@@ -30,11 +30,13 @@ _LAZY = {
     "open_cube": "pglsolver.study.cube",
     "RunSpec": "pglsolver.numerics.params",
     "run": "pglsolver.numerics.solver",
+    "decode_flags": "pglsolver.analysis.patterns",
 }
 
 
 def __getattr__(name: str) -> object:
-    """``pglsolver.open_cube``, ``pglsolver.RunSpec``, ``pglsolver.run`` on first access."""
+    """``pglsolver.open_cube``, ``pglsolver.RunSpec``, ``pglsolver.run``,
+    ``pglsolver.decode_flags`` on first access."""
     if name in _LAZY:
         value = getattr(import_module(_LAZY[name]), name)
         globals()[name] = value
@@ -46,4 +48,4 @@ def __dir__() -> list[str]:
     return sorted([*globals(), *_LAZY])
 
 
-__all__ = ["NUMERICS_VERSION", "RunSpec", "__version__", "open_cube", "run"]
+__all__ = ["NUMERICS_VERSION", "RunSpec", "__version__", "decode_flags", "open_cube", "run"]

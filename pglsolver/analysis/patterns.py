@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 #: Class name -> int8 flag value. ``not_run`` marks points without a (successful) solve.
@@ -44,3 +46,42 @@ def pattern_name(code: int) -> str:
         if v == int(code):
             return k
     raise ValueError(f"pattern code {code!r} is not one of {sorted(PATTERN_FLAGS.values())}")
+
+
+def decode_flags(flags: Any) -> Any:
+    """The class (or status) names of a CF flag variable, for xarray users.
+
+    ``flags`` is an int8 flag DataArray of a cube or label file (``pattern``, ``status``,
+    ``label_pattern``): the names come from its own ``flag_values`` / ``flag_meanings``
+    attributes (:data:`PATTERN_FLAGS` when it has none), element by element, as a DataArray of
+    the same dims and coordinates (lazy for a dask-backed cube)::
+
+        cube = pglsolver.open_cube("results/default/cube.nc")
+        decode_flags(cube.pattern).sel(b=4.0).squeeze()   # "stripes", "labyrinth", ...
+        (decode_flags(cube.pattern) == "labyrinth").sum()
+
+    A code that is not among the flag values gives ``"?"``. A plain array or scalar of codes
+    is decoded with :data:`PATTERN_FLAGS`.
+    """
+    import xarray as xr
+
+    attrs = getattr(flags, "attrs", {}) or {}
+    if "flag_values" in attrs and "flag_meanings" in attrs:
+        values = [int(v) for v in np.atleast_1d(attrs["flag_values"])]
+        names = str(attrs["flag_meanings"]).split()
+    else:
+        values, names = list(PATTERN_FLAGS.values()), list(PATTERN_FLAGS)
+    table = dict(zip(values, names, strict=True))
+
+    def lookup(codes: np.ndarray) -> np.ndarray:
+        out = np.full(np.shape(codes), "?", dtype=object)
+        for v, n in table.items():
+            out[np.asarray(codes) == v] = n
+        return out
+
+    if isinstance(flags, xr.DataArray):
+        out = xr.apply_ufunc(lookup, flags, dask="parallelized", output_dtypes=[object])
+        out.attrs = {"long_name": f"{attrs.get('long_name', flags.name)} (names)"}
+        return out.rename(flags.name)
+    res = lookup(np.asarray(flags))
+    return res.item() if res.ndim == 0 else res

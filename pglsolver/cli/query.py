@@ -126,14 +126,15 @@ def run_command(config: Mapping[str, Any], point: Mapping[str, Any], out: str = 
 
 def run(args: argparse.Namespace) -> int:
     """Print the matching points; exit code 1 (and a line on stderr) when none match."""
-    from pglsolver.study.cube import open_cube
+    from pglsolver.study.cube import cube_axes, open_cube
     from pglsolver.study.query import essentials, query, run_files
 
     sel = axis_selection(args)
     with open_cube(args.cube) as ds:
         df = query(ds, sel, pattern=args.pattern, status=args.status, nearest=args.nearest)
         study_config = ds.attrs.get("study_config")
-    df["run_file"] = run_files(df, args.cube)
+        axes = cube_axes(ds)
+    df["run_file"] = run_files(df, args.cube, axes)
     if args.as_command and len(df):
         import yaml
 

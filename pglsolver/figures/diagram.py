@@ -52,6 +52,7 @@ from pglsolver.figures.style import (
     pattern_cmap,
     pattern_handles,
     plane_axes,
+    provenance,
     save,
     select,
     study_suffix,
@@ -118,6 +119,7 @@ def phase_diagram(
     (the format from the suffix).
     """
     model = ds.attrs.get("model")
+    meta = provenance(ds)
     x, y = plane_axes(ds)
     eq1 = has_eq1_lines(model) and (x, y) == ("omega", "gamma")
     if eq1 and is_sweep(ds):
@@ -179,7 +181,7 @@ def phase_diagram(
     )
     kind = " (refined: Voronoi cells of the points)" if points else ""
     fig.suptitle(f"Phase diagram{kind}{study_suffix(ds)}")
-    save(fig, out, dpi)
+    save(fig, out, dpi, meta)
     return fig
 
 

@@ -8,14 +8,18 @@ stacked; any other study
 wrapped into rows of at most :data:`MAX_COLUMNS` tiles, each titled with its coordinates.
 Every tile's title carries the class, the confidence and the status. A regular grid larger
 than :data:`MAX_COLUMNS` × :data:`MAX_ROWS` in its plane (the paper's 31 × 33) is thinned to
-every k-th value of each plane axis, said in the title: a gallery of a thousand tiles is read
-by nobody; every point stays in the cube and in ``pgl query``.
+every k-th value of each plane axis, and the title says exactly which: the values kept, how
+many points of how many each panel shows, and where every point is (the explorer page,
+``pgl explore``, and ``pgl query``). A grid within those bounds (the default study's 8 × 14)
+shows every point.
 
 Colour scale (``scale``): ``"shared"`` one symmetric scale for all tiles (one colour bar);
 ``"per_panel"`` each tile its own ±max|Re ψ|; ``"auto"`` (the default) the shared scale,
 except for weak tiles, whose max|Re ψ| is below :data:`WEAK_FRACTION` of the shared maximum
 (and above :data:`WEAK_FLOOR`) — they get their own scale and their title says ``±<max>``
-(on the shared scale a weak pattern would look empty).
+(on the shared scale a weak pattern would look empty); such a tile is framed in
+:data:`OWN_SCALE_COLOR`, dashed, so that it does not read as the strongest one under the
+shared colour bar.
 """
 
 from __future__ import annotations
@@ -39,6 +43,7 @@ from pglsolver.figures.style import (
     panel_title,
     panels,
     plane_axes,
+    provenance,
     save,
     select,
     status_names,
@@ -49,8 +54,9 @@ from pglsolver.study.cube import point_form
 
 #: Most tiles in one row.
 MAX_COLUMNS = 8
-#: Most rows of a regular grid's panel (taller grids are thinned, see :func:`_thin`).
-MAX_ROWS = 12
+#: Most rows of a regular grid's panel (taller grids are thinned, see :func:`_thin`): 14 shows
+#: every point of the default study.
+MAX_ROWS = 14
 #: In ``scale="auto"`` a tile whose max|Re ψ| is below this share of the shared maximum gets
 #: its own colour scale.
 WEAK_FRACTION = 0.2
@@ -60,7 +66,11 @@ SCALES = ("auto", "shared", "per_panel")
 #: Longest drawn side ratio of a tile (longer boxes are stretched across).
 MAX_ASPECT = 5
 #: Edge of one tile in inches.
-_TILE = 1.25
+_TILE = 1.3
+#: Font size of a tile's title (points): about 9 px high at the docs' 90 dpi.
+TILE_FONT = 7.0
+#: Frame of a tile drawn on its own colour scale.
+OWN_SCALE_COLOR = "#ff7f0e"
 _NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
 #: How an axis is written in a tile's title.
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
@@ -70,12 +80,13 @@ _NO_STATE = (STATUS_FLAGS["not_run"], STATUS_FLAGS["failed"], STATUS_FLAGS["not_
 
 
 def _tile_title(p: xr.Dataset, coords: str) -> str:
-    """``[coords]\\nclass conf status`` of one point."""
+    """``[coords]\\nclass\\nconf status`` of one point (short lines, readable at a tile's
+    width)."""
     name = _NAMES.get(int(p["pattern"]), "?").replace("_", " ")
     conf = float(p["confidence"]) if "confidence" in p else float("nan")
     status = str(status_names(np.asarray(int(p["status"]))))
     c = f"{conf:.2f}" if np.isfinite(conf) else "–"
-    return (coords + "\n" if coords else "") + f"{name} {c} {status.replace('_', ' ')}"
+    return (coords + "\n" if coords else "") + f"{name}\n{c} {status.replace('_', ' ')}"
 
 
 def _coords(p: xr.Dataset, axes: list[str]) -> str:
@@ -96,8 +107,9 @@ def gallery(
     if "psi_re" not in ds:
         fig = plt.figure(figsize=(6, 2))
         fig.text(0.5, 0.5, "the cube holds no fields (cube.fields: false)", ha="center")
-        save(fig, out, dpi)
+        save(fig, out, dpi, provenance(ds))
         return fig
+    full = ds
     ds, thinned = _thin(ds)
     field = ds["psi_re"].values
     vmax = float(np.nanmax(np.abs(field))) if np.isfinite(field).any() else 1.0
@@ -113,7 +125,8 @@ def gallery(
     stretched = ny / nx < 1 / MAX_ASPECT
     nrow = sum(len(block[1]) for block in tiles)
     fig = plt.figure(
-        figsize=(ncol * _TILE + 1.4, nrow * (height + 0.3) + 0.6 * len(tiles) + 0.4),
+        figsize=(ncol * _TILE + 1.6, nrow * (height + 0.42) + 0.6 * len(tiles) + 0.6
+                 + 0.3 * bool(thinned)),
         constrained_layout=True,
     )
     subfigs = np.atleast_1d(fig.subfigures(len(tiles), 1, height_ratios=[
@@ -129,23 +142,35 @@ def gallery(
                 im_tile = _draw_tile(ax, p, coords, vmax, scale, "auto" if stretched else "equal")
                 im = im if im_tile is None else im_tile
                 if ylabel:
-                    ax.set_ylabel(ylabel, fontsize=7)
+                    ax.set_ylabel(ylabel, fontsize=TILE_FONT + 1)
                 if xlabel:
-                    ax.set_xlabel(xlabel, fontsize=7)
-        sf.suptitle(title, fontsize=9)
+                    ax.set_xlabel(xlabel, fontsize=TILE_FONT + 1)
+        sf.suptitle(title, fontsize=10)
     if im is not None and scale != "per_panel":
+        own = " except framed tiles (own ±max)" if scale == "auto" else ""
         subfigs[-1].colorbar(im, ax=subfigs[-1].axes, shrink=0.8, fraction=0.03, pad=0.02,
-                     label=r"Re $\psi$ (shared scale)")  # fmt: skip
+                     label=f"Re ψ, shared scale{own}")  # fmt: skip
     note = f" (y stretched: box {nx} × {ny} cells)" if stretched else ""
-    fig.suptitle(f"final Re ψ{note}{thinned}{study_suffix(ds)}", fontsize=10)
-    save(fig, out, dpi)
+    shown = _count(ds, sels) if not thinned else ""
+    fig.suptitle(f"final Re ψ{note}{shown}{study_suffix(ds)}{thinned}", fontsize=11)
+    save(fig, out, dpi, provenance(full))
     return fig
+
+
+def _count(ds: xr.Dataset, sels: list) -> str:
+    """`` of every point (N)`` of a gallery that shows every point."""
+    if "point" in ds.dims:
+        return f" of every point ({ds.sizes['point']})"
+    n = int((ds["status"].values != STATUS_FLAGS["not_run"]).sum()) if is_point_form(ds) \
+        else int(ds["status"].size)  # fmt: skip
+    return f" of every point ({n})"
 
 
 def _thin(ds: xr.Dataset) -> tuple[xr.Dataset, str]:
     """A regular grid wider than :data:`MAX_COLUMNS` or taller than :data:`MAX_ROWS` in its
     plane, with every k-th value of each plane axis kept (first and last among them where the
-    stride allows); the note says which. Other cubes are returned as they are."""
+    stride allows); the note says exactly which values, and how many points of how many each
+    panel shows. Other cubes are returned as they are."""
     if is_point_form(ds) or is_sweep(ds):
         return ds, ""
     keep, notes = {}, []
@@ -156,11 +181,17 @@ def _thin(ds: xr.Dataset) -> tuple[xr.Dataset, str]:
             # a stride that divides n - 1 keeps the last value too, if one is not much larger
             k = next((j for j in range(k, 2 * k) if (n - 1) % j == 0), k)
             keep[axis] = slice(0, None, k)
+            kept = ds[axis].values[::k]
             nth = f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10 if k > 20 else k, 'th') }"
-            notes.append(f"every {nth} {_SYMBOLS.get(axis, axis)}")
+            notes.append(f"every {nth} {_SYMBOLS.get(axis, axis)} ({len(kept)} of {n}: "
+                         f"{_fmt(kept[0])}, {_fmt(kept[1])}, …, {_fmt(kept[-1])})")  # fmt: skip
     if not keep:
         return ds, ""
-    return ds.isel(keep), f" ({', '.join(notes)} of the grid)"
+    x, y = plane_axes(ds)
+    part = ds.isel(keep)
+    per = f"{part.sizes[x] * part.sizes[y]} of {ds.sizes[x] * ds.sizes[y]} points a panel"
+    return part, (f"\nthinned: {' and '.join(notes)}: {per}; every point is on the explorer "
+                  "page (explorer.html, pgl explore) and in pgl query")  # fmt: skip
 
 
 def _draw_tile(
@@ -181,13 +212,15 @@ def _draw_tile(
         im = ax.imshow(f, cmap="RdBu_r", vmin=-v, vmax=v, origin="lower", aspect=aspect)
         if mine:
             title += f" ±{own:.2g}"
+            for side in ax.spines.values():
+                side.set(color=OWN_SCALE_COLOR, lw=1.6, ls=(0, (3, 1.5)))
         else:
             shared = im
     elif int(p["status"]) == STATUS_FLAGS["not_applicable"]:
         ax.set_facecolor(NOT_APPLICABLE_COLOR)  # its start does not exist here (s <= 1)
     else:
         ax.set_facecolor(PATTERN_COLORS["not_run"])
-    ax.set_title(title, fontsize=5.5, pad=1.5)
+    ax.set_title(title, fontsize=TILE_FONT, pad=1.5, linespacing=1.05)
     return shared
 
 

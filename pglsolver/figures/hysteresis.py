@@ -18,6 +18,8 @@ from pglsolver.figures.style import (
     line_handle,
     pattern_cmap,
     pattern_handles,
+    provenance,
+    save,
     study_suffix,
 )
 from pglsolver.figures.sweep import draw_theory
@@ -92,8 +94,7 @@ def hysteresis_plot(
         f"plus seeded noise{study_suffix(ds)}",
         fontsize=9,
     )
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
+    save(fig, out, dpi, provenance(ds))
     return fig
 
 

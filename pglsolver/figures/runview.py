@@ -26,7 +26,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.analysis.patterns import pattern_name
-from pglsolver.figures.style import PATTERN_COLORS, save
+from pglsolver.figures.style import PATTERN_COLORS, provenance, save
 
 __all__ = ["MAX_SNAPSHOTS", "run_figure"]
 
@@ -115,7 +115,7 @@ def run_figure(
     _series(bottom, ds)
     fig.suptitle(_title(ds.attrs, label, where), fontsize=10)
     if out is not None:
-        save(fig, out, dpi)
+        save(fig, out, dpi, provenance(ds))
     return fig
 
 
@@ -128,8 +128,8 @@ def _extent(ds: xr.Dataset) -> list[float] | None:
 
 
 def _series(sf: Any, ds: xr.Dataset) -> None:
-    """The diagnostics on ``time`` and the label history on ``label_time``."""
-    axs = sf.subplots(1, 3)
+    """The diagnostics on ``time`` and the label history on ``label_time``, one panel each."""
+    axs = sf.subplots(1, 4)
     if "time" in ds.coords and ds.sizes.get("time", 0):
         t = ds["time"].values
         if "mean_abs2" in ds:
@@ -142,33 +142,36 @@ def _series(sf: Any, ds: xr.Dataset) -> None:
             r = np.asarray(ds["rate"].values, dtype=float)
             ok = np.isfinite(r) & (r > 0)
             axs[1].semilogy(t[ok], r[ok], color="C0")
-        axs[1].set_title("relative rate ‖∂ₜψ‖ / ‖ψ‖", fontsize=10)
         for name, c, lab in (("frac_plus", "C3", "+ phase"), ("frac_minus", "C0", "− phase")):
             if name in ds:
                 axs[2].plot(t, ds[name].values, color=c, label=f"area of the {lab}")
-        axs[0].set_title("mean |ψ|² and the locked part", fontsize=10)
+        axs[2].set_ylim(-0.03, 1.03)
+        axs[2].legend(fontsize=8)
     else:
         axs[0].text(0.5, 0.5, "no diagnostics stored", ha="center", transform=axs[0].transAxes)
+    axs[0].set_title("mean |ψ|² and its locked part", fontsize=10)
+    axs[1].set_title("relative rate ‖∂ₜψ‖ / ‖ψ‖", fontsize=10)
+    axs[2].set_title("areas of the two flat phases", fontsize=10)
     for ax in axs:
         ax.set_xlabel("t", fontsize=9)
         ax.tick_params(labelsize=8)
-    ax = axs[2]
+    ax = axs[3]
     if "label_pattern" in ds and ds.sizes.get("label_time", 0):
         lt = ds["label_time"].values
         codes = ds["label_pattern"].values.astype(int)
         conf = ds["label_confidence"].values if "label_confidence" in ds else np.ones(len(lt))
-        seen = []
-        for code in dict.fromkeys(codes.tolist()):
-            name = pattern_name(code)
-            m = codes == code
-            ax.scatter(lt[m], conf[m], s=22, color=PATTERN_COLORS[name], edgecolor="0.3",
-                       lw=0.5, zorder=3, label=f"label: {name.replace('_', ' ')}")  # fmt: skip
-            seen.append(name)
-        ax.set_ylim(-0.05, 1.1)
-        ax.set_title("area fractions; in-run labels (dots: confidence)", fontsize=10)
+        names = [pattern_name(c) for c in dict.fromkeys(codes.tolist())]
+        row = {n: k for k, n in enumerate(names)}
+        y = np.array([row[pattern_name(c)] for c in codes])
+        ax.step(lt, y, where="post", color="0.6", lw=0.8, zorder=1)
+        ax.scatter(lt, y, s=12 + 40 * np.nan_to_num(conf), zorder=3, edgecolor="0.3", lw=0.5,
+                   c=[PATTERN_COLORS[pattern_name(c)] for c in codes])  # fmt: skip
+        ax.set_yticks(range(len(names)), [n.replace("_", " ") for n in names], fontsize=8)
+        ax.set_ylim(-0.6, len(names) - 0.4)
+        ax.set_title("in-run labels (size: confidence)", fontsize=10)
     else:
-        ax.set_title("area fractions (no in-run labels: no --label-every)", fontsize=10)
-    ax.legend(fontsize=7, loc="best")
+        ax.set_yticks([])
+        ax.set_title("in-run labels: none (no --label-every)", fontsize=10)
 
 
 def label_of(ds: xr.Dataset) -> dict[str, Any]:

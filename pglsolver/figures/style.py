@@ -280,8 +280,49 @@ def line_number_bbox(color: str) -> dict[str, Any]:
     return {"boxstyle": "circle,pad=0.12", "fc": "w", "ec": color, "lw": 0.6}
 
 
-def save(fig: plt.Figure, out: str | os.PathLike | Sequence[str | os.PathLike], dpi: int) -> None:
-    """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it."""
+#: The PNG text keys of :func:`provenance` (tests/docs check committed pictures against them).
+PROVENANCE_KEYS = ("Software", "numerics_version", "classifier_version", "study", "config_hash")
+
+
+def config_hash(config: Mapping[str, Any] | None) -> str:
+    """First 12 hex digits of the SHA-256 of a validated study config (keys sorted), "none"
+    for no config: the same config file gives the same hash on every machine."""
+    import hashlib
+    import json
+
+    if not config:
+        return "none"
+    text = json.dumps(config, sort_keys=True, default=str, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def provenance(ds: xr.Dataset | None = None) -> dict[str, str]:
+    """What a picture was made with, for its PNG metadata: the pglsolver version, the
+    ``numerics_version`` of the data (the cube's; this package's without data), the
+    classifier version, the study and the :func:`config_hash` of its config."""
+    from pglsolver import NUMERICS_VERSION, __version__
+    from pglsolver.analysis.classify import CLASSIFIER_VERSION
+
+    attrs = ds.attrs if ds is not None else {}
+    cfg = yaml.safe_load(attrs["study_config"]) if "study_config" in attrs else None
+    return {
+        "Software": f"pglsolver {__version__}",
+        "numerics_version": str(attrs.get("numerics_version", NUMERICS_VERSION)),
+        "classifier_version": str(attrs.get("classifier_version", CLASSIFIER_VERSION)),
+        "study": str(attrs.get("study", "none")),
+        "config_hash": config_hash(cfg),
+    }
+
+
+def save(
+    fig: plt.Figure,
+    out: str | os.PathLike | Sequence[str | os.PathLike],
+    dpi: int,
+    meta: Mapping[str, str] | None = None,
+) -> None:
+    """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it; a
+    PNG carries ``meta`` (:func:`provenance`) as text chunks."""
     for p in [out] if isinstance(out, (str, os.PathLike)) else out:
-        fig.savefig(p, dpi=dpi)
+        png = str(p).lower().endswith(".png")
+        fig.savefig(p, dpi=dpi, metadata=dict(meta) if meta and png else None)
     plt.close(fig)

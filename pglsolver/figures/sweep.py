@@ -35,6 +35,7 @@ from pglsolver.figures.style import (
     mark_handles,
     pattern_cmap,
     pattern_handles,
+    provenance,
     save,
     study_suffix,
 )
@@ -143,7 +144,7 @@ def sweep_figure(
                fontsize="small")  # fmt: skip
     at = _label({a: v for a, v in fixed.items() if a in ("omega", "gamma", "b")})
     fig.suptitle(f"Phase diagram along {x_axis} at {at}{study_suffix(ds)}", fontsize=10)
-    save(fig, out, dpi)
+    save(fig, out, dpi, provenance(ds))
     return fig
 
 

@@ -104,12 +104,13 @@ def query(
     return df[lead + [c for c in df.columns if c not in lead]].reset_index(drop=True)
 
 
-def run_files(df: pd.DataFrame, cube: str | os.PathLike) -> list[str]:
+def run_files(df: pd.DataFrame, cube: str | os.PathLike, axes: list[str]) -> list[str]:
     """The run file (``runs/<point>/state.nc`` beside the cube) of each row of a :func:`query`
-    table; an empty string where the point has none (not_run, or the run files were removed)."""
+    table, whose point is its values of ``axes`` (the cube's :func:`cube_axes`, not derived
+    columns such as a density cube's gamma); an empty string where the point has none
+    (not_run, or the run files were removed)."""
     from pglsolver.study.points import point_path
 
-    axes = cube_axes(df)
     runs = Path(cube).parent / "runs"
     out = []
     for _, row in df.iterrows():

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import importlib
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -89,7 +90,11 @@ def test_query_prints_essentials_unless_features_asked(solved_study, monkeypatch
     main(["query", "results/clitiny/cube.nc", "--format", "csv"])
     head = capsys.readouterr().out.splitlines()[0].split(",")
     assert head == ["omega", "gamma", "b", "q", "Phi", "init", "seed", "pattern", "confidence",
-                    "status", "failure_reason", "t_reached"]  # fmt: skip
+                    "status", "failure_reason", "t_reached", "run_file"]  # fmt: skip
+    main(["query", "results/clitiny/cube.nc", "--format", "json"])  # run_file: its state.nc
+    recs = json.loads(capsys.readouterr().out)
+    assert all(r["run_file"].endswith("/state.nc") and Path(r["run_file"]).is_file()
+               for r in recs)  # fmt: skip
     main(["query", "results/clitiny/cube.nc", "--format", "csv", "--features"])
     full = capsys.readouterr().out.splitlines()[0].split(",")
     assert set(head) < set(full)

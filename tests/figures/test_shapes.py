@@ -155,16 +155,16 @@ def test_gallery_of_twenty_points_wraps_into_at_most_eight_columns(tmp_path):
     columns = {round(ax.get_position().x0, 3) for ax in tiles}
     assert len(columns) <= MAX_COLUMNS
     titles = [ax.get_title() for ax in tiles]
-    assert all("stripes 1.00" in t for t in titles)
+    assert all("stripes\n1.00" in t for t in titles)
     assert sum("provisional" in t for t in titles) == 1
     assert sum(" ok" in t for t in titles) == 19
     assert all("q=" in t and "Φ=" in t for t in titles)
 
 
-def test_gallery_of_the_paper_grid_is_thinned_to_at_most_8_by_12_tiles(tmp_path):
+def test_gallery_of_the_paper_grid_is_thinned_to_at_most_8_by_14_tiles(tmp_path):
     """31 x 33 points (the paper's grid) -> every 5th ω (0, 0.5, ..., 3: 7 values) and every
     4th γ (0.8, 1.2, ..., 4: 9 values; every 3rd would miss γ = 4), the first and last grid
-    values among them, said in the title."""
+    values among them; the title says exactly which and how many of how many points."""
     omega, gamma = np.linspace(0, 3, 31), np.linspace(0.8, 4, 33)
     fig = gallery(make_cube(omega, gamma, fields=True), tmp_path / "g.png", dpi=30)
     tiles = [ax for sf in fig.subfigs for ax in sf.axes if ax.images]
@@ -174,7 +174,21 @@ def test_gallery_of_the_paper_grid_is_thinned_to_at_most_8_by_12_tiles(tmp_path)
         assert f"={v}" in labels.replace(" ", "")
     assert "=0.1" not in labels.replace(" ", "")
     assert "=0.9" not in labels.replace(" ", "")
-    assert "every 5th ω, every 4th γ" in fig.get_suptitle()
+    assert ("thinned: every 5th ω (7 of 31: 0, 0.5, …, 3) and every 4th γ (9 of 33: 0.8, 1.2, "
+            "…, 4): 63 of 1023 points a panel") in fig.get_suptitle()  # fmt: skip
+
+
+def test_gallery_of_the_default_grid_shows_every_point(tmp_path):
+    """The default study's 8 x 14 grid is drawn whole: 112 tiles, one per point, each at its
+    (ω, γ) cell, and the title says every point."""
+    omega, gamma = np.linspace(0.25, 2, 8), np.linspace(0.9, 3.5, 14)
+    fig = gallery(make_cube(omega, gamma, fields=True), tmp_path / "g.png", dpi=30)
+    tiles = [ax for sf in fig.subfigs for ax in sf.axes if ax.images]
+    assert len(tiles) == 8 * 14
+    labels = " ".join(ax.get_ylabel() for ax in tiles).replace(" ", "")
+    assert all(f"γ={g:g}" in labels for g in gamma)
+    assert "of every point (112)" in fig.get_suptitle()
+    assert "thinned" not in fig.get_suptitle()
 
 
 def test_weak_tile_gets_its_own_scale_only_in_auto_and_per_panel(tmp_path):
