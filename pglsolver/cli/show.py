@@ -165,7 +165,7 @@ def show_cube_point(
         state = Path(cube).parent / "runs" / point_path(point) / "state.nc"
         where = f"{cube}: {', '.join(f'{k}={v}' for k, v in point.items())}"
         if state.is_file() and str(row["status"]) not in ("failed", "not_applicable", "not_run"):
-            return show_run_file(state, out, where=f"{where} (run file {state})", dpi=dpi), out
+            return show_run_file(state, out, where=f"{where}; its run file {state}", dpi=dpi), out
         if row["status"] in ("failed", "not_applicable", "not_run") or "psi_re" not in ds:
             raise QueryError(
                 f"{where}: status {row['status']} and no run file at {state}; nothing to draw"

@@ -18,6 +18,7 @@ label (from the label file, or the classifier run on the final field).
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -35,6 +36,8 @@ MAX_SNAPSHOTS = 4
 #: Parameters named in the title, in this order (those the run file has).
 _TITLE_KEYS = ("model", "omega", "gamma", "b", "q", "Phi", "K", "epsilon", "init", "seed")
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε"}
+#: Longest line of the title, in characters (longer ones wrap).
+_TITLE_WIDTH = 130
 
 
 def _pick(n: int, most: int) -> list[int]:
@@ -63,7 +66,7 @@ def _title(attrs: Mapping[str, Any], label: Mapping[str, Any] | None, where: str
         if label.get("reason"):
             lab += f" ({label['reason']})"
     lines = [where, par, "; ".join(s for s in (num, run) if s), lab]
-    return "\n".join(s for s in lines if s)
+    return "\n".join(textwrap.fill(s, _TITLE_WIDTH) for s in lines if s)
 
 
 def run_figure(
@@ -142,11 +145,17 @@ def _series(sf: Any, ds: xr.Dataset) -> None:
             r = np.asarray(ds["rate"].values, dtype=float)
             ok = np.isfinite(r) & (r > 0)
             axs[1].semilogy(t[ok], r[ok], color="C0")
+        drawn = False
         for name, c, lab in (("frac_plus", "C3", "+ phase"), ("frac_minus", "C0", "− phase")):
-            if name in ds:
+            if name in ds and np.isfinite(ds[name].values).any():
                 axs[2].plot(t, ds[name].values, color=c, label=f"area of the {lab}")
+                drawn = True
         axs[2].set_ylim(-0.03, 1.03)
-        axs[2].legend(fontsize=8)
+        if drawn:
+            axs[2].legend(fontsize=8)
+        else:
+            axs[2].text(0.5, 0.5, "no flat states here (s ≤ 1)", ha="center",
+                        transform=axs[2].transAxes, fontsize=9)  # fmt: skip
     else:
         axs[0].text(0.5, 0.5, "no diagnostics stored", ha="center", transform=axs[0].transAxes)
     axs[0].set_title("mean |ψ|² and its locked part", fontsize=10)
