@@ -1,0 +1,222 @@
+"""Facts the docs quote about results — counts, distances, listings, times, the test count — are
+those of the committed data (docs/default/points.csv and boundaries.csv, docs/paper_b4/
+boundaries.csv), of the shipped configs and of this package; and every committed picture is
+stamped with the numerics and classifier versions and config it was made with, which must be
+this code's (a picture older than the code that made it fails here until it is redrawn with
+scripts/docs_pictures.py)."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+from PIL import Image
+
+from pglsolver import NUMERICS_VERSION
+from pglsolver.analysis.classify import CLASSIFIER_VERSION
+from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.figures.style import PROVENANCE_KEYS, config_hash
+from pglsolver.io import STATUS_FLAGS
+from pglsolver.study.config import load_config
+from pglsolver.theory.lines import line1, line3, line7
+from tests.docs.test_quoted_numbers import ROOT, text
+
+POINTS = pd.read_csv(ROOT / "docs/default/points.csv")
+BOUNDS = pd.read_csv(ROOT / "docs/default/boundaries.csv")
+
+#: Committed pictures made before pictures were stamped, each with what redraws it. Keep this
+#: short: a picture leaves it when it is redrawn (and then must stay current).
+UNSTAMPED = {
+    "docs/density/gallery.png": "python scripts/docs_pictures.py results/density docs/density",
+    "docs/density/phase_diagram.png": "as docs/density/gallery.png",
+    "docs/density_patterns.png": "the density runs of docs/density.md",
+    "docs/figures/drift_gallery.png": "scripts/docs_pictures.py results/drift docs/figures "
+    "--prefix drift_",
+    "docs/figures/drift_phase_diagram.png": "as drift_gallery.png",
+    "docs/figures/interface_spectrum.png": "pgl theory interface --plot (docs/figures.md)",
+    "docs/figures/refined_gallery.png": "the refined study of docs/figures.md",
+    "docs/figures/refined_phase_diagram.png": "as refined_gallery.png",
+    "docs/paper_b4/gallery.png": "scripts/docs_pictures.py results/paper_b4 docs/paper_b4",
+    "docs/paper_b4/phase_diagram.png": "as docs/paper_b4/gallery.png",
+    "docs/validation_gallery.png": "pglsolver.figures.validation (docs/classify.md)",
+}
+
+
+def pictures() -> list[str]:
+    return sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").rglob("*.png"))
+
+
+@pytest.mark.parametrize("rel", pictures())
+def test_committed_picture_is_as_new_as_the_code(rel: str) -> None:
+    """A stamped picture carries this package's numerics and classifier versions and the hash
+    of its study's shipped config (config/<study>.yaml, validated); an unstamped one must be
+    on the short UNSTAMPED list."""
+    meta = Image.open(ROOT / rel).info
+    if "numerics_version" not in meta:
+        assert rel in UNSTAMPED, f"{rel} carries no provenance stamp: redraw it"
+        return
+    assert rel not in UNSTAMPED, f"{rel} is stamped now: take it off UNSTAMPED"
+    assert set(PROVENANCE_KEYS) <= set(meta), rel
+    assert meta["numerics_version"] == NUMERICS_VERSION, (
+        f"{rel} was made with numerics_version {meta['numerics_version']}; this code has "
+        f"{NUMERICS_VERSION}: redraw it from a fresh run"
+    )
+    assert meta["classifier_version"] == CLASSIFIER_VERSION, rel
+    if meta["study"] != "none":
+        shipped = ROOT / "config" / f"{meta['study']}.yaml"
+        if meta["study"] == "default":
+            shipped = ROOT / "config" / "config.yaml"
+        assert meta["config_hash"] == config_hash(load_config(str(shipped))), (
+            f"{rel} was made with another config than {shipped.name}: redraw it"
+        )
+
+
+def test_unstamped_list_names_only_committed_pictures() -> None:
+    assert set(UNSTAMPED) <= set(pictures())
+
+
+def test_config_hash_is_the_hash_of_the_validated_config() -> None:
+    """Equal configs (also written in another key order) hash alike, others differ."""
+    cfg = load_config(str(ROOT / "config" / "config.yaml"))
+    again = dict(reversed(list(cfg.items())))
+    assert config_hash(cfg) == config_hash(again)
+    other = {**cfg, "numerics": {**cfg["numerics"], "dt": cfg["numerics"]["dt"] / 2}}
+    assert config_hash(other) != config_hash(cfg)
+    assert config_hash(None) == "none"
+
+
+# --- the default study: README's region-by-region text against docs/default/*.csv ---------
+
+
+def _lines(omega: float) -> dict[int, float]:
+    om = np.array([omega])
+    return {1: float(line1(om, 4.0)[0]), 3: float(line3(om, 4.0)[0])}
+
+
+def test_default_counts_and_provisional_points() -> None:
+    """112 points, 6 provisional (5 %), all within 0.1 of line 1 or line 3; two mixed cells."""
+    readme = text("README.md")
+    cfg = load_config(str(ROOT / "config" / "config.yaml"))
+    assert len(POINTS) == 8 * 14 == cfg["grid"]["omega"]["num"] * cfg["grid"]["gamma"]["num"]
+    prov = POINTS[POINTS.status == "provisional"]
+    share = round(100 * len(prov) / len(POINTS))
+    assert f"{len(prov)} of the {len(POINTS)} points ({share} %) are provisional" in readme
+    for _, p in prov.iterrows():
+        ln = _lines(p.omega)
+        assert min(abs(p.gamma - ln[1]), abs(p.gamma - ln[3])) < 0.1, (p.omega, p.gamma)
+    mixed = POINTS[POINTS.pattern == "mixed"]
+    assert sorted(zip(mixed.omega, mixed.gamma, strict=True)) == [(1.75, 1.5), (1.75, 2.3)]
+    assert "`mixed` at ω = 1.75 (γ = 1.5)" in readme
+    assert "a second `mixed` cell (γ = 2.3, just above line 3)" in readme
+
+
+def test_default_below_and_just_above_line_1() -> None:
+    """Every point below line 1 is none; the first change along γ lies 0.005–0.09 from line 1,
+    to the classes the README names."""
+    readme = text("README.md")
+    below = [p for _, p in POINTS.iterrows() if p.gamma < _lines(p.omega)[1]]
+    assert below
+    assert {p.pattern for p in below} == {"none"}
+    first = BOUNDS[BOUNDS.class_lo == "none"].sort_values("gamma_lo").groupby("omega").first()
+    d = first.distance.abs()
+    assert f"{d.min():.1g}–{d.max():.1g} from the line" in readme
+    assert (first.line == 1).all()
+    above = dict(first.class_hi)
+    assert {o for o, c in above.items() if c == "stripes"} == {0.5, 0.75, 1.0, 1.25, 1.5, 2.0}
+    assert above[1.75] == "mixed"
+    assert above[0.25] == "labyrinth"
+    assert "stripes at ω = 0.5–1.5 and 2" in readme
+
+
+def test_default_stripes_to_labyrinth_above_line_6() -> None:
+    """The stripes -> labyrinth change at ω = 1, 1.25, 1.5, 2: 0.006–0.094 above line 6; at
+    ω = 0.5, 0.75 the labyrinth cell lies just above line 7."""
+    sl = BOUNDS[(BOUNDS.class_lo == "stripes") & (BOUNDS.class_hi == "labyrinth")]
+    six = sl[sl.line == 6]
+    assert sorted(six.omega) == [1.0, 1.25, 1.5, 2.0]
+    above = -six.distance  # distance = line - midpoint
+    assert (above > 0).all()
+    assert f"lies {above.min():.1g}–{above.max():.2g} above line 6" in text("README.md")
+    lab = POINTS[(POINTS.pattern == "labyrinth") & POINTS.omega.isin([0.5, 0.75])]
+    for _, p in lab.iterrows():
+        assert 0 < p.gamma - float(line7(np.array([p.omega]), 4.0)[0]) < 0.2
+
+
+# --- paper_b4: the boundaries quoted from docs/paper_b4/boundaries.csv ------------------------
+
+
+def test_paper_b4_line_1_distances() -> None:
+    """25 none -> stripes boundaries from noise; the quoted median is the absolute one, and the
+    signed median is quoted as such."""
+    b = pd.read_csv(ROOT / "docs/paper_b4/boundaries.csv")
+    s = b[(b.class_lo == "none") & (b.class_hi == "stripes") & (b.init == "noise")]
+    d = s.distance
+    signed = f"{np.median(d):.3f}".replace("-", "−")
+    phrase = (f"{len(s)} boundaries, median absolute distance {np.median(d.abs()):.2g}, as many "
+              f"above the line as below: signed median {signed}")  # fmt: skip
+    assert phrase in text("README.md")
+    assert f"all within {d.abs().max():.2g}" in text("README.md")
+    assert f"{int(s.inside.sum())} of {len(s)} within one grid step" in text("docs/paper_b4.md")
+
+
+# --- listings, times and counts -------------------------------------------------------------
+
+
+def _listings() -> list[str]:
+    """The ``ncdump -h`` excerpts of a cube quoted in README.md and docs/workflow.md."""
+    out = []
+    for doc in ("README.md", "docs/workflow.md"):
+        raw = (ROOT / doc).read_text()
+        out += [m for m in re.findall(r"```text\n(.*?)```", raw, re.S)
+                if "pattern:flag_meanings" in m]  # fmt: skip
+    return out
+
+
+def test_cube_listings_are_the_default_cube_of_this_code() -> None:
+    """Dimensions from config/config.yaml, this code's numerics_version, the flag values and
+    meanings of pattern and status, and the status counts of docs/default/points.csv."""
+    cfg = load_config(str(ROOT / "config" / "config.yaml"))
+    n = cfg["mesh"]["N"]
+    dims = (f"omega = {cfg['grid']['omega']['num']} ; gamma = {cfg['grid']['gamma']['num']} ; "
+            f"b = 1 ; q = 1 ; Phi = 1 ; init = 1 ; seed = 1 ; y = {n} ; x = {n} ;")  # fmt: skip
+    listings = _listings()
+    assert len(listings) == 2
+    counts = dict.fromkeys(STATUS_FLAGS, 0)
+    counts.update(POINTS.status.value_counts().to_dict())
+    for listing in listings:
+        flat = " ".join(listing.split())
+        assert dims in flat
+        assert f"(numerics_version {NUMERICS_VERSION})" in flat
+        assert " ".join(PATTERN_FLAGS) in flat
+        assert f'status:flag_meanings = "{" ".join(STATUS_FLAGS)}"' in flat
+        if "status counts" in flat:
+            assert f"status counts: {json.dumps(counts)}" in flat
+    assert f':numerics_version = "{NUMERICS_VERSION}"' in text("README.md")
+
+
+def test_study_times_agree_wherever_quoted() -> None:
+    """The paper_b4 study's cost is the one measured in docs/paper_b4.md, wherever it is
+    quoted; the default study's time is the same range in the quickstart and under Speed."""
+    measured = re.search(r"\*\*(\d+ min \d+ s)\*\* wall", text("docs/paper_b4.md")).group(1)
+    for doc in ("README.md", "docs/workflow.md"):
+        assert f"{measured} on" in text(doc), doc
+        assert "about 13 minutes" not in text(doc)
+    readme = text("README.md")
+    quick = re.search(r"The study alone took (\d+)–(\d+) s on 2 cores", readme).groups()
+    assert f"The default study takes {quick[0]}–{quick[1]} s on 2 cores" in readme
+
+
+def test_quoted_test_count_is_the_collected_count() -> None:
+    """README's test count is pytest's collected count, within 3 % (tests are added often;
+    the tolerance keeps the line from failing on every new test, not on a stale count)."""
+    quoted = int(re.search(r"\((\d+) tests\)", text("README.md")).group(1))
+    proc = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-p",
+                           "no:xdist", str(ROOT / "tests")], capture_output=True, text=True,
+                          cwd=ROOT, timeout=600)  # fmt: skip
+    got = int(re.search(r"(\d+) tests? collected", proc.stdout).group(1))
+    assert abs(got - quoted) <= 0.03 * got, f"README says {quoted} tests, pytest collects {got}"
