@@ -36,6 +36,7 @@ import json
 import multiprocessing as mp
 import os
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -239,7 +240,13 @@ def main() -> None:
                 print(f"[{i}/{len(tasks)} {time.perf_counter() - t0:.0f} s] {r['setting']} "
                       f"ω={r['omega']:g} γ={r['gamma']:g}: {r['pattern']} ({r['status']}, "
                       f"t={r['t_reached']:g}, {r['solve_cpu']:.1f} s)", flush=True)  # fmt: skip
-    print(report(load(a.out, a.init), names))
+    results = load(a.out, a.init) if a.out.is_file() else {}
+    if not results:
+        saved = ROOT / "docs" / "resolution" / ("results.jsonl" if a.init == "noise"
+                                               else "interface.jsonl")  # fmt: skip
+        sys.exit(f"bench_resolution: no {a.init} results in {a.out}; run the study first, or "
+                 f"give --out {saved.relative_to(ROOT)} (the committed results)")  # fmt: skip
+    print(report(results, names))
     print(f"\nload {os.getloadavg()[0]:.2f}")
 
 

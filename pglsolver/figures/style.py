@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 import yaml
-from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
@@ -72,8 +72,10 @@ LINE_NAMES: dict[int, str] = {
 LOW_CONFIDENCE = 0.6
 #: The share of a faded cell's colour replaced by white.
 FADE = 0.6
-#: Hatch of the cells of a solved status other than ok (failed cells are crossed).
-STATUS_HATCH: dict[str, str] = {"provisional": "///", "not_converged": ".."}
+#: Hatch of the cells of a solved status other than ok (failed cells are crossed). A single
+#: "/" keeps most of a cell's colour: the denser "///" made hatched orange stripes cells read
+#: as brown labyrinth ones at the docs' size.
+STATUS_HATCH: dict[str, str] = {"provisional": "/", "not_converged": ".."}
 STATUS_LABELS: dict[str, str] = {
     "provisional": "provisional: class still changing at t_end",
     "not_converged": "not converged: steady_tol not reached",
@@ -213,9 +215,10 @@ def mark_cells(
 def mark_handles(marks: set[str]) -> list[Any]:
     """Legend entries of the marks of :func:`mark_cells` (in a fixed order)."""
     out: list[Any] = []
-    if "low_confidence" in marks:
-        out.append(Patch(fc=(0.55, 0.55, 0.55, 1 - FADE), ec="0.5",
-                         label=f"faded: confidence < {LOW_CONFIDENCE:g}"))  # fmt: skip
+    if "low_confidence" in marks:  # a faded class colour, unlike the grey of "no start state"
+        faded = tuple(c + FADE * (1 - c) for c in to_rgb(PATTERN_COLORS["stripes"]))
+        out.append(Patch(fc=faded, ec="0.5",
+                         label=f"faded colour: confidence < {LOW_CONFIDENCE:g}"))  # fmt: skip
     for name, hatch in STATUS_HATCH.items():
         if name in marks:
             out.append(Patch(fc="w", ec=MARK_COLOR, hatch=hatch, label=STATUS_LABELS[name]))

@@ -27,6 +27,7 @@ def test_report_has_figures_and_captions(tiny_copy):
         assert _caption_start(caption) in html, caption
     for category in ("Phase diagram", "Gallery"):
         assert category in html
+    assert "System Message" not in html  # a caption docutils could not parse
     if re.search(r"^report:", SNAKEFILE.read_text(), re.M):  # the workflow description
         assert "Parameter study" in html
         assert "tiny" in html

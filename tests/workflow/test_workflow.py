@@ -135,7 +135,8 @@ def test_added_grid_value_runs_only_new_points(tiny_copy):
 
 def test_phase_diagram_target_redraws_without_solving(tiny_copy):
     study = tiny_copy / "results" / "tiny"
-    figures = [study / "phase_diagram.png", study / "phase_diagram.svg", study / "gallery.png"]
+    figures = [study / "phase_diagram.png", study / "phase_diagram.svg", study / "gallery.png",
+               study / "explorer.html"]  # fmt: skip
     for f in figures:
         assert f.stat().st_size > 1000
         f.unlink()
@@ -148,6 +149,9 @@ def test_phase_diagram_target_redraws_without_solving(tiny_copy):
     assert file_ids([study / "cube.nc"]) == cube
     assert figures[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert b"<svg" in figures[1].read_bytes()[:2000]
+    page = figures[3].read_text(encoding="utf-8")  # the explorer, every point on it
+    with pglsolver.open_cube(study / "cube.nc") as ds:
+        assert page.count('"pattern":') == ds["pattern"].size
 
 
 def test_bad_config_is_refused_before_any_job(tiny_copy):
