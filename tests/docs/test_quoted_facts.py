@@ -220,3 +220,10 @@ def test_quoted_test_count_is_the_collected_count() -> None:
                           cwd=ROOT, timeout=600)  # fmt: skip
     got = int(re.search(r"(\d+) tests? collected", proc.stdout).group(1))
     assert abs(got - quoted) <= 0.03 * got, f"README says {quoted} tests, pytest collects {got}"
+
+
+def test_quoted_bad_input_count_is_the_suite_s() -> None:
+    from tests.cli.bad_inputs import CASES
+
+    assert f"{len(CASES)} bad command lines" in text("README.md")
+    assert f"**{len(CASES)} command lines**" in text("docs/bad_inputs.md")
