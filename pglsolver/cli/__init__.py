@@ -28,7 +28,9 @@ EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130
 
 _UNITS = (
-    "Quantities are in the dimensionless units of eq1 (lengths, times, rates in model units; "
+    "Quantities are in the dimensionless units of eq1, the parametric Ginzburg-Landau equation "
+    "d_t psi = gamma psi* - (1 - i omega) psi + (1 + i b) lap psi - |psi|^2 psi (lengths, "
+    "times, rates in model units; "
     "angles in radians); wall times in seconds."
 )
 
@@ -113,9 +115,14 @@ def _quiet_broken_pipe() -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pgl``; returns the exit code (2 for bad input or an expected failure)."""
     parser = build_parser()
-    args, extra = parser.parse_known_args(argv)
-    if extra:  # named by the subcommand that was given them, in one line
-        parser.subcommands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
+    try:
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # named by the subcommand that was given them, in one line
+            parser.subcommands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
+    except SystemExit as exc:  # --help and --version exit 0 as argparse does
+        if exc.code == EXIT_ERROR:  # the one line is printed (_OneLineParser.error)
+            return EXIT_ERROR
+        raise
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(asctime)s %(name)s %(levelname)s: %(message)s",

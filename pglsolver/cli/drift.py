@@ -13,9 +13,10 @@ def add_parser(subparsers) -> None:
     """Register ``drift measure`` and ``drift fit`` on the ``pgl`` parser."""
     p = subparsers.add_parser(
         "drift",
-        help="interface drift: measure v from runs, fit eq2_1 to lab data",
-        description="Interface drift under subharmonic forcing (eq_11, speed) and the "
-        "experiment model eq2_1.",
+        help="interface drift: measure v from runs, fit the relaxation model to lab data",
+        description="Interface drift under the added subharmonic forcing q exp(i Phi) (paper "
+        "label eq_11): its speed v = q alpha sin(Phi - Phi0) (label speed), and the "
+        "experiment's relaxation model dX/dt = -X/tau + q alpha sin(Phi - Phi0) (label eq2_1).",
     )
     sub = p.add_subparsers(dest="drift_command", metavar="SUBCOMMAND", required=True)
     m = sub.add_parser(
@@ -35,7 +36,7 @@ def add_parser(subparsers) -> None:
     m.set_defaults(func=_measure)
     f = sub.add_parser(
         "fit",
-        help="fit eq2_1 to measured data in a CSV file",
+        help="fit the relaxation model dX/dt = -X/tau + q alpha sin(Phi - Phi0) to a CSV file",
         description="Fit the experiment model eq2_1 to a CSV file with a header row. Columns "
         "by kind: stationary 'Phi,X' (Phi in rad), relaxation 't,mu', response 'delta_f,X_m'; "
         "an optional 'sigma' column gives one-sigma errors of the second column. Lines "

@@ -41,13 +41,16 @@ def add_parser(subparsers) -> None:
     q = sub.add_parser(
         "interface",
         help="sigma, drift alpha and Phi0 of the flat interface",
-        description="Solve the interface (int_s) and print its surface tension sigma (coef3) "
-        "and drift susceptibility alpha and phase Phi0 (speed; Phi0 in the psi frame of eq_11).",
+        description="Solve the flat interface, the front A0(x), B0(x) between the two flat "
+        "states (the paper's equations labelled int_s), and print its surface tension sigma "
+        "(lambda = -sigma k^2 of its transverse modes; label coef3), and the drift "
+        "susceptibility alpha and phase Phi0 of its speed v = q alpha sin(Phi - Phi0) under the "
+        "subharmonic forcing q exp(i Phi) (label speed; Phi0 in the frame of psi).",
     )
     for flag, default, help_ in (
-        ("omega", None, "frequency detuning omega (eq1; required)"),
-        ("gamma", None, "forcing amplitude gamma (eq1; required)"),
-        ("b", 4.0, "dispersion ratio b (eq1)"),
+        ("omega", None, "REQUIRED: frequency detuning omega, the term i omega psi of the PGLE"),
+        ("gamma", None, "REQUIRED: forcing amplitude gamma, the term gamma psi* of the PGLE"),
+        ("b", 4.0, "dispersion ratio b, the term (1 + i b) lap psi of the PGLE"),
     ):
         q.add_argument(f"--{flag}", dest=f"i_{flag}", type=float, default=default,
                        required=default is None, metavar=flag.upper(), help=help_)  # fmt: skip

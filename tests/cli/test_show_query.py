@@ -154,9 +154,7 @@ def test_decode_flags_names_the_codes_of_a_cube(density_study):
 )
 def test_unknown_or_malformed_arguments_get_one_line(argv, capsys):
     """argparse's own errors are one line 'pgl[ COMMAND]: error: ...' and exit 2."""
-    with pytest.raises(SystemExit) as exc:
-        main(argv)
-    assert exc.value.code == 2
+    assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert err.startswith("pgl")
