@@ -227,3 +227,24 @@ def test_quoted_bad_input_count_is_the_suite_s() -> None:
 
     assert f"{len(CASES)} bad command lines" in text("README.md")
     assert f"**{len(CASES)} command lines**" in text("docs/bad_inputs.md")
+
+
+def test_paper_b4_labyrinth_boundaries() -> None:
+    """stripes -> labyrinth 0.004–0.18 (median 0.056) above line 6; labyrinth ->
+    super-oscillons 0.04–0.23 (median 0.16) above line 7 in 19 columns (ω = 0.4–2.5)."""
+    b = pd.read_csv(ROOT / "docs/paper_b4/boundaries.csv")
+    b = b[b.init == "noise"]
+    sl = b[(b.class_lo == "stripes") & (b.class_hi == "labyrinth")]
+    assert set(sl.line) == {6}
+    up = -sl.distance  # distance = line - midpoint: negative above the line
+    for doc in ("README.md", "docs/paper_b4.md"):
+        assert f"{up.min():.1g}–{up.max():.2g} " in text(doc), doc
+    assert f"(median {np.median(up):.2g}) above line 6" in text("docs/paper_b4.md")
+    ls = b[(b.class_lo == "labyrinth") & (b.class_hi == "super_oscillons")]
+    assert set(ls.line) == {7}
+    up = -ls.distance
+    phrase = f"{up.min():.1g}–{up.max():.2g} (median {np.median(up):.2g}) above line 7"
+    assert phrase in text("README.md")
+    assert phrase in text("docs/paper_b4.md")
+    where = f"in {len(ls)} columns (ω = {ls.omega.min():g}–{ls.omega.max():g})"
+    assert where in text("docs/paper_b4.md")
