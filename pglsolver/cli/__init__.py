@@ -18,14 +18,19 @@ from pglsolver import __version__
 from pglsolver.errors import PglError
 
 #: Subcommand modules inside this package, in the order ``pgl --help`` lists them.
-SUBCOMMANDS = ["run", "merge", "query", "plot", "theory", "classify", "drift", "refine", "retry"]
+SUBCOMMANDS = [
+    "run", "merge", "query", "plot", "explore", "show", "theory", "classify", "drift", "refine",
+    "retry",
+]  # fmt: skip
 
 #: Exit codes: bad input or an expected failure (one line on stderr), interrupted by Ctrl-C.
 EXIT_ERROR = 2
 EXIT_INTERRUPTED = 130
 
 _UNITS = (
-    "Quantities are in the dimensionless units of eq1 (lengths, times, rates in model units; "
+    "Quantities are in the dimensionless units of eq1, the parametric Ginzburg-Landau equation "
+    "d_t psi = gamma psi* - (1 - i omega) psi + (1 + i b) lap psi - |psi|^2 psi (lengths, "
+    "times, rates in model units; "
     "angles in radians); wall times in seconds."
 )
 
@@ -46,7 +51,16 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return f"{text} (default: %(default)s)"
 
 
-class _Parser(argparse.ArgumentParser):
+class _OneLineParser(argparse.ArgumentParser):
+    """A parser whose errors (an unknown flag, a missing or malformed value) are one line
+    ``pgl COMMAND: error: ...`` on stderr and exit code 2, as every other bad input."""
+
+    def error(self, message: str):  # type: ignore[override]
+        text = " ".join(message.split())
+        self.exit(EXIT_ERROR, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
+
+
+class _Parser(_OneLineParser):
     """Subcommand parser: :class:`HelpFormatter` and the units note under every ``--help``."""
 
     def __init__(self, *args, **kwargs) -> None:
@@ -58,7 +72,7 @@ class _Parser(argparse.ArgumentParser):
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The top-level parser with every subcommand registered (``only``: just that one, so
     ``pgl run`` does not import the classifier's and the figures' modules to parse its line)."""
-    parser = argparse.ArgumentParser(
+    parser = _OneLineParser(
         prog="pgl",
         description="Parametric Ginzburg-Landau parameter studies (pglsolver).",
         formatter_class=HelpFormatter,
@@ -72,6 +86,7 @@ def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     )
     for name in SUBCOMMANDS if only is None else [only]:
         importlib.import_module(f"pglsolver.cli.{name}").add_parser(sub)
+    parser.subcommands = sub.choices  # name -> parser, for errors found after parsing
     return parser
 
 
@@ -102,7 +117,15 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``pgl``; returns the exit code (2 for bad input or an expected failure)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     first = next((a for a in argv if not a.startswith("-")), None)
-    args = build_parser(first if first in SUBCOMMANDS else None).parse_args(argv)
+    parser = build_parser(first if first in SUBCOMMANDS else None)
+    try:
+        args, extra = parser.parse_known_args(argv)
+        if extra:  # named by the subcommand that was given them, in one line
+            parser.subcommands[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
+    except SystemExit as exc:  # --help and --version exit 0 as argparse does
+        if exc.code == EXIT_ERROR:  # the one line is printed (_OneLineParser.error)
+            return EXIT_ERROR
+        raise
     logging.basicConfig(
         level=logging.DEBUG if args.verbose else logging.INFO,
         format="%(asctime)s %(name)s %(levelname)s: %(message)s",

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 import yaml
-from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
@@ -72,8 +72,10 @@ LINE_NAMES: dict[int, str] = {
 LOW_CONFIDENCE = 0.6
 #: The share of a faded cell's colour replaced by white.
 FADE = 0.6
-#: Hatch of the cells of a solved status other than ok (failed cells are crossed).
-STATUS_HATCH: dict[str, str] = {"provisional": "///", "not_converged": ".."}
+#: Hatch of the cells of a solved status other than ok (failed cells are crossed). A single
+#: "/" keeps most of a cell's colour: the denser "///" made hatched orange stripes cells read
+#: as brown labyrinth ones at the docs' size.
+STATUS_HATCH: dict[str, str] = {"provisional": "/", "not_converged": ".."}
 STATUS_LABELS: dict[str, str] = {
     "provisional": "provisional: class still changing at t_end",
     "not_converged": "not converged: steady_tol not reached",
@@ -213,9 +215,10 @@ def mark_cells(
 def mark_handles(marks: set[str]) -> list[Any]:
     """Legend entries of the marks of :func:`mark_cells` (in a fixed order)."""
     out: list[Any] = []
-    if "low_confidence" in marks:
-        out.append(Patch(fc=(0.55, 0.55, 0.55, 1 - FADE), ec="0.5",
-                         label=f"faded: confidence < {LOW_CONFIDENCE:g}"))  # fmt: skip
+    if "low_confidence" in marks:  # a faded class colour, unlike the grey of "no start state"
+        faded = tuple(c + FADE * (1 - c) for c in to_rgb(PATTERN_COLORS["stripes"]))
+        out.append(Patch(fc=faded, ec="0.5",
+                         label=f"faded colour: confidence < {LOW_CONFIDENCE:g}"))  # fmt: skip
     for name, hatch in STATUS_HATCH.items():
         if name in marks:
             out.append(Patch(fc="w", ec=MARK_COLOR, hatch=hatch, label=STATUS_LABELS[name]))
@@ -280,8 +283,49 @@ def line_number_bbox(color: str) -> dict[str, Any]:
     return {"boxstyle": "circle,pad=0.12", "fc": "w", "ec": color, "lw": 0.6}
 
 
-def save(fig: plt.Figure, out: str | os.PathLike | Sequence[str | os.PathLike], dpi: int) -> None:
-    """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it."""
+#: The PNG text keys of :func:`provenance` (tests/docs check committed pictures against them).
+PROVENANCE_KEYS = ("Software", "numerics_version", "classifier_version", "study", "config_hash")
+
+
+def config_hash(config: Mapping[str, Any] | None) -> str:
+    """First 12 hex digits of the SHA-256 of a validated study config (keys sorted), "none"
+    for no config: the same config file gives the same hash on every machine."""
+    import hashlib
+    import json
+
+    if not config:
+        return "none"
+    text = json.dumps(config, sort_keys=True, default=str, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:12]
+
+
+def provenance(ds: xr.Dataset | None = None) -> dict[str, str]:
+    """What a picture was made with, for its PNG metadata: the pglsolver version, the
+    ``numerics_version`` of the data (the cube's; this package's without data), the
+    classifier version, the study and the :func:`config_hash` of its config."""
+    from pglsolver import NUMERICS_VERSION, __version__
+    from pglsolver.analysis.classify import CLASSIFIER_VERSION
+
+    attrs = ds.attrs if ds is not None else {}
+    cfg = yaml.safe_load(attrs["study_config"]) if "study_config" in attrs else None
+    return {
+        "Software": f"pglsolver {__version__}",
+        "numerics_version": str(attrs.get("numerics_version", NUMERICS_VERSION)),
+        "classifier_version": str(attrs.get("classifier_version", CLASSIFIER_VERSION)),
+        "study": str(attrs.get("study", "none")),
+        "config_hash": config_hash(cfg),
+    }
+
+
+def save(
+    fig: plt.Figure,
+    out: str | os.PathLike | Sequence[str | os.PathLike],
+    dpi: int,
+    meta: Mapping[str, str] | None = None,
+) -> None:
+    """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it; a
+    PNG carries ``meta`` (:func:`provenance`) as text chunks."""
     for p in [out] if isinstance(out, (str, os.PathLike)) else out:
-        fig.savefig(p, dpi=dpi)
+        png = str(p).lower().endswith(".png")
+        fig.savefig(p, dpi=dpi, metadata=dict(meta) if meta and png else None)
     plt.close(fig)
