@@ -1,4 +1,5 @@
-"""``pgl theory``: phase-diagram lines to netCDF; ``pgl theory interface``: sigma, alpha, Phi0."""
+"""``pgl theory``: phase-diagram lines to netCDF; ``pgl theory interface``: sigma, alpha, Phi0;
+``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF."""
 
 from __future__ import annotations
 
@@ -53,6 +54,75 @@ def add_parser(subparsers) -> None:
                        required=default is None, metavar=flag.upper(), help=help_)  # fmt: skip
     q.add_argument("--plot", default=None, metavar="PNG", help="plot profile and spectrum here")
     q.set_defaults(func=_run_interface)
+    _add_branch_parser(sub)
+
+
+def _add_branch_parser(sub) -> None:
+    """``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF."""
+    q = sub.add_parser(
+        "superoscillon-branch",
+        help="branch of axisymmetric super-oscillons in gamma (continuation, folds, stability)",
+        description="Continue the axisymmetric super-oscillon of eq1 (Fig. sup_osc) in gamma at "
+        "fixed omega, b by pseudo-arclength through its folds, compute the leading eigenvalues "
+        "for m = 0..3 along it and write the branch (gamma, A(0), spot radius, eigenvalues, "
+        "stability, profiles, folds, line 7) to a CF netCDF file. A few seconds at the defaults.",
+    )
+    q.add_argument("--omega", dest="so_omega", type=float, default=1.0, metavar="OMEGA",
+                   help="frequency detuning omega (eq1)")
+    q.add_argument("--b", dest="so_b", type=float, default=4.0, metavar="B",
+                   help="dispersion ratio b (eq1)")
+    q.add_argument("--gamma0", type=float, default=None,
+                   help="gamma of the starting state (default: line 7 + 0.012; 1.8 at omega=1)")
+    q.add_argument("--radius", type=float, default=60.0, help="radial domain [0, R]")
+    q.add_argument("--n", type=int, default=1200, help="radial cells (h = R/n)")
+    q.add_argument("--every", type=int, default=1,
+                   help="eigenvalues at every N-th point (0: none)")
+    q.add_argument("-o", "--output", default="superoscillon_branch.nc",
+                   help="output netCDF file")
+    q.set_defaults(func=_run_branch)  # fmt: skip
+
+
+#: Largest radial grid accepted by ``superoscillon-branch`` (cells).
+MAX_RADIAL_CELLS = 20000
+
+
+def _run_branch(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from pglsolver.theory import TheoryError
+    from pglsolver.theory.interface import line7
+    from pglsolver.theory.superoscillon_branch import (
+        branch_dataset,
+        branch_spectrum,
+        superoscillon_branch,
+        write_branch,
+    )
+
+    for name in ("so_omega", "so_b", "radius"):
+        finite(name.removeprefix("so_"), getattr(args, name))
+    if args.radius <= 0:
+        raise TheoryError(f"radius={args.radius!r}: must be positive")
+    if not 16 <= args.n <= MAX_RADIAL_CELLS:
+        raise TheoryError(f"n={args.n!r}: must be between 16 and {MAX_RADIAL_CELLS}")
+    if args.every < 0:
+        raise TheoryError(f"every={args.every!r}: must be >= 0")
+    output_file(args.output, "output", (".nc",))
+    t0 = time.perf_counter()
+    g7 = float(np.ravel(line7(args.so_omega, args.so_b))[0])
+    gamma0 = args.gamma0
+    if gamma0 is None:
+        if not np.isfinite(g7):
+            raise TheoryError(f"omega={args.so_omega!r}: no line 7 here; give --gamma0")
+        gamma0 = g7 + 0.012
+    finite("gamma0", gamma0)
+    br = superoscillon_branch(args.so_omega, args.so_b, gamma0, radius=args.radius, n=args.n)
+    if args.every:
+        branch_spectrum(br, every=args.every)
+    path = write_branch(branch_dataset(br, line7_gamma=g7), args.output)
+    folds = ", ".join(f"{g:.6f} ({k})" for g, k in zip(br.fold_gamma, br.fold_kind, strict=True))
+    log.info("wrote %s: %d points, folds at gamma = %s; line 7 at %.6f (%.1f s)", path,
+             br.gamma.size, folds or "none", g7, time.perf_counter() - t0)  # fmt: skip
+    return 0
 
 
 def _check_range(args: argparse.Namespace) -> None:

@@ -10,7 +10,9 @@ Stationary axisymmetric solutions of eq2a/eq2b with ``lap = d_r^2 + (1/r) d_r``,
 
 Perturbations ``exp(lambda t + i m theta)`` of the solution obey the linearised operator L of
 eq (L) with ``lap -> d_r^2 + (1/r) d_r - m^2/r^2``; :func:`radial_spectrum` gives its rightmost
-eigenvalues. m = 1 contains the translation modes (lambda = 0).
+eigenvalues. m = 1 contains the translation modes (lambda = 0). :func:`leading_mode` gives the
+eigenfunction of the rightmost one (Fig. sup_osc b). The branch of these states in gamma, its
+folds and stability: :mod:`pglsolver.theory.superoscillon_branch`.
 """
 
 from __future__ import annotations
@@ -29,7 +31,14 @@ from pglsolver.theory._common import (
     require_s_above_one,
 )
 
-__all__ = ["RadialSolution", "radial_spectrum", "superoscillon", "superoscillon_bvp"]
+__all__ = [
+    "RadialMode",
+    "RadialSolution",
+    "leading_mode",
+    "radial_spectrum",
+    "superoscillon",
+    "superoscillon_bvp",
+]
 
 
 @dataclass(frozen=True)
@@ -56,9 +65,19 @@ class _Radial:
         up = 1.0 / h**2 + 1.0 / (2 * h * r[:-1])
         lo = 1.0 / h**2 - 1.0 / (2 * h * r[1:])
         self.D = sp.diags([lo, main, up], [-1, 0, 1], format="csc")
+        self.edge = 1.0 / h**2 + 1.0 / (2 * h * r[-1])  # weight of the ghost A(R + h/2)
         self.bcA = np.zeros(n)
-        self.bcA[-1] = (1.0 / h**2 + 1.0 / (2 * h * r[-1])) * np.sqrt(s - 1.0)  # A(R + h/2)
-        self.r, self.n = r, n
+        self.bcA[-1] = self.edge * np.sqrt(s - 1.0)
+        self.r, self.n, self.h = r, n, h
+
+    def at(self, gamma: float, s: float) -> _Radial:
+        """The same grid at another gamma (s = sqrt(gamma^2 - omega^2) > 1): D is shared."""
+        new = object.__new__(_Radial)
+        new.__dict__.update(self.__dict__)
+        new.gamma, new.s = gamma, s
+        new.bcA = np.zeros(self.n)
+        new.bcA[-1] = self.edge * np.sqrt(s - 1.0)
+        return new
 
     def residual(self, A, B):
         om, b, s = self.omega, self.b, self.s
@@ -170,3 +189,38 @@ def radial_spectrum(sol: RadialSolution, m: int = 0, n_eig: int = 6) -> np.ndarr
     grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
     w = eigs(grid.operator(sol.A, sol.B, int(m)), k=n_eig, sigma=0.02, return_eigenvectors=False)
     return w[np.argsort(-w.real)]
+
+
+@dataclass(frozen=True)
+class RadialMode:
+    """Eigenfunction (vA, vB)(r) e^{i m theta} of L (eq L) about a :class:`RadialSolution`,
+    eigenvalue ``lam``; normalised to max(|vA|, |vB|) = 1, the largest entry positive."""
+
+    m: int
+    lam: complex
+    r: np.ndarray
+    vA: np.ndarray
+    vB: np.ndarray
+
+
+def leading_mode(sol: RadialSolution, m: int = 0) -> RadialMode:
+    """The eigenfunction of the rightmost eigenvalue of L (eq L) about ``sol`` for azimuthal
+    number m (Fig. sup_osc b: m = 0); for m = 1 the translation zero mode is skipped.
+
+    ``sol`` must be on the FD grid (:func:`superoscillon` or a branch point). The mode is real
+    for a real eigenvalue (the imaginary part is dropped after fixing the phase).
+    """
+    if sol.method != "finite differences":
+        raise TheoryError(f"sol.method={sol.method!r}: leading_mode needs the FD solution")
+    h = sol.r[1] - sol.r[0]
+    grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+    w, v = eigs(grid.operator(sol.A, sol.B, int(m)), k=6, sigma=0.05)
+    order = list(np.argsort(-w.real))
+    if m == 1:
+        order.remove(int(np.argmin(abs(w))))
+    j = order[0]
+    vec = v[:, j]
+    big = vec[np.argmax(abs(vec))]
+    vec = (vec / big).real  # phase fixed by the largest entry, which becomes +1
+    n = sol.r.size
+    return RadialMode(int(m), complex(w[j]), sol.r, vec[:n], vec[n:])

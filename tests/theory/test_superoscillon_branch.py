@@ -1,0 +1,118 @@
+"""The branch of super-oscillons in gamma (omega = 1, b = 4): states, folds, stability, file."""
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from pglsolver.theory import TheoryError
+from pglsolver.theory.interface import line7
+from pglsolver.theory.superoscillon import leading_mode, radial_spectrum, superoscillon
+from pglsolver.theory.superoscillon_branch import (
+    _Family,
+    branch_dataset,
+    leading_eigenvalues,
+    states_at,
+    superoscillon_branch,
+    write_branch,
+)
+
+
+def a0(sol):
+    return (9 * sol.A[0] - sol.A[1]) / 8
+
+
+@pytest.fixture(scope="module")
+def branch():
+    return superoscillon_branch(1.0, 4.0, 1.8)
+
+
+@pytest.fixture(scope="module")
+def at18(branch):
+    return states_at(branch, 1.8)
+
+
+def test_four_states_at_1_8(branch, at18):
+    """An independent Chebyshev computation found four axisymmetric states at gamma = 1.8:
+    A(0) = -0.339 (unstable), -0.942 (stable), -0.759 (unstable), -0.667 (stable), in that
+    order along the branch."""
+    np.testing.assert_allclose([a0(s) for s in at18], [-0.339, -0.942, -0.759, -0.667],
+                               atol=2e-3)  # fmt: skip
+    fam = _Family(1.0, 4.0, 60.0, 1200, 1.8)
+    for s in at18:
+        assert np.max(abs(fam.F(np.concatenate([s.A, s.B]), 1.8))) < 1e-9
+    # the start of the branch is the state of superoscillon() (Fig. sup_osc)
+    np.testing.assert_allclose(at18[1].A, superoscillon(1.0, 1.8, 4.0).A, atol=1e-8)
+
+
+def test_eigenvalues_of_the_states_at_1_8(at18):
+    """Leading eigenvalues (m = 0..3) of the four states: the first stable state has
+    lambda0 = -0.00896 (the paper prints lambda = -0.0009, a dropped zero: see
+    test_superoscillon.test_leading_eigenvalue), the second stable one lambda0 = -0.00061;
+    the two others have a positive m = 0 eigenvalue."""
+    lam = np.array([leading_eigenvalues(s) for s in at18])
+    assert lam[1, 0] == pytest.approx(-0.00896, abs=1e-4)
+    assert lam[3, 0] == pytest.approx(-0.00061, abs=1e-4)
+    assert np.all(lam[[1, 3]] < 0)  # stable in every m
+    assert lam[0, 0] == pytest.approx(0.282, abs=5e-3)
+    assert 0 < lam[2, 0] < 0.01
+    # same number from the original spectrum function
+    assert radial_spectrum(at18[1], 0)[0].real == pytest.approx(lam[1, 0], abs=1e-9)
+
+
+def test_folds_and_line7(branch):
+    """Three folds: the saddle-node at 2.0340 (where the stable state meets the small unstable
+    one), the fold going down at 1.78838 (Chebyshev: 1.78837) and one at 1.80289; the first
+    fold going down lies 1.2e-4 above line 7 (1.788257)."""
+    assert branch.fold_kind == ["max", "min", "max"]
+    np.testing.assert_allclose(branch.fold_gamma, [2.0340, 1.78838, 1.80289], atol=3e-5)
+    assert branch.fold_gamma[1] == pytest.approx(1.7884, abs=1e-4)
+    g7 = float(np.ravel(line7(1.0, 4.0))[0])
+    assert 0 < branch.fold_gamma[1] - g7 < 2e-4
+    # the direction in gamma reverses at each fold and nowhere else
+    turns = np.nonzero(np.diff(np.sign(np.diff(branch.gamma))))[0]
+    assert turns.size == 3
+
+
+def test_jacobian_singular_at_folds(branch):
+    """At a fold the fixed-gamma Jacobian is singular: the m = 0 eigenvalue crosses 0 there,
+    so it has opposite signs at the points on either side (an independent check of the fold)."""
+    for i, g, A, B in zip(branch.fold_index, branch.fold_gamma, branch.fold_A, branch.fold_B,
+                          strict=True):  # fmt: skip
+        sol = branch.solution(i)
+        fold = type(sol)(1.0, g, 4.0, float(np.sqrt(g * g - 1)), sol.r, A, B, sol.method)
+        assert abs(radial_spectrum(fold, 0)[0]) < 2e-6
+        before = leading_eigenvalues(branch.solution(i), modes=(0,))[0]
+        after = leading_eigenvalues(branch.solution(i + 1), modes=(0,))[0]
+        assert before * after < 0
+
+
+def test_leading_mode_is_localised(at18):
+    """Fig. sup_osc b: the eigenfunction of the largest eigenvalue is localised on the spot."""
+    mode = leading_mode(at18[1])
+    assert mode.lam.real == pytest.approx(-0.00896, abs=1e-4)
+    assert max(abs(mode.vA).max(), abs(mode.vB).max()) == pytest.approx(1.0)
+    amp = np.hypot(mode.vA, mode.vB)
+    assert np.max(amp[mode.r > 30]) < 1e-3
+    # it is an eigenvector: L v = lam v
+    from pglsolver.theory.superoscillon import _Radial
+
+    s = at18[1]
+    L = _Radial(1.0, 1.8, 4.0, s.s, 60.0, 1200).operator(s.A, s.B)
+    v = np.concatenate([mode.vA, mode.vB])
+    assert np.max(abs(L @ v - mode.lam.real * v)) < 1e-6
+
+
+def test_branch_file(branch, tmp_path):
+    ds = branch_dataset(branch, line7_gamma=1.788258)
+    path = write_branch(ds, tmp_path / "branch.nc")
+    with xr.open_dataset(path) as back:
+        np.testing.assert_array_equal(back["gamma"].values, branch.gamma)
+        assert list(back["fold_kind"].values) == ["max", "min", "max"]
+        assert back.attrs["line7_gamma"] == 1.788258
+        assert back["A"].dims == ("point", "r")
+        assert "superoscillon-branch" in back.attrs["history"]
+
+
+def test_bad_start_grid():
+    with pytest.raises(TheoryError, match="start"):
+        superoscillon_branch(1.0, 4.0, 1.8, n=600, start=superoscillon(1.0, 1.8, 4.0))
