@@ -32,6 +32,7 @@ __all__ = [
     "SuperoscillonBranch",
     "branch_dataset",
     "branch_spectrum",
+    "large_spot_fit",
     "leading_eigenvalues",
     "spot_radius",
     "states_at",
@@ -197,11 +198,11 @@ def superoscillon_branch(
     Starts at ``start`` or at :func:`~pglsolver.theory.superoscillon.superoscillon` (omega,
     gamma0, b) on a grid of ``n`` cells over [0, ``radius``], and follows the branch towards
     larger gamma (through the saddle-node onto the small, unstable state, which it follows
-    until the spot disappears) and towards smaller gamma (through the snaking folds until the
-    spot's radius comes within ``margin`` of the domain's edge: closer, the spot's tail feels
-    the boundary condition and spurious folds appear, 15-22 from the edge at R = 60 and 150). ``gamma_range`` (default: s > 1
-    up to gamma0 + 1) bounds both. The two halves are joined in arclength order (large-gamma
-    end first). No eigenvalues yet: :func:`branch_spectrum` adds them.
+    until the spot disappears) and towards smaller gamma (through its folds until the spot's
+    radius comes within ``margin`` of the domain's edge: closer, the spot's tail feels the
+    boundary condition and spurious folds appear, 15-22 from the edge at R = 60 and 150).
+    ``gamma_range`` (default: s > 1 up to gamma0 + 1) bounds both. The two halves are joined in
+    arclength order (large-gamma end first). No eigenvalues yet: :func:`branch_spectrum` adds them.
     """
     omega, b, gamma0 = (finite_scalar(k, v) for k, v in (("omega", omega), ("b", b),
                                                          ("gamma0", gamma0)))  # fmt: skip
@@ -269,8 +270,11 @@ def branch_spectrum(
     branch: SuperoscillonBranch, every: int = 1, modes=MODES
 ) -> SuperoscillonBranch:
     """Fill ``branch.lam`` (point, m) with :func:`leading_eigenvalues` at every ``every``-th
-    point (and the last); the others stay NaN. Returns the branch."""
-    idx = sorted(set(range(0, branch.gamma.size, max(1, int(every)))) | {branch.gamma.size - 1})
+    point, the last and the two points on either side of each fold (where the m = 0 eigenvalue
+    changes sign); the others stay NaN. Returns the branch."""
+    idx = set(range(0, branch.gamma.size, max(1, int(every)))) | {branch.gamma.size - 1}
+    idx |= {int(i) + d for i in branch.fold_index for d in (0, 1)}
+    idx = sorted(i for i in idx if 0 <= i < branch.gamma.size)
     for i in idx:
         branch.lam[i, : len(modes)] = leading_eigenvalues(branch.solution(i), modes)
     return branch
@@ -373,3 +377,24 @@ def write_branch(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     ds = ds.copy()
     ds.attrs["history"] = history_line("pgl theory superoscillon-branch")
     return write_atomic(ds, path, encoding={"fold_kind": {"dtype": str}})
+
+
+def large_spot_fit(
+    branch: SuperoscillonBranch, rmin: float = 20.0, margin: float = 30.0
+) -> tuple[float, float, float]:
+    """Least-squares fit gamma = gamma_inf + c1 / R + c2 / R^2 to the large spots: the points
+    after the last fold with spot radius R in [rmin, radius - margin]. Returns (gamma_inf, c1,
+    c2); a large spot is a closed interface, so gamma_inf is where a straight interface is
+    stationary at O(1/R): line 7 if the hypothesis holds."""
+    start = int(branch.fold_index[-1]) + 1 if branch.fold_index.size else 0
+    R = branch.spot[start:]
+    g = branch.gamma[start:]
+    keep = np.isfinite(R) & (rmin <= R) & (branch.radius - margin >= R)
+    if keep.sum() < 5:
+        raise TheoryError(
+            f"rmin={rmin!r}: fewer than 5 large spots between R = {rmin} and "
+            f"{branch.radius - margin} (domain radius {branch.radius}) to fit"
+        )
+    X = np.vstack([np.ones(keep.sum()), 1 / R[keep], 1 / R[keep] ** 2]).T
+    c = np.linalg.lstsq(X, g[keep], rcond=None)[0]
+    return float(c[0]), float(c[1]), float(c[2])

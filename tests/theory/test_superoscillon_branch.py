@@ -22,8 +22,8 @@ def a0(sol):
 
 
 @pytest.fixture(scope="module")
-def branch():
-    return superoscillon_branch(1.0, 4.0, 1.8)
+def branch(so_branch):
+    return so_branch
 
 
 @pytest.fixture(scope="module")
