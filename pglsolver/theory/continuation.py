@@ -31,7 +31,7 @@ from scipy.sparse.linalg import splu
 
 from pglsolver.theory._common import TheoryError
 
-__all__ = ["Branch", "Fold", "continue_branch", "newton_fixed"]
+__all__ = ["Branch", "Fold", "continue_branch", "newton_fixed", "point_at"]
 
 Residual = Callable[[np.ndarray, float], np.ndarray]
 Jacobian = Callable[[np.ndarray, float], sp.spmatrix]
@@ -225,3 +225,50 @@ def _locate_fold(c: _Continuer, u, lam, t_u, t_lam, h, t_lam_end, index) -> Fold
         tl(sig)
     uf, lamf, _ = cache[sig]
     return Fold(float(lamf), uf, index, "max" if t_lam > 0 else "min")
+
+
+def point_at(
+    F: Residual,
+    J: Jacobian,
+    F_lam: Residual,
+    start: tuple[np.ndarray, float],
+    end: tuple[np.ndarray, float],
+    lam: float,
+    weight: float | np.ndarray | None = None,
+    tol: float = 1e-10,
+) -> np.ndarray:
+    """The solution u at ``lam`` on the piece of branch between two of its points ``start`` and
+    ``end`` = (u, lam) (lam between theirs, no fold in between).
+
+    Unlike Newton at fixed lam from an interpolated guess, which near a fold may fall onto the
+    other side of the branch, this corrects along the secant (the arclength condition on the
+    hyperplane at distance sigma from ``start``) and finds sigma with brentq.
+    """
+    u0, l0 = np.asarray(start[0], float), float(start[1])
+    u1, l1 = np.asarray(end[0], float), float(end[1])
+    if not min(l0, l1) <= lam <= max(l0, l1):
+        raise TheoryError(f"lam={lam!r}: not between the segment's ends {l0!r} and {l1!r}")
+    if lam == l0:
+        return u0
+    if lam == l1:
+        return u1
+    w = np.full(u0.size, 1.0 / u0.size) if weight is None else np.broadcast_to(weight, u0.shape)
+    c = _Continuer(F, J, F_lam, w, tol, 20)
+    du, dl = u1 - u0, l1 - l0
+    length = float(np.sqrt(np.sum(w * du * du) + dl * dl))
+    t_u, t_l = du / length, dl / length
+    got: dict[float, np.ndarray] = {}
+
+    def g(sig: float) -> float:
+        if sig == 0.0:
+            return l0 - lam
+        res = c.correct(u0, l0, t_u, t_l, sig)
+        if res is None:
+            raise TheoryError(f"lam={lam!r}: corrector failed on the segment")
+        got[sig] = res[0]
+        return res[1] - lam
+
+    sig = brentq(g, 0.0, length, xtol=1e-13 * max(length, 1.0))
+    if sig not in got:
+        g(sig)
+    return newton_fixed(F, J, got[sig], lam, tol=tol)

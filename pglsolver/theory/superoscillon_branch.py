@@ -14,6 +14,7 @@ all are negative.
 
 from __future__ import annotations
 
+import itertools
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +25,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import eigs
 
 from pglsolver.theory._common import TheoryError, finite_scalar, s_of
-from pglsolver.theory.continuation import continue_branch, newton_fixed
+from pglsolver.theory.continuation import continue_branch, point_at
 from pglsolver.theory.superoscillon import RadialSolution, _Radial, superoscillon
 
 __all__ = [
@@ -283,21 +284,24 @@ def branch_spectrum(
 def states_at(
     branch: SuperoscillonBranch, gamma: float, tol: float = 1e-10
 ) -> list[RadialSolution]:
-    """Every state of the branch at ``gamma``, in arclength order: where the branch crosses
-    ``gamma`` between two points, the nearer point is Newton-corrected at fixed gamma."""
+    """Every state of the branch at ``gamma``, in arclength order: on each piece of branch
+    between two points (or a point and a fold) whose gammas bracket ``gamma``, by
+    :func:`pglsolver.theory.continuation.point_at` (corrected along the piece, so that near a
+    fold it does not land on the other side)."""
     gamma = finite_scalar("gamma", gamma)
-    fam = _Family(branch.omega, branch.b, branch.radius, branch.r.size, gamma)
-    d = branch.gamma - gamma
+    n = branch.r.size
+    fam = _Family(branch.omega, branch.b, branch.radius, n, gamma)
+    verts = [(np.concatenate([a, b_]), float(g)) for a, b_, g in
+             zip(branch.A, branch.B, branch.gamma, strict=True)]  # fmt: skip
+    for k in sorted(range(branch.fold_index.size), key=lambda j: -branch.fold_index[j]):
+        fold = (np.concatenate([branch.fold_A[k], branch.fold_B[k]]), float(branch.fold_gamma[k]))
+        verts.insert(int(branch.fold_index[k]) + 1, fold)
     out = []
-    # a crossing in [i, i+1) (a point exactly at gamma counts once, as the start of its step)
-    for i in np.nonzero((d[:-1] == 0) | (d[:-1] * d[1:] < 0))[0]:
-        t = d[i] / (d[i] - d[i + 1])
-        u = np.concatenate([(1 - t) * branch.A[i] + t * branch.A[i + 1],
-                            (1 - t) * branch.B[i] + t * branch.B[i + 1]])  # fmt: skip
-        u = newton_fixed(fam.F, fam.J, u, gamma, tol=tol)
-        n = branch.r.size
-        out.append(RadialSolution(branch.omega, gamma, branch.b, s_of(branch.omega, gamma),
-                                  branch.r, u[:n], u[n:], "finite differences"))  # fmt: skip
+    for (u0, g0), (u1, g1) in itertools.pairwise(verts):
+        if g0 == gamma or (g0 - gamma) * (g1 - gamma) < 0:
+            u = point_at(fam.F, fam.J, fam.F_gamma, (u0, g0), (u1, g1), gamma, tol=tol)
+            out.append(RadialSolution(branch.omega, gamma, branch.b, s_of(branch.omega, gamma),
+                                      branch.r, u[:n], u[n:], "finite differences"))  # fmt: skip
     return out
 
 

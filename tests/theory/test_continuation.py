@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse as sp
 
 from pglsolver.theory import TheoryError
-from pglsolver.theory.continuation import continue_branch, newton_fixed
+from pglsolver.theory.continuation import continue_branch, newton_fixed, point_at
 
 ONE = np.ones(1)
 
@@ -96,3 +96,20 @@ def test_newton_fixed_reports_failure():
     with pytest.raises(TheoryError, match="lam=1"):
         newton_fixed(lambda u, lam: u**2 + lam, lambda u, lam: np.atleast_2d(2 * u),
                      np.array([1.0]), 1.0, maxit=20)  # fmt: skip
+
+
+def test_point_at_stays_on_its_side_of_a_fold():
+    """Near the fold of x^2 + lam = 0, Newton at fixed lam from the midpoint of two branch points
+    x = +-0.1 converges to whichever root it likes; point_at must give the root of the piece."""
+    F = lambda u, lam: u**2 + lam  # noqa: E731
+    J = lambda u, lam: np.atleast_2d(2 * u)  # noqa: E731
+    Fl = lambda u, lam: ONE  # noqa: E731
+    top = (np.array([0.1]), -0.01)
+    near_fold = (np.array([0.001]), -1e-6)
+    assert point_at(F, J, Fl, top, near_fold, -0.0025)[0] == pytest.approx(0.05, rel=1e-9)
+    bottom = (np.array([-0.1]), -0.01)
+    assert point_at(F, J, Fl, (np.array([-0.001]), -1e-6), bottom, -0.0025)[0] == pytest.approx(
+        -0.05, rel=1e-9
+    )
+    with pytest.raises(TheoryError, match="not between"):
+        point_at(F, J, Fl, top, near_fold, 0.5)

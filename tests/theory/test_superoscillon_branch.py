@@ -116,3 +116,18 @@ def test_branch_file(branch, tmp_path):
 def test_bad_start_grid():
     with pytest.raises(TheoryError, match="start"):
         superoscillon_branch(1.0, 4.0, 1.8, n=600, start=superoscillon(1.0, 1.8, 4.0))
+
+
+def test_where_the_papers_lambda_is_reached(branch):
+    """The paper's lambda = -0.0009 (Fig. sup_osc b) belongs, on the branch of its state, to
+    gamma = 1.78863 (h = 0.05; 1.78861 for h -> 0), 2.5e-4 above the fold at 1.78838 where the
+    state ceases to exist, not to gamma = 1.8 (lambda0 = -0.00896 there) and not to gamma ~ 1.787
+    (below the fold: no state). It is reached once more at 2.03400, just below the saddle-node;
+    the second stable branch (A(0) = -0.667 at 1.8) never gets below lambda0 = -0.000613."""
+    below = states_at(branch, 1.787)
+    assert all(a0(s) > -0.75 for s in below)  # only the small unstable state is left there
+    first = states_at(branch, 1.78863)[1]  # on the stable branch (arclength order)
+    assert a0(first) == pytest.approx(-0.885, abs=2e-3)
+    assert leading_eigenvalues(first, modes=(0,))[0] == pytest.approx(-0.0009, abs=2e-5)
+    second = [leading_eigenvalues(s, modes=(0,))[0] for s in states_at(branch, 1.7998)]
+    assert second[-1] == pytest.approx(-0.000613, abs=2e-5)
