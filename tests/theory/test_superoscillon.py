@@ -38,8 +38,11 @@ def test_leading_eigenvalue(so):
     The paper prints lambda = -0.0009. Our value is converged: -0.008909, -0.008949, -0.008960
     for h = 0.1, 0.05, 0.025 and unchanged between R = 60 and 150; m = 1 gives the translation
     zero and m = 2 gives -0.030, so no other mode is closer to 0. The paper's number is ten times
-    smaller; a lambda of -0.0009 is reached only nearer the existence boundary (gamma ~ 1.787
-    here; at gamma = 1.79 we find -0.0026), so we pin the careful value.
+    smaller, most likely a dropped zero; on this state's branch lambda0 = -0.0009 is reached
+    only at gamma = 1.78861, 2.5e-4 above the branch's fold at 1.78836 (at gamma = 1.79 we find
+    -0.0026; below the fold the state does not exist: see
+    test_superoscillon_branch.test_where_the_papers_lambda_is_reached), so we pin the careful
+    value.
     """
     lam0 = radial_spectrum(so, m=0)[0]
     assert abs(lam0.imag) < 1e-10
