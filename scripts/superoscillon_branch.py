@@ -14,6 +14,7 @@ gamma_inf (fit gamma = gamma_inf + c1/R + c2/R^2) for two h on R = 150.
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -30,9 +31,10 @@ from pglsolver.figures.superoscillon import (
     profiles_figure,
     sup_osc_figure,
 )
+from pglsolver.theory import TheoryError
 from pglsolver.theory.continuation import newton_fixed
 from pglsolver.theory.interface import interface_fd, line7, surface_tension
-from pglsolver.theory.superoscillon import RadialSolution, leading_mode
+from pglsolver.theory.superoscillon import RadialSolution, leading_mode, superoscillon
 from pglsolver.theory.superoscillon_branch import (
     _Family,
     branch_dataset,
@@ -71,6 +73,16 @@ def line7_fine(omega: float, g7: float) -> float:
 def richardson(coarse: float, fine: float) -> float:
     """h -> 0 limit of a 2nd-order quantity from h and h/2."""
     return fine + (fine - coarse) / 3
+
+
+def matching_fold(branch, gamma: float, kind: str) -> float:
+    """The fold of ``branch`` of the same kind nearest ``gamma`` (the two grids' starts may lie
+    on different parts of the branch, so the folds' order can differ)."""
+    cand = [g for g, k in zip(branch.fold_gamma, branch.fold_kind, strict=True) if k == kind]
+    best = min(cand, key=lambda g: abs(g - gamma))
+    if abs(best - gamma) > 2e-3:
+        raise RuntimeError(f"no fold near {gamma} ({kind}) on the coarse grid: {cand}")
+    return best
 
 
 def convergence() -> list[str]:
@@ -150,12 +162,17 @@ def omega_table() -> tuple[list[str], list[dict], list]:
         g7 = line7_at(om)
         g0 = 1.8 if om == 1.0 else g7 + 0.012
         t = time.process_time()
-        fine = superoscillon_branch(om, B, g0, radius=100.0, n=2000, max_steps=2000)
-        coarse = superoscillon_branch(om, B, g0, radius=100.0, n=1000, max_steps=2000)
+        s0 = superoscillon(om, g0, B, radius=100.0, n=2000)
+        fine = superoscillon_branch(om, B, g0, radius=100.0, n=2000, max_steps=2000, start=s0)
+        rc = (np.arange(1000) + 0.5) * 0.1  # the same state on the coarse grid
+        c0 = RadialSolution(om, g0, B, s0.s, rc, np.interp(rc, s0.r, s0.A),
+                            np.interp(rc, s0.r, s0.B), "finite differences")  # fmt: skip
+        coarse = superoscillon_branch(om, B, g0, radius=100.0, n=1000, max_steps=2000, start=c0)
         branch_spectrum(fine, every=2)
         fit_f, fit_c = large_spot_fit(fine), large_spot_fit(coarse)
-        nf = min(len(fine.fold_gamma), len(coarse.fold_gamma), 3)
-        folds = richardson(coarse.fold_gamma[:nf], fine.fold_gamma[:nf])
+        nf = min(len(fine.fold_gamma), 3)
+        folds = np.array([richardson(matching_fold(coarse, g, k), g)
+                          for g, k in zip(fine.fold_gamma[:nf], fine.fold_kind, strict=False)])
         ginf = richardson(fit_c[0], fit_f[0])
         g7f = line7_fine(om, g7)
         ds = branch_dataset(fine, line7_gamma=g7)
@@ -182,24 +199,76 @@ def omega_table() -> tuple[list[str], list[dict], list]:
     return head + rows, table, dss
 
 
-def main() -> int:
-    OUT.mkdir(parents=True, exist_ok=True)
-    t0 = time.process_time()
-    lines = ["# Super-oscillon branch: tables (scripts/superoscillon_branch.py)", ""]
-    lines += ["## Folds at ω = 1, b = 4 against domain and resolution", "", *convergence(), ""]
+def saddle_table() -> list[str]:
+    """The saddle-node and fold 1 for omega = 0.5 .. 2.5 (R = 60, h = 0.05, short branches)
+    against the upper edge of the super-oscillon cells of the paper_b4 study (noise starts,
+    docs/paper_b4/boundaries.md)."""
+    edges = {}
+    bfile = ROOT / "docs" / "paper_b4" / "boundaries.md"
+    for row in bfile.read_text().splitlines() if bfile.exists() else []:
+        c = [x.strip() for x in row.strip("|").split("|")]
+        if len(c) > 6 and c[1] == "noise" and c[5] == "super_oscillons":
+            edges[round(float(c[2]), 6)] = (float(c[3]), float(c[4]), c[6])
+    rows = ["| ω | line 7 | fold 1 | saddle-node | study: last super-oscillon cell → next cell |"
+            " saddle-node inside |", "|---|---|---|---|---|---|"]  # fmt: skip
+    for om in np.round(np.arange(0.5, 2.51, 0.1), 6):
+        g7 = line7_at(om)
+        try:
+            br = superoscillon_branch(om, B, g7 + 0.012, max_steps=30)
+        except TheoryError as exc:
+            rows.append(f"| {om:g} | {g7:.4f} | — | — | no state found ({exc}) | |")
+            continue
+        sn = max(g for g, k in zip(br.fold_gamma, br.fold_kind, strict=True) if k == "max")
+        f1 = next(g for g, k in zip(br.fold_gamma, br.fold_kind, strict=True) if k == "min")
+        if om in edges:
+            lo, hi, nxt = edges[om]
+            cell, inside = f"γ = {lo:g} → {hi:g} ({nxt})", "yes" if lo <= sn <= hi else "no"
+        else:
+            cell, inside = "—", ""
+        rows.append(f"| {om:g} | {g7:.4f} | {f1:.4f} | {sn:.4f} | {cell} | {inside} |")
+        log(rows[-1])
+    return rows
+
+
+def part_conv() -> list[str]:
+    return ["## Folds at ω = 1, b = 4 against domain and resolution", "", *convergence(), ""]
+
+
+def part_lam() -> list[str]:
     br60 = superoscillon_branch(1.0, B, 1.8, radius=60.0, n=2400, max_steps=200)
-    lines += ["## Where λ0 = −0.0009 (the paper's number) is reached, ω = 1, h = 0.025", ""]
-    lines += [*lam_crossing(br60, 2400), ""]
+    return ["## Where λ0 = −0.0009 (the paper's number) is reached, ω = 1, h = 0.025", "",
+            *lam_crossing(br60, 2400), ""]  # fmt: skip
+
+
+def part_large() -> list[str]:
     big, info = large_spots()
-    lines += ["## Large spots at ω = 1: γ = γ∞ + c1/R + c2/R² (R in [20, 120])", "", *big, ""]
     g7f = line7_fine(1.0, line7_at(1.0))
-    lines += [f"Line 7 at ω = 1 (interface half width 80, h = 0.05): {g7f:.7f}; "
-              f"γ∞ − line 7 = {info['gamma_inf'] - g7f:+.1e}.", ""]  # fmt: skip
-    rows, table, dss = omega_table()
-    lines += ["## Folds and the large-spot limit against line 7 over ω (R = 100, h → 0)", ""]
-    lines += [*rows, ""]
-    (FIG / "superoscillon_tables.md").write_text("\n".join(lines))
-    log("tables written")
+    return ["## Large spots at ω = 1: γ = γ∞ + c1/R + c2/R² (R in [20, 120])", "", *big, "",
+            f"Line 7 at ω = 1 (interface half width 80, h = 0.05): {g7f:.7f}; "
+            f"γ∞ − line 7 = {info['gamma_inf'] - g7f:+.1e}.", ""]  # fmt: skip
+
+
+def part_omega() -> list[str]:
+    rows, table, _ = omega_table()
+    (OUT / "omega_table.json").write_text(json.dumps(table))
+    return ["## Folds and the large-spot limit against line 7 over ω (R = 100, h → 0)", "",
+            *rows, ""]  # fmt: skip
+
+
+def part_saddle() -> list[str]:
+    return ["## Saddle-node against the super-oscillon cells of paper_b4", "", *saddle_table(),
+            ""]  # fmt: skip
+
+
+PARTS = {"conv": part_conv, "lam": part_lam, "large": part_large, "omega": part_omega,
+         "saddle": part_saddle}  # fmt: skip
+
+
+def figures() -> None:
+    import xarray as xr
+
+    table = json.loads((OUT / "omega_table.json").read_text())
+    dss = [xr.load_dataset(OUT / f"branch_omega{om:g}.nc") for om in OMEGAS]
     ds1 = next(d for d in dss if d.attrs["omega"] == 1.0)
     branch_figure(ds1, FIG / "superoscillon_branch.png")
     profiles_figure(ds1, FIG / "superoscillon_profiles.png")
@@ -207,7 +276,27 @@ def main() -> int:
     br = superoscillon_branch(1.0, B, 1.8)
     stable = [s for s in states_at(br, 1.8) if np.all(leading_eigenvalues(s) < 0)]
     sup_osc_figure(stable, [leading_mode(s) for s in stable], FIG / "sup_osc.png")
-    log(f"figures written; {time.process_time() - t0:.0f} s CPU in all")
+
+
+def main() -> int:
+    """``scripts/superoscillon_branch.py [PART ...]``: run the parts (default all: conv, lam,
+    large, omega, saddle), each cached as results/superoscillon/PART.md; then assemble the
+    tables from the cached parts and draw the figures (they need the omega part)."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    t0 = time.process_time()
+    for name in sys.argv[1:] or list(PARTS):
+        if name not in PARTS:
+            raise SystemExit(f"part={name!r}: not one of {', '.join(PARTS)}")
+        (OUT / f"{name}.md").write_text("\n".join(PARTS[name]()))
+        log(f"part {name} done")
+    lines = ["# Super-oscillon branch: tables (scripts/superoscillon_branch.py)", ""]
+    for name in PARTS:
+        if (OUT / f"{name}.md").exists():
+            lines.append((OUT / f"{name}.md").read_text())
+    (FIG / "superoscillon_tables.md").write_text("\n".join(lines))
+    if (OUT / "omega_table.json").exists():
+        figures()
+    log(f"tables and figures written; {time.process_time() - t0:.0f} s CPU in all")
     return 0
 
 

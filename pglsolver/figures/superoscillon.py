@@ -87,6 +87,15 @@ def branch_figure(ds: xr.Dataset, path: str | os.PathLike, zoom: float = 0.02) -
     plt.close(fig)
 
 
+def _fold_name(ds: xr.Dataset, j: int) -> str:
+    """"saddle-node" for a first fold of kind max (the branch's largest gamma), else "fold k"
+    counting the folds after it, as docs/theory.md names them."""
+    first_sn = ds.sizes["fold"] and str(ds["fold_kind"].values[0]) == "max"
+    if first_sn and j == 0:
+        return "saddle-node"
+    return f"fold {j if first_sn else j + 1}"
+
+
 def profiles_figure(ds: xr.Dataset, path: str | os.PathLike, rmax: float = 25.0) -> None:
     """A(r) (solid) and B(r) (dashed) at each fold of the branch, one panel per fold."""
     nf = max(ds.sizes["fold"], 1)
@@ -99,7 +108,7 @@ def profiles_figure(ds: xr.Dataset, path: str | os.PathLike, rmax: float = 25.0)
         ax.plot(r[keep], ds["fold_A"].values[j, keep], "-", color="C0", label="A")
         ax.plot(r[keep], ds["fold_B"].values[j, keep], "--", color="C1", label="B")
         ax.axhline(0, color="0.7", lw=0.6)
-        ax.set_title(f"fold {j + 1}: $\\gamma$ = {ds['fold_gamma'].values[j]:.5f} "
+        ax.set_title(f"{_fold_name(ds, j)}: $\\gamma$ = {ds['fold_gamma'].values[j]:.5f} "
                      f"({ds['fold_kind'].values[j]})", fontsize=9)  # fmt: skip
         ax.set_xlabel("r")
     axes[0, 0].legend(fontsize=8)
@@ -124,9 +133,13 @@ def omega_figure(
                       label=f"$\\omega$ = {ds.attrs['omega']:g}")  # fmt: skip
         ax.plot(ds["fold_gamma"].values - g7, ds["fold_spot_radius"].values, "o", color=f"C{k}",
                 ms=4)  # fmt: skip
+    if branches and "fit_c" in branches[0].attrs:
+        R = np.linspace(12, 80, 100)
+        c = float(branches[0].attrs["fit_c"])
+        ax.plot(c / R**2, R, ":", color="0.3", label=f"$\\gamma - \\gamma_7 = {c:.2f}/R^2$")
     ax.axvline(0, color="0.5", lw=1)
-    ax.set_xscale("symlog", linthresh=1e-3)
-    ax.set_xlabel(r"$\gamma - \gamma_7(\omega)$ (symlog, linear within $10^{-3}$)")
+    ax.set_xscale("symlog", linthresh=1e-5)
+    ax.set_xlabel(r"$\gamma - \gamma_7(\omega)$ (symlog, linear within $10^{-5}$)")
     ax.set_ylabel("spot radius R")
     ax.legend(fontsize=8)
     ax.set_title("branches (solid stable, dashed unstable)", fontsize=10)
@@ -138,8 +151,9 @@ def omega_figure(
     bx.plot(om, [row["gamma_inf"] - row["line7"] for row in table], "s-", color="k",
             label=r"large spots: $\gamma_\infty$")  # fmt: skip
     bx.axhline(0, color="0.5", lw=1, label="line 7")
+    bx.set_yscale("symlog", linthresh=1e-5)
     bx.set_xlabel(r"$\omega$")
-    bx.set_ylabel(r"$\gamma - \gamma_7(\omega)$")
+    bx.set_ylabel(r"$\gamma - \gamma_7(\omega)$ (symlog, linear within $10^{-5}$)")
     bx.legend(fontsize=8)
     bx.set_title("folds against line 7", fontsize=10)
     fig.savefig(path, dpi=90)

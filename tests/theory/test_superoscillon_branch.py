@@ -131,3 +131,20 @@ def test_where_the_papers_lambda_is_reached(branch):
     assert leading_eigenvalues(first, modes=(0,))[0] == pytest.approx(-0.0009, abs=2e-5)
     second = [leading_eigenvalues(s, modes=(0,))[0] for s in states_at(branch, 1.7998)]
     assert second[-1] == pytest.approx(-0.000613, abs=2e-5)
+
+
+def test_large_spot_fit_recovers_known_coefficients():
+    """Synthetic branch: spots A = tanh(r - R_i) with gamma_i = 1.9 + 0.02/R_i + 0.8/R_i^2 after
+    a fold; the fit over R in [20, radius - 30] returns the three coefficients."""
+    from pglsolver.theory.superoscillon_branch import SuperoscillonBranch, large_spot_fit
+
+    r = (np.arange(2000) + 0.5) * 0.05
+    Rs = np.concatenate([[5.0, 6.0], np.linspace(12, 90, 60)])
+    g = 1.9 + 0.02 / Rs + 0.8 / Rs**2
+    A = np.tanh(r[None, :] - Rs[:, None])
+    br = SuperoscillonBranch(1.0, 4.0, 100.0, r, g, A, 0 * A, np.array([1]), np.array([1.95]),
+                             ["max"], A[:1], 0 * A[:1])  # fmt: skip
+    np.testing.assert_allclose(br.spot, Rs, atol=1e-3)
+    np.testing.assert_allclose(large_spot_fit(br), [1.9, 0.02, 0.8], rtol=1e-3, atol=1e-6)
+    with pytest.raises(TheoryError, match="rmin=80"):
+        large_spot_fit(br, rmin=80.0)
