@@ -213,13 +213,19 @@ def saddle_table() -> list[str]:
             " saddle-node inside |", "|---|---|---|---|---|---|"]  # fmt: skip
     for om in np.round(np.arange(0.5, 2.51, 0.1), 6):
         g7 = line7_at(om)
-        try:
-            br = superoscillon_branch(om, B, g7 + 0.012, max_steps=30)
-        except TheoryError as exc:
-            rows.append(f"| {om:g} | {g7:.4f} | — | — | no state found ({exc}) | |")
+        br = None
+        for dg in (0.012, 0.03, 0.06, 0.1):  # the start may land on any part of the branch:
+            try:  # enough steps that the up half reaches the saddle-node from any of them
+                br = superoscillon_branch(om, B, g7 + dg, max_steps=150)
+                break
+            except TheoryError:
+                continue
+        if br is None:
+            rows.append(f"| {om:g} | {g7:.4f} | — | — | no state found near line 7 | |")
             continue
         sn = max(g for g, k in zip(br.fold_gamma, br.fold_kind, strict=True) if k == "max")
-        f1 = next(g for g, k in zip(br.fold_gamma, br.fold_kind, strict=True) if k == "min")
+        f1 = min((g for g, k in zip(br.fold_gamma, br.fold_kind, strict=True) if k == "min"),
+                 key=lambda g: abs(g - g7))  # fmt: skip
         if om in edges:
             lo, hi, nxt = edges[om]
             cell, inside = f"γ = {lo:g} → {hi:g} ({nxt})", "yes" if lo <= sn <= hi else "no"

@@ -161,7 +161,8 @@ def continue_branch(
     ``J(u, lam)`` is dF/du (sparse or dense), ``F_lam(u, lam)`` dF/dlam. ``direction`` = +1
     starts towards increasing lam. The step ``ds`` (in the arclength of ``weight``, default
     ``1/len(u)``) halves when Newton fails or needs more than 6 iterations and grows by 1.5 (up
-    to ``ds_max``, default 10 ds) when it needs at most 3. The branch stops after
+    to ``ds_max``, default 10 ds) when it needs at most 3; a corrected point further than
+    ds/2 from the predicted one counts as a failure (a jump across a fold). The branch stops after
     ``max_steps`` points, when lam leaves ``lam_range``, when ``stop(u, lam)`` returns a reason,
     or when the step falls below ``ds_min``; ``Branch.stop_reason`` says which. Folds are
     located (``locate_folds``) to the corrector's tolerance.
@@ -181,6 +182,12 @@ def continue_branch(
     h = ds
     while len(lams) < max_steps:
         got = c.correct(u, lam, t_u, t_lam, h)
+        if got is not None:
+            # a corrector that travelled further than the step itself has probably jumped
+            # to another part of the branch (past a fold): refuse, as a failed step
+            du, dl = got[0] - u - h * t_u, got[1] - lam - h * t_lam
+            jump = np.sqrt(np.sum(w * du * du) + dl * dl)
+            got = None if jump > 0.5 * h else got
         if got is None or got[2] > 6:
             h /= 2
             if h < ds_min:

@@ -44,6 +44,9 @@ __all__ = [
 if TYPE_CHECKING:
     import xarray as xr
 
+#: Length that scales the profiles' part of the arclength (the R = 60 domain of the defaults).
+ARC_LENGTH_SCALE = 60.0
+
 #: Azimuthal numbers m of the perturbations exp(lambda t + i m theta) checked along the branch.
 MODES = (0, 1, 2, 3)
 
@@ -228,9 +231,12 @@ def superoscillon_branch(
         return None
 
     u0 = np.concatenate([start.A, start.B])
+    # arclength norm int (dA^2 + dB^2) dr / (2 ARC_LENGTH_SCALE): independent of the domain,
+    # so that a localised change of the spot weighs the same on any R
+    weight = fam.grid.h / (2 * ARC_LENGTH_SCALE)
     halves = [
         continue_branch(fam.F, fam.J, fam.F_gamma, u0, start.gamma, ds=ds, direction=d,
-                        max_steps=max_steps, lam_range=rng, stop=stop)
+                        max_steps=max_steps, lam_range=rng, stop=stop, weight=weight)
         for d in (1, -1)
     ]  # fmt: skip
     up, down = halves
