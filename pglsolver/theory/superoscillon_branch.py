@@ -204,7 +204,7 @@ def superoscillon_branch(
     larger gamma (through the saddle-node onto the small, unstable state, which it follows
     until the spot disappears) and towards smaller gamma (through its folds until the spot's
     radius comes within ``margin`` of the domain's edge: closer, the spot's tail feels the
-    boundary condition and spurious folds appear, 15-22 from the edge at R = 60 and 150).
+    boundary condition and spurious folds appear, 15-23 from the edge at R = 60 and 150).
     ``gamma_range`` (default: s > 1 up to gamma0 + 1) bounds both. The two halves are joined in
     arclength order (large-gamma end first). No eigenvalues yet: :func:`branch_spectrum` adds them.
     """

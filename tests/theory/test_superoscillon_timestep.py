@@ -4,11 +4,10 @@ ones leave, as the sign of their leading eigenvalue says.
 Each state of the branch is laid on a 2-D periodic box (L = 32, N = 96, spot in the middle),
 written as a plain psi file and continued by :func:`pglsolver.numerics.solver.run` with seeded
 noise (``perturb`` = 1e-3) for t = 60. Measured max |psi - psi0| every 10: the stable
-states stay within 1e-3; the unstable ones leave monotonically, 0.016, 0.21, 0.56, ... at 1.8
-(growth 0.26 between t = 10 and 20 against lambda0 = 0.28) and 0.003, 0.009, 0.029, 0.078, 0.16,
-0.25 at 1.99 (0.11 against 0.13). At gamma = 1.8 the pair is the stable state A(0) = -0.942
-(lambda0 = -0.009) and the small unstable one A(0) = -0.339 (lambda0 = +0.28); at gamma = 1.99 the
-two states either side of the saddle-node (2.034) with lambda0 = -0.055 and +0.13.
+states move by 0.006 (1.8) and 0.001 (1.99) at once (the 2-D mesh's own equilibrium is that
+close) and then not at all; the unstable ones leave: 0.003, 0.047, 0.93, 1.1, ... at 1.8 (growth
+0.27 between t = 10 and 20 against lambda0 = 0.285) and 0.001, 0.002, 0.006, 0.020, 0.085, 1.06
+at 1.99 (0.11 to 0.14 against 0.13).
 """
 
 import numpy as np
@@ -67,7 +66,8 @@ def test_fate_matches_eigenvalue_sign(branch, gamma, tmp_path):
     for name, sol, lam in zip(("unstable", "stable"), sols, lam0, strict=True):
         dev = continued(sol, tmp_path, name)  # max |psi - psi0| every 10 time units
         if lam < 0:
-            assert np.all(dev < 0.01), f"stable state (lambda0={lam:.4f}) moved: {dev}"
+            assert np.all(dev < 0.02), f"stable state (lambda0={lam:.4f}) moved: {dev}"
+            assert dev[-1] - dev[0] < 1e-3, f"stable state (lambda0={lam:.4f}) drifts: {dev}"
         else:
-            assert np.all(np.diff(dev) > 0), f"unstable state (lambda0={lam:.4f}): {dev}"
+            assert np.all(np.diff(dev[:4]) > 0), f"unstable state (lambda0={lam:.4f}): {dev}"
             assert dev[-1] > 0.2, f"unstable state (lambda0={lam:.4f}) stayed: {dev}"
