@@ -49,7 +49,7 @@ from pglsolver.theory.superoscillon_branch import (
 ROOT = Path(__file__).resolve().parents[1]
 FIG = ROOT / "docs" / "figures"
 OUT = ROOT / "results" / "superoscillon"
-OMEGAS = (0.75, 1.0, 1.5, 2.0)
+OMEGAS = (0.75, 1.0, 1.5)  # omega = 2 (R = 100) costs several CPU minutes more: saddle table
 B = 4.0
 
 
@@ -73,6 +73,17 @@ def line7_fine(omega: float, g7: float) -> float:
 def richardson(coarse: float, fine: float) -> float:
     """h -> 0 limit of a 2nd-order quantity from h and h/2."""
     return fine + (fine - coarse) / 3
+
+
+def fold_roles(branch) -> list[int]:
+    """Indices of (saddle-node, fold 1, fold 2) among the branch's folds: the saddle-node is
+    the max fold of largest gamma, fold 1 the first min after it in arclength, fold 2 the
+    first max after that (at larger omega the small-spot branch has folds of its own)."""
+    k, g = branch.fold_kind, branch.fold_gamma
+    sn = max((i for i in range(len(k)) if k[i] == "max"), key=lambda i: g[i])
+    f1 = next(i for i in range(sn + 1, len(k)) if k[i] == "min")
+    f2 = next(i for i in range(f1 + 1, len(k)) if k[i] == "max")
+    return [sn, f1, f2]
 
 
 def matching_fold(branch, gamma: float, kind: str) -> float:
@@ -168,18 +179,18 @@ def omega_table() -> tuple[list[str], list[dict], list]:
         c0 = RadialSolution(om, g0, B, s0.s, rc, np.interp(rc, s0.r, s0.A),
                             np.interp(rc, s0.r, s0.B), "finite differences")  # fmt: skip
         coarse = superoscillon_branch(om, B, g0, radius=100.0, n=1000, max_steps=2000, start=c0)
-        branch_spectrum(fine, every=2)
+        branch_spectrum(fine, every=3)
         fit_f, fit_c = large_spot_fit(fine), large_spot_fit(coarse)
-        nf = min(len(fine.fold_gamma), 3)
-        folds = np.array([richardson(matching_fold(coarse, g, k), g)
-                          for g, k in zip(fine.fold_gamma[:nf], fine.fold_kind, strict=False)])
+        roles = fold_roles(fine)
+        folds = np.array([richardson(matching_fold(coarse, fine.fold_gamma[i], fine.fold_kind[i]),
+                                     fine.fold_gamma[i]) for i in roles])  # fmt: skip
+        kinds = [fine.fold_kind[i] for i in roles]
         ginf = richardson(fit_c[0], fit_f[0])
         g7f = line7_fine(om, g7)
         ds = branch_dataset(fine, line7_gamma=g7)
         ds.attrs.update(fit_gamma_inf=fit_f[0], fit_c1=fit_f[1], fit_c=fit_f[2])
         write_branch(ds, OUT / f"branch_omega{om:g}.nc")
         dss.append(ds)
-        kinds = fine.fold_kind[:nf]
         down = [f for f, k in zip(folds, kinds, strict=True) if k == "min"]
         up = [f for f, k in zip(folds, kinds, strict=True) if k == "max"]
         table.append({"omega": om, "line7": g7f, "folds": down + up[1:], "saddle": up[0],
@@ -231,6 +242,10 @@ def saddle_table() -> list[str]:
             cell, inside = f"γ = {lo:g} → {hi:g} ({nxt})", "yes" if lo <= sn <= hi else "no"
         else:
             cell, inside = "—", ""
+        if not (abs(f1 - g7) < 2e-3 and sn > f1 + 0.1):
+            # from line 7 + 0.012 superoscillon() found a state of another family, whose
+            # branch (150 steps a side) does not reach this one's saddle-node
+            inside = "not resolved (start on another family)"
         rows.append(f"| {om:g} | {g7:.4f} | {f1:.4f} | {sn:.4f} | {cell} | {inside} |")
         log(rows[-1])
     return rows
@@ -286,11 +301,13 @@ def figures() -> None:
 
 def main() -> int:
     """``scripts/superoscillon_branch.py [PART ...]``: run the parts (default all: conv, lam,
-    large, omega, saddle), each cached as results/superoscillon/PART.md; then assemble the
+    large, omega, saddle; ``assemble``: none), each cached as results/superoscillon/PART.md;
+    then assemble the
     tables from the cached parts and draw the figures (they need the omega part)."""
     OUT.mkdir(parents=True, exist_ok=True)
     t0 = time.process_time()
-    for name in sys.argv[1:] or list(PARTS):
+    names = sys.argv[1:] or list(PARTS)
+    for name in [] if names == ["assemble"] else names:
         if name not in PARTS:
             raise SystemExit(f"part={name!r}: not one of {', '.join(PARTS)}")
         (OUT / f"{name}.md").write_text("\n".join(PARTS[name]()))
