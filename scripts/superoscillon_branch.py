@@ -242,7 +242,7 @@ def saddle_table() -> list[str]:
             cell, inside = f"γ = {lo:g} → {hi:g} ({nxt})", "yes" if lo <= sn <= hi else "no"
         else:
             cell, inside = "—", ""
-        if not (abs(f1 - g7) < 2e-3 and sn > f1 + 0.1):
+        if not (abs(f1 - g7) < 2e-3 and sn > f1 + 0.05):
             # from line 7 + 0.012 superoscillon() found a state of another family, whose
             # branch (150 steps a side) does not reach this one's saddle-node
             inside = "not resolved (start on another family)"
