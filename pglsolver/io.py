@@ -190,6 +190,17 @@ def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
     return path
 
 
+def savefig_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Path:
+    """``fig.savefig(path, **kwargs)`` atomically (as :func:`write_atomic`): a kill while a
+    large figure is written leaves the previous picture or none, never a truncated one. The
+    format comes from the suffix of ``path`` (unless ``format`` is given)."""
+    path = Path(path)
+    kwargs.setdefault("format", path.suffix.lstrip(".") or None)
+    with _replacing(path) as tmp:
+        fig.savefig(tmp, **kwargs)
+    return path
+
+
 #: A temporary of another host (a cluster node) counts as abandoned after this many seconds.
 FOREIGN_TMP_AGE = 24 * 3600.0
 
@@ -310,8 +321,11 @@ FILE_KINDS: dict[str, str] = {
 }
 
 
-def file_kind(path: str | os.PathLike) -> str:
-    """The kind of a netCDF file (a key of :data:`FILE_KINDS`) from its header alone.
+def read_header(
+    path: str | os.PathLike, data: tuple[str, ...] = ()
+) -> tuple[str, dict[str, Any], dict[str, np.ndarray]]:
+    """(kind, global attributes, the variables named in ``data`` that exist) of a netCDF
+    file, opened once; the kind is a key of :data:`FILE_KINDS`, told from the header alone.
 
     Raises :class:`RunFileError` when ``path`` is missing, a directory, unreadable or not
     netCDF (a corrupt or truncated file).
@@ -326,21 +340,34 @@ def file_kind(path: str | os.PathLike) -> str:
     try:
         with netCDF4.Dataset(path, "r") as nc:
             dims, names = set(nc.dimensions), set(nc.variables)
-            attrs = set(nc.ncattrs())
-            status = nc.getncattr("status") if "status" in attrs else None
-    except (OSError, RuntimeError, ValueError) as exc:
+            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+            arrays = {}
+            for name in data:
+                if name in names:
+                    nc[name].set_auto_mask(False)
+                    arrays[name] = np.asarray(nc[name][...])
+    except (OSError, RuntimeError, ValueError, IndexError) as exc:
         raise RunFileError(f"{path}: not a readable netCDF file ({exc})") from None
+    status = attrs.get("status")
     if {"pattern", "status"} <= names:
-        return "points" if "point" in dims else "cube"
-    if "pattern" in names:
-        return "label"
-    if "gamma" in names and "line" in dims:
-        return "theory"
-    if status in RECORD_STATUSES and "psi_re" not in names:
-        return "failure"
-    if {"psi_re", "psi_im"} <= names:
-        return "run" if "spec_json" in attrs or "numerics_version" in attrs else "psi"
-    return "netcdf"
+        kind = "points" if "point" in dims else "cube"
+    elif "pattern" in names:
+        kind = "label"
+    elif "gamma" in names and "line" in dims:
+        kind = "theory"
+    elif status in RECORD_STATUSES and "psi_re" not in names:
+        kind = "failure"
+    elif {"psi_re", "psi_im"} <= names:
+        kind = "run" if "spec_json" in attrs or "numerics_version" in attrs else "psi"
+    else:
+        kind = "netcdf"
+    return kind, attrs, arrays
+
+
+def file_kind(path: str | os.PathLike) -> str:
+    """The kind of a netCDF file (a key of :data:`FILE_KINDS`) from its header alone
+    (:func:`read_header`)."""
+    return read_header(path)[0]
 
 
 def expect_kind(path: str | os.PathLike, field: str, *kinds: str) -> str:

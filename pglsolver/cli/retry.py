@@ -1,24 +1,39 @@
-"""``pgl retry``: finish a study after a crash, a kill or failed solves, without recomputing.
+"""``pgl retry``: the one recovery command of a study, whatever went wrong.
 
-What it does, in order: reads the study config as the workflow does; deletes the failure
-records of failed points (with their label and drift files) so they are solved again; keeps
-the records of not applicable points (their start does not exist there: nothing to retry) and
-every finished point (:mod:`pglsolver.study.resume`: a batch rerun links it back instead of
-solving it); runs ``snakemake --unlock`` (a kill leaves the directory locked) and then
-``snakemake --rerun-incomplete`` with ``--forcerun merge`` when a point has no state file (a
-hole: Snakemake alone says "Nothing to be done" while the cube is up to date). Run it when no
-other Snakemake works on the same directory.
+After a crash or a kill, a changed setting, failed solves, or a bad or foreign file (a
+truncated, empty or garbage ``state.nc`` or ``label.nc``, a label or a cube copied as a state
+file, two points' files swapped, NaN fields, an older numerics_version, a truncated cube or
+theory file), in order:
+
+1. refuses to run while a live Snakemake holds the study (it would unlock it and write the
+   same files twice: :mod:`pglsolver.study.owner` says who holds it);
+2. checks every file of the study against the config (:func:`pglsolver.study.provenance.
+   audit_study`: every setting that changes the fields, the point's coordinates, the file's
+   kind, numerics_version) and moves each that does not match to
+   ``<study>/quarantine/<time>/`` with its reason in ``reasons.txt`` (a bad state file takes
+   its label and drift files along);
+3. deletes the failure records of failed points (``--keep-failed`` keeps them); the records
+   of not applicable points stay (their start does not exist: nothing to retry);
+4. keeps every finished point that matches the config (:mod:`pglsolver.study.resume`: a
+   batch that runs again links it back instead of solving it);
+5. runs ``snakemake --unlock``, then ``snakemake --rerun-incomplete`` (``--forcerun merge``
+   when a point lacks its state file): what was moved or deleted is made again, nothing else.
+
+More Snakemake arguments: ``pgl retry CONFIG -- ARGS`` or ``--snakemake-args "ARGS"``.
 """
 
 from __future__ import annotations
 
 import argparse
 import shlex
+import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pglsolver
+from pglsolver.errors import ParameterError, PglError
 from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_status
 
 
@@ -26,10 +41,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
     """Register ``pgl retry``."""
     p = subparsers.add_parser(
         "retry",
-        help="finish a study after a crash or kill; solve failed and missing points again",
+        help="finish a study after a crash, a kill, a changed setting or a bad file",
         description=__doc__.split("\n\n", 1)[1],
     )
-    p.add_argument("config", nargs="+", help="study config(s), as given to --configfile")
+    p.add_argument(
+        "config",
+        nargs="+",
+        help="study config(s), as given to --configfile; after `--`: Snakemake arguments",
+    )
     p.add_argument("--cores", default="2", help="Snakemake --cores")
     p.add_argument(
         "-s",
@@ -47,38 +66,87 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         default="",
         metavar="ARGS",
         help='more Snakemake arguments as one string, e.g. --snakemake-args="--keep-going" '
-        "(default none)",
+        "(default none; or give them after `--`)",
     )
     p.set_defaults(func=run)
     return p
 
 
 def snakefile(given: Path | None) -> Path:
-    """The Snakefile to run: ``given``, else ./Snakefile, else the one next to pglsolver."""
+    """The Snakefile to run: ``given`` (which must exist), else ./Snakefile, else the one
+    next to pglsolver."""
+    if given is not None:
+        if not given.is_file():
+            raise ParameterError("--snakefile", str(given), "no such file")
+        return given
     shipped = Path(pglsolver.__file__).resolve().parents[1] / "Snakefile"
-    for cand in (given, Path("Snakefile"), shipped):
-        if cand is not None and cand.is_file():
+    for cand in (Path("Snakefile"), shipped):
+        if cand.is_file():
             return cand
-    from pglsolver.errors import ParameterError
+    raise ParameterError("--snakefile", None, "no ./Snakefile and none beside pglsolver (give -s)")
 
-    raise ParameterError("snakefile", str(given), "no such file (give -s PATH)")
+
+def split_args(words: list[str]) -> tuple[list[str], list[str]]:
+    """(configs, Snakemake arguments) of ``pgl retry CONFIG... -- ARGS`` (argparse drops the
+    ``--``: the first word that starts with ``-`` begins the Snakemake arguments)."""
+    for i, w in enumerate(words):
+        if w.startswith("-"):
+            return words[:i], words[i:]
+    return words, []
+
+
+def quarantine(problems: list, study: Path, *, dry_run: bool = False) -> Path | None:
+    """Move each problem's file (and a bad state's label and drift files) to
+    ``<study>/quarantine/<time>/`` (same relative paths) with ``reasons.txt``; its folder."""
+    if not problems:
+        return None
+    dest = study / "quarantine" / time.strftime("%Y%m%dT%H%M%S")
+    lines = []
+    for p in problems:
+        rel = p.path.relative_to(study)
+        lines.append(f"{rel}: {p.reason}")
+        if dry_run:
+            continue
+        moved = [p.path]
+        if p.role == "state":
+            moved += [p.path.with_name(n) for n in (LABEL_FILE, DRIFT_FILE)]
+        for f in moved:
+            if f.is_file():
+                target = dest / f.relative_to(study)
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.move(str(f), str(target))
+    if not dry_run:
+        with open(dest / "reasons.txt", "a") as fh:
+            fh.write("\n".join(lines) + "\n")
+    return dest
 
 
 def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> dict[str, int]:
-    """Delete failure records (``retry_failed``) and keep every finished point; the counts
-    ``{"finished", "failed", "not_applicable", "missing"}`` (failed points are missing
+    """Quarantine the files that do not match the config, delete failure records
+    (``retry_failed``) and keep every finished point; the counts ``{"finished", "failed",
+    "not_applicable", "missing", "quarantined"}`` (failed and quarantined points are missing
     afterwards; not_applicable records stay: their start does not exist, a rerun changes
     nothing)."""
     from pglsolver.study import resume
     from pglsolver.study.config import grid, solve_params, study_dir
     from pglsolver.study.points import point_paths
+    from pglsolver.study.provenance import audit_study
 
+    study = study_dir(cfg)
+    problems = audit_study(cfg)
+    where = quarantine(problems, study, dry_run=dry_run)
+    for p in problems:
+        print(f"quarantined {p}" if not dry_run else f"would quarantine {p}")
+    if where is not None and not dry_run:
+        print(f"(moved to {where}, reasons in {where / 'reasons.txt'})")
+    bad_states = {p.path for p in problems if p.role == "state"}
     points = grid(cfg)
-    runs = study_dir(cfg) / "runs"
-    counts = {"finished": 0, "failed": 0, "not_applicable": 0, "missing": 0}
+    runs = study / "runs"
+    counts = {"finished": 0, "failed": 0, "not_applicable": 0, "missing": 0,
+              "quarantined": len(problems)}  # fmt: skip
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         state = runs / path / STATE_FILE
-        if not state.is_file():
+        if not state.is_file() or (dry_run and state in bad_states):
             counts["missing"] += 1
             continue
         status = read_status(state)["status"]
@@ -89,38 +157,47 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
                     (state.parent / name).unlink(missing_ok=True)
             continue
         counts["not_applicable" if status == "not_applicable" else "finished"] += 1
-        if not dry_run:  # not_applicable is final too; resume.keep decides what it links
+        if not dry_run:  # not_applicable is final too
             resume.keep(state, solve_params(cfg, point))
     return counts
 
 
-def release(cfg: dict) -> None:
-    """Remove the kept copies :func:`prepare` made that no batch used."""
-    from pglsolver.study import resume
-    from pglsolver.study.config import grid, solve_params, study_dir
-    from pglsolver.study.points import point_paths
+def _refuse_if_held(cfg: dict) -> None:
+    """:class:`PglError` when a live Snakemake holds the study (who, and what to do)."""
+    from pglsolver.study.config import study_dir
+    from pglsolver.study.owner import CLAIM, holder
 
-    points = grid(cfg)
-    runs = study_dir(cfg) / "runs"
-    for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
-        resume.release(runs / path / STATE_FILE, solve_params(cfg, point))
+    study = study_dir(cfg)
+    who = holder(study)
+    if who is not None:
+        raise PglError(
+            f"study {cfg['study']} is held by {who}: pgl retry would unlock it and a second "
+            "run would write the same files; wait for that run to end or stop it, then run "
+            f"pgl retry again (if it is gone, remove {study / CLAIM})"
+        )
 
 
 def run(args: argparse.Namespace) -> int:
-    """Prepare the run directories, unlock, rerun; Snakemake's exit code."""
+    """Check the holder, prepare the run directories, unlock, rerun; Snakemake's exit code."""
     from pglsolver.study.config import load_config
 
-    cfg = load_config(args.config)
+    configs, after = split_args(list(map(str, args.config)))
+    if not configs:
+        raise ParameterError("config", None, "is required (pgl retry CONFIG [-- ARGS])")
+    sf = snakefile(args.snakefile)
+    cfg = load_config(configs)
+    _refuse_if_held(cfg)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
     holes = counts["missing"] + (0 if args.keep_failed else counts["failed"])
     print(
         f"{cfg['study']}: {counts['finished']} finished points kept, {counts['failed']} failed "
         f"({'kept' if args.keep_failed else 'retried'}), {counts['missing']} without a state "
-        f"file, {counts['not_applicable']} not applicable (kept: their start does not exist)"
+        f"file, {counts['not_applicable']} not applicable (kept: their start does not exist), "
+        f"{counts['quarantined']} files quarantined (made again)"
     )
-    base = [sys.executable, "-m", "snakemake", "-s", str(snakefile(args.snakefile))]
-    base += ["--configfile", *map(str, args.config)]
-    extra = shlex.split(args.snakemake_args)
+    # -P: Snakemake plans with this pglsolver, not a source tree in the working directory
+    base = [sys.executable, "-P", "-m", "snakemake", "-s", str(sf), "--configfile", *configs]
+    extra = shlex.split(args.snakemake_args) + after
     cmds = [[*base, "--unlock"]]
     main_cmd = [*base, "--cores", str(args.cores), "--rerun-incomplete", *extra]
     if holes:
@@ -130,11 +207,8 @@ def run(args: argparse.Namespace) -> int:
         for c in cmds:
             print(" ".join(c))
         return 0
-    try:
-        for c in cmds:
-            rc = subprocess.run(c, check=False).returncode
-            if rc:
-                return rc
-    finally:
-        release(cfg)
+    for c in cmds:
+        rc = subprocess.run(c, check=False).returncode
+        if rc:
+            return rc
     return 0

@@ -27,6 +27,7 @@ import xarray as xr
 
 from pglsolver.analysis.drift import DriftDataError, Measurement, theory_drift
 from pglsolver.analysis.lab_fits import CSV_KINDS, fit_csv
+from pglsolver.io import savefig_atomic
 from pglsolver.theory import experiment as ex
 
 __all__ = [
@@ -189,7 +190,7 @@ def drift_figure(ds: xr.Dataset, out: str | os.PathLike, *, dpi: int = 150) -> p
         attrs={k: float(best[k]) for k in ("omega", "gamma", "b")},
     )
     fig = plot_velocity(data)
-    fig.savefig(out, dpi=dpi)
+    savefig_atomic(fig, out, dpi=dpi)
     plt.close(fig)
     return fig
 

@@ -21,6 +21,7 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.figures.sweep import draw_theory
+from pglsolver.io import savefig_atomic
 
 
 def hysteresis_plot(
@@ -92,7 +93,7 @@ def hysteresis_plot(
         f"plus seeded noise{study_suffix(ds)}",
         fontsize=9,
     )
-    fig.savefig(out, dpi=dpi)
+    savefig_atomic(fig, out, dpi=dpi)
     plt.close(fig)
     return fig
 

@@ -282,6 +282,8 @@ def line_number_bbox(color: str) -> dict[str, Any]:
 
 def save(fig: plt.Figure, out: str | os.PathLike | Sequence[str | os.PathLike], dpi: int) -> None:
     """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it."""
+    from pglsolver.io import savefig_atomic
+
     for p in [out] if isinstance(out, (str, os.PathLike)) else out:
-        fig.savefig(p, dpi=dpi)
+        savefig_atomic(fig, p, dpi=dpi)  # a kill mid-write leaves the old picture
     plt.close(fig)

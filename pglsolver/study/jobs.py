@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from pglsolver import __version__
+from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver.analysis.patterns import flag_attrs, pattern_code
 from pglsolver.errors import InapplicableStart, PglError
 from pglsolver.io import (
@@ -41,6 +41,40 @@ from pglsolver.io import (
 )
 
 log = logging.getLogger(__name__)
+
+#: The environment variable through which a study's plan (the Snakemake process) names the
+#: pglsolver its jobs must import: ``<package folder>|<version>|<numerics_version>``.
+PLAN_ENV = "PGLSOLVER_PLANNED"
+
+
+def plan_stamp() -> str:
+    """The :data:`PLAN_ENV` value of this pglsolver (what a job compares with its own)."""
+    import pglsolver
+
+    return f"{Path(pglsolver.__file__).resolve().parent}|{__version__}|{NUMERICS_VERSION}"
+
+
+def check_plan(environ: Mapping[str, str] | None = None) -> None:
+    """Refuse to run a job under another pglsolver than the one that planned the study.
+
+    ``PGLSOLVER_PLANNED`` (set by ``workflow/rules/common.smk``) names the planner's package
+    folder, version and numerics_version; a job that imported another copy (a source tree
+    in the working directory beside an installed package, an install not redone after a
+    numerics change) raises :class:`~pglsolver.errors.PglError` naming both. Without the
+    variable (a job run by hand) nothing is checked.
+    """
+    want = (os.environ if environ is None else environ).get(PLAN_ENV)
+    if not want:
+        return
+    have = plan_stamp()
+    if want != have:
+        w, h = want.split("|"), have.split("|")
+        raise PglError(
+            f"this job imported pglsolver {h[1]} (numerics_version {h[2]}) from {h[0]}, but "
+            f"the study was planned with pglsolver {w[1]} (numerics_version {w[2]}) from "
+            f"{w[0]}: run Snakemake with the interpreter of the pglsolver you mean, or "
+            "reinstall it (pip install -e .) so that both are the same"
+        )
 
 
 def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, Any]:
@@ -89,8 +123,9 @@ def solve_batch(
 ) -> list[dict[str, Any]]:
     """:func:`solve_point` for each (params, out) pair in one process (imports made once).
 
-    Each point is written as soon as it is solved; a rerun of an interrupted batch links the
-    points it had finished back instead of solving them again (:mod:`pglsolver.study.resume`).
+    Each point is written as soon as it is solved and kept; a rerun of the batch (interrupted,
+    grown, or with a stale point) links the points whose kept solve matches their parameters
+    back instead of solving them again (:mod:`pglsolver.study.resume`).
     """
     from pglsolver.study import resume
 
@@ -104,8 +139,6 @@ def solve_batch(
         log.info("batch: solving %s", out)
         infos.append(solve_point(params, out))
         resume.keep(out, params)
-    for params, out in zip(runs, outs, strict=True):
-        resume.release(out, params)
     return infos
 
 

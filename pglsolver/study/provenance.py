@@ -1,46 +1,355 @@
-"""What a study's files were computed with, checked before a merge states it.
+"""What a study's files were computed with, checked wherever a point is reused or merged.
 
-A cube must never claim settings its fields were not computed with. :func:`check_states` reads
-the header of every point's state file, compares its settings (mesh, box, numerics, model,
-initial state, ``numerics_version``) with what the config asks for that point
-(:func:`expected_settings`) and refuses the merge on any difference, naming the key, both
-values and how many points differ; the settings it returns (read from the files) are the
-ones the cube states. :func:`unlisted_states` finds state files in ``runs/`` of points the
-config does not list (a refinement round's fragment left out): the merge refuses to drop them
-silently (``cube.drop_points: true`` / ``pgl merge --drop-points`` drops them on purpose).
+Every state file carries its provenance: the run parameters (``spec_json``, or a failure
+record's parameter attributes), ``numerics_version`` and its kind. :func:`point_record` is the
+record of what a point's state file must hold for a config: **every** field of
+:class:`~pglsolver.numerics.params.RunSpec` (model coefficients and the point's coordinates,
+box, mesh, numerics, initial state), derived from the dataclasses, so that a key added to them
+later is compared without a change here. Fields an older file does not record take their
+RunSpec default on reading (:func:`file_record`) and that default is compared too (a file
+without ``steady_tol`` was run without it). Only :data:`NOT_SETTINGS` (FFTW threads and
+planning: no effect on a result) are left out.
+
+:func:`audit_state` compares one state file with its record and says what is wrong (None:
+nothing): unreadable, another kind of file (a label or a cube copied as ``state.nc``),
+another ``numerics_version``, a differing setting or coordinate (swapped files), non-finite
+fields. It is what the merge (:func:`check_states`), the batch's reuse of a kept solve
+(:mod:`pglsolver.study.resume`), the workflow's plan (``workflow/rules/common.smk``: a stale
+point is solved again) and ``pgl retry`` (:func:`audit_study`: quarantined, then solved again)
+all call. :func:`unlisted_states` finds state files of points the config does not list;
 :func:`check_version` compares a cube's ``numerics_version`` when it is opened.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import hashlib
+import json
 import logging
+import math
 import os
+import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import netCDF4
+import numpy as np
 import pandas as pd
 
 from pglsolver import NUMERICS_VERSION
 from pglsolver.errors import ParameterError, PglError, VersionError
-from pglsolver.io import RECORD_STATUSES, STATE_FILE
+from pglsolver.io import (
+    DRIFT_FILE,
+    FILE_KINDS,
+    LABEL_FILE,
+    RECORD_STATUSES,
+    STATE_FILE,
+    read_header,
+)
 from pglsolver.study.points import AXES, point_paths
 
 log = logging.getLogger(__name__)
 
-#: Keys never compared: they do not change a result (threads, FFTW planning) or are the point
-#: itself (its axes) and the run's outcome.
-_NOT_SETTINGS = frozenset({"threads", "planner", *AXES})
+#: RunSpec fields that never change a result (FFTW threads and planning).
+NOT_SETTINGS = frozenset({"threads", "planner"})
+#: Attributes of a failure record that are not run parameters.
+_RECORD_ATTRS = frozenset({"Conventions", "title", "status", "failure_type", "failure_reason",
+                           "t_reached", "wall_time", "numerics_version", "pglsolver_version",
+                           "history", "source"})  # fmt: skip
 
 
 def _norm(v: Any) -> Any:
-    """A value as comparable between YAML, JSON and netCDF attributes (ints/bools as floats)."""
-    if isinstance(v, bool):
-        return float(v)
-    if isinstance(v, (int, float)):
+    """A value as comparable between YAML, JSON and netCDF attributes (numbers as floats,
+    None and the attribute ``"none"`` alike)."""
+    if hasattr(v, "item"):
+        v = v.item()
+    if v is None or v == "none":
+        return None
+    if isinstance(v, (bool, int, float)):
         return float(v)
     return str(v)
+
+
+def spec_record(spec: Any) -> dict[str, Any]:
+    """Every field of a :class:`~pglsolver.numerics.params.RunSpec` by its flat name (None
+    kept: a setting that is off is compared too), less :data:`NOT_SETTINGS`."""
+    from pglsolver.numerics.params import _INIT_KEYS
+
+    out: dict[str, Any] = {"model": spec.model}
+    for part in (spec.params, spec.domain, spec.numerics):
+        out.update({f.name: getattr(part, f.name) for f in dataclasses.fields(part)})
+    out.update({flat: getattr(spec.init, name) for flat, name in _INIT_KEYS.items()})
+    return {k: _norm(v) for k, v in out.items() if k not in NOT_SETTINGS}
+
+
+def params_record(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The record of a solve's parameter mapping: :func:`spec_record` of its RunSpec (defaults
+    filled in); parameters no RunSpec accepts (a failure record of bad ones) as given."""
+    from pglsolver.numerics.params import RunSpec
+
+    try:
+        return spec_record(RunSpec.from_dict(params))
+    except PglError:
+        return {k: _norm(v) for k, v in params.items() if k not in NOT_SETTINGS and _norm(v)
+                is not None}  # fmt: skip
+
+
+def point_record(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
+    """What the state file of ``point`` must hold under ``config``
+    (:func:`~pglsolver.study.config.solve_params`: a chained point's ``init`` is its
+    predecessor's file)."""
+    from pglsolver.study.config import solve_params
+
+    return params_record(solve_params(config, point))
+
+
+def record_key(record: Mapping[str, Any]) -> str:
+    """A short hash of a record and this ``numerics_version`` (the name of a kept solve)."""
+    text = json.dumps(dict(record), sort_keys=True, default=str) + f"|{NUMERICS_VERSION}"
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+def _file_params(kind: str, attrs: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The run parameters a state file of ``kind`` records, as stored (None: none)."""
+    if kind == "run":
+        try:
+            return dict(json.loads(str(attrs["spec_json"])))
+        except (KeyError, ValueError, TypeError):
+            return None
+    if kind == "failure":
+        return {k: v for k, v in attrs.items() if k not in _RECORD_ATTRS}
+    return None
+
+
+def file_record(kind: str, attrs: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The record a state file of ``kind`` (``run`` or ``failure``) holds (None: none);
+    fields it does not record take their RunSpec default."""
+    params = _file_params(kind, attrs)
+    return None if params is None else params_record(params)
+
+
+def differences(have: Mapping[str, Any], want: Mapping[str, Any]) -> list[tuple]:
+    """(key, value in the file, value expected) of every differing key of two records."""
+    out = []
+    for k in sorted(set(have) | set(want), key=lambda k: (k not in want, k)):
+        a, b = have.get(k), want.get(k)
+        if isinstance(a, float) and isinstance(b, float) and math.isclose(a, b, rel_tol=1e-12):
+            continue
+        if a != b:
+            out.append((k, a, b))
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class Audit:
+    """What :func:`audit_state` found: the file's kind, what is wrong (None: nothing) and
+    how (``version``, ``setting`` with the first differing ``key``, the file's value as
+    stored and the expected one, or ``file``)."""
+
+    kind: str
+    reason: str | None = None
+    how: str = "file"
+    key: str | None = None
+    have: Any = None
+    want: Any = None
+
+
+def audit_state(
+    path: str | os.PathLike, want: Mapping[str, Any], *, data: bool = True
+) -> Audit:
+    """The :class:`Audit` of the state file ``path`` against the record ``want``: its
+    reason is None when the file is a complete state of exactly that record. ``data``: also
+    read the fields (non-finite values)."""
+    try:
+        kind, attrs, nc_data = read_header(path, data=("psi_re", "psi_im") if data else ())
+    except PglError as exc:
+        return Audit("unreadable", str(exc).removeprefix(f"{path}: "))
+    if kind not in ("run", "failure"):
+        return Audit(kind, f"is {FILE_KINDS[kind]}, not a state file")
+    found = str(attrs.get("numerics_version", "none"))
+    if found != str(NUMERICS_VERSION):
+        why = f"was made with numerics_version {found}, this pglsolver has {NUMERICS_VERSION}"
+        return Audit(kind, why, "version", "numerics_version", found, str(NUMERICS_VERSION))
+    params = _file_params(kind, attrs)
+    if params is None:
+        return Audit(kind, "records no run parameters (spec_json)")
+    diff = differences(params_record(params), want)
+    if diff:
+        k, a, b = diff[0]
+        stored = params.get(k, a)
+        stored = stored.item() if hasattr(stored, "item") else stored
+        more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
+        why = f"was solved with {k}={stored!r}, the config gives {b!r}{more}"
+        return Audit(kind, why, "setting", k, stored, b)
+    if kind == "run" and str(attrs.get("status")) not in RECORD_STATUSES:
+        for name, arr in nc_data.items():
+            if not np.all(np.isfinite(arr)):
+                return Audit(kind, f"{name} holds NaN or infinite values")
+    return Audit(kind)
+
+
+def audit_label(path: str | os.PathLike) -> str | None:
+    """What is wrong with a label file (None: a readable label file)."""
+    try:
+        kind, _, _ = read_header(path)
+    except PglError as exc:
+        return str(exc).removeprefix(f"{path}: ")
+    return None if kind == "label" else f"is {FILE_KINDS[kind]}, not a label file"
+
+
+def audit_file(path: str | os.PathLike, *kinds: str) -> str | None:
+    """What is wrong with a study file that must be one of ``kinds`` (None: nothing)."""
+    try:
+        kind, _, _ = read_header(path)
+    except PglError as exc:
+        return str(exc).removeprefix(f"{path}: ")
+    if kind in kinds:
+        return None
+    return f"is {FILE_KINDS[kind]}, expected {' or '.join(FILE_KINDS[k] for k in kinds)}"
+
+
+@dataclasses.dataclass(frozen=True)
+class Problem:
+    """A file of a study that cannot be used as it is: where, what it should be, why."""
+
+    path: Path
+    role: str  # state, label, drift, cube, points, theory
+    reason: str
+
+    def __str__(self) -> str:
+        return f"{self.path}: {self.reason}"
+
+
+def audit_points(
+    config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike,
+    *, data: bool = True, states: bool = True,
+) -> list[Problem]:  # fmt: skip
+    """The state, label and drift files of ``points`` that are wrong (missing ones are not:
+    Snakemake makes those). A state file that is wrong makes its label and drift stale too,
+    but only the state file is listed (its rerun remakes them). ``states=False``: only the
+    label and drift files (of points whose state is right)."""
+    out = []
+    runs_dir = Path(runs_dir)
+    drift = bool(config["analysis"].get("drift"))
+    for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
+        d = runs_dir / path
+        state = d / STATE_FILE
+        if state.is_file():
+            why = audit_state(state, point_record(config, point), data=data).reason
+            if why is not None:
+                if states:
+                    out.append(Problem(state, "state", why))
+                continue
+        label = d / LABEL_FILE
+        if label.is_file() and (why := audit_label(label)) is not None:
+            out.append(Problem(label, "label", why))
+        if drift and (d / DRIFT_FILE).is_file():
+            why = audit_file(d / DRIFT_FILE, "netcdf")
+            if why is not None:
+                out.append(Problem(d / DRIFT_FILE, "drift", why))
+    return out
+
+
+def audit_study(
+    config: Mapping[str, Any], *, data: bool = True, states: bool = True
+) -> list[Problem]:
+    """:func:`audit_points` of a study, and its cube, points file and theory files."""
+    from pglsolver.study.config import grid, study_dir
+    from pglsolver.study.schema import has_eq1_lines
+
+    base = study_dir(config)
+    out = audit_points(config, grid(config), base / "runs", data=data, states=states)
+    for name, kind in (("cube.nc", "cube"), ("points.nc", "points")):
+        if (base / name).is_file() and (why := audit_file(base / name, kind)):
+            out.append(Problem(base / name, kind, why))
+    if has_eq1_lines(config["model"]["name"]):
+        for f in sorted((base / "theory").glob("b~*.nc")):
+            why = audit_file(f, "theory")
+            if why is None:
+                why = _theory_mismatch(f, config)
+            if why is not None:
+                out.append(Problem(f, "theory", why))
+    return out
+
+
+def _theory_mismatch(path: Path, config: Mapping[str, Any]) -> str | None:
+    """Whether a theory file holds the ω samples and b the config asks for."""
+    from pglsolver.study.config import theory_omega
+
+    try:
+        _, attrs, data = read_header(path, data=("omega",))
+    except PglError as exc:
+        return str(exc)
+    b = float(path.name.removeprefix("b~").removesuffix(".nc"))
+    if not math.isclose(float(attrs.get("b", math.nan)), b):
+        return f"holds the lines at b={attrs.get('b')!r}, its name says b={b}"
+    omega = data.get("omega")
+    want = theory_omega(config)
+    if omega is None or omega.shape != want.shape or not np.allclose(omega, want):
+        return "holds other omega samples than the config's theory.omega_points"
+    return None
+
+
+#: The request of a point's solve, ``runs/<point>/.request.json``: the input of its solve
+#: job, holding the parameters it solves (:func:`sync_requests`).
+REQUEST_FILE = ".request.json"
+
+
+def request_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
+    """The parameters a point's solve gets (:func:`~pglsolver.study.config.solve_params`)
+    without the FFTW threads (a resource: the solve rule's threads), as JSON reads them."""
+    from pglsolver.study.config import solve_params
+
+    params = {k: v for k, v in solve_params(config, point).items() if k != "threads"}
+    return json.loads(json.dumps(params, sort_keys=True, default=str))
+
+
+def sync_requests(
+    config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike
+) -> list[Problem]:
+    """Write each point's :data:`REQUEST_FILE` where its parameters changed, and mark the
+    points whose state file does not match them or whose label file is bad; those files.
+
+    The request is the input of the point's solve job: Snakemake reruns a job when the
+    content of an input changed since it ran (it compares checksums). A changed setting
+    changes the request; a state file that is wrong for an unchanged request (truncated,
+    foreign, swapped, another numerics_version: :func:`audit_state`) gets a ``recheck`` entry
+    with the reason, which changes it too. A finished state that matches is kept
+    (:func:`pglsolver.study.resume.keep`), so that a rerun of its batch links it back.
+    """
+    from pglsolver.io import write_text_atomic
+    from pglsolver.study import resume
+
+    out = []
+    runs_dir = Path(runs_dir)
+    for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
+        d = runs_dir / path
+        req = d / REQUEST_FILE
+        params = request_params(config, point)
+        try:
+            current = json.loads(req.read_text())
+        except (OSError, ValueError):
+            current = None
+        state = d / STATE_FILE
+        if not isinstance(current, dict) or current.get("params") != params:
+            d.mkdir(parents=True, exist_ok=True)
+            write_text_atomic(json.dumps({"params": params}, sort_keys=True), req)
+            continue
+        if not state.is_file():
+            continue
+        why = audit_state(state, params_record(params)).reason
+        problem = None if why is None else Problem(state, "state", why)
+        if problem is None and not resume.solved_path(state, params).exists():
+            resume.keep(state, params)  # a run or a not_applicable record (keep checks)
+        label = d / LABEL_FILE
+        if problem is None and label.is_file() and (lwhy := audit_label(label)) is not None:
+            problem = Problem(label, "label", lwhy)  # its point is made again, the solve linked
+        if problem is not None:
+            out.append(problem)
+            stamp = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {problem}"
+            write_text_atomic(json.dumps({"params": params, "recheck": stamp}, sort_keys=True),
+                              req)  # fmt: skip
+    return out
 
 
 def check_version(attrs: Mapping[str, Any], what: str, *, strict: bool = False) -> None:
@@ -58,81 +367,61 @@ def check_version(attrs: Mapping[str, Any], what: str, *, strict: bool = False) 
     log.warning(msg)
 
 
-def expected_settings(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
-    """The settings a point's run file holds when it was solved with ``config``: the run
-    parameters normalised through :class:`~pglsolver.numerics.params.RunSpec` (as the run
-    file stores them: ``Lx, Nx, ...``), plus ``numerics_version``."""
-    from pglsolver.numerics.params import RunSpec
-    from pglsolver.study.config import run_params
-
-    raw = run_params(config, point)
-    try:
-        d = RunSpec.from_dict(raw).to_dict()
-    except PglError:  # its solve fails: the failure record holds the raw parameters
-        d = raw
-    out = {k: (v.item() if hasattr(v, "item") else v) for k, v in d.items()
-           if k not in _NOT_SETTINGS}  # fmt: skip
-    out["numerics_version"] = str(NUMERICS_VERSION)
-    return out
-
-
-def _differences(attrs: Mapping[str, Any], expected: Mapping[str, Any]) -> list[tuple]:
-    """(key, value in the file, value expected) of every setting that differs."""
-    out = []
-    for k, want in expected.items():
-        have = attrs.get(k)
-        if hasattr(have, "item"):
-            have = have.item()
-        if k == "init" and str(have).endswith(".nc"):
-            continue  # a chained (hysteresis) point starts from its predecessor's file
-        if have is None and k != "numerics_version":
-            continue  # a key the file does not record (a failure record of bad parameters)
-        if have is None or _norm(have) != _norm(want):
-            out.append((k, have, want))
-    return out
+def _cube_settings(attrs: Mapping[str, Any], want: Mapping[str, Any]) -> dict[str, Any]:
+    """The settings a cube states, from one run file's attributes: the run parameters it
+    records (not the point's axes, its start or the FFTW settings), and numerics_version."""
+    skip = NOT_SETTINGS | set(AXES) | {"init"}
+    out = {k: attrs[k] for k in want if k in attrs and k not in skip}
+    out["numerics_version"] = attrs.get("numerics_version")
+    return {k: (v.item() if hasattr(v, "item") else v) for k, v in out.items()}
 
 
 def check_states(
     config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike
 ) -> dict[str, Any]:
-    """Compare every existing state file of ``points`` with the config; the common settings.
+    """Audit every existing state and label file of ``points`` (:func:`audit_state`); the
+    common settings of the run files (empty: none yet).
 
-    Raises :class:`~pglsolver.errors.VersionError` when a file has another
-    ``numerics_version``, :class:`~pglsolver.errors.ParameterError` naming the first differing
-    key (``Nx=16: ...``) otherwise. Returns the settings of the run files (empty: none yet).
+    Refuses the merge on any problem: :class:`~pglsolver.errors.VersionError` when a file has
+    another ``numerics_version``, :class:`~pglsolver.errors.ParameterError` naming the first
+    differing key (``Nx=16: ...``) or the file otherwise; ``pgl retry`` solves such points again.
     """
-    bad: dict[str, list] = {}
+    bad: dict[tuple, list] = {}
     settings: dict[str, Any] = {}
     n_files = 0
+    retry = f"`pgl retry <config>` (study {config.get('study')}) solves them again"
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         state = Path(runs_dir) / path / STATE_FILE
         if not state.is_file():
             continue
         n_files += 1
-        with netCDF4.Dataset(state, "r") as nc:
-            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
-        want = expected_settings(config, point)
-        for key, have, exp in _differences(attrs, want):
-            bad.setdefault(key, []).append((state, have, exp))
-        if not settings and "spec_json" in attrs:  # a run file (not a failure record)
-            settings = {k: attrs[k] for k in want if k in attrs and k != "init"}
-    if "numerics_version" in bad:
-        state, have, exp = bad["numerics_version"][0]
+        want = point_record(config, point)
+        a = audit_state(state, want)
+        if a.reason is not None:
+            group = (a.how, a.key, a.have, a.want) if a.how != "file" else ("file", a.reason)
+            bad.setdefault(group, []).append((state, a))
+            continue
+        label = state.with_name(LABEL_FILE)
+        if label.is_file() and (why := audit_label(label)) is not None:
+            bad.setdefault(("file", why), []).append((label, Audit("label", why)))
+        if not settings and a.kind == "run":
+            settings = _cube_settings(read_header(state)[1], want)
+    if not bad:
+        return settings
+    versions = [k for k in bad if k[0] == "version"]
+    group = versions[0] if versions else next(iter(bad))
+    rows = bad[group]
+    n, (example, a) = len(rows), rows[0]
+    if a.how == "version":
         raise VersionError(
-            f"{len(bad['numerics_version'])} of {n_files} state files (e.g. {state}) were made "
-            f"with numerics_version {have}, this pglsolver has {exp}: rerun their solves "
-            "(snakemake reruns them) before merging"
+            f"{n} of {n_files} state files (e.g. {example}) {a.reason}: {retry} before merging"
         )
-    if bad:
-        key, rows = next(iter(bad.items()))
-        state, have, exp = rows[0]
+    if a.how == "setting":
         raise ParameterError(
-            key,
-            have,
-            f"in {len(rows)} of {n_files} state files (e.g. {state}), but the config gives "
-            f"{exp!r}: those solves are stale; rerun them (snakemake reruns them) before merging",
-        )
-    return settings
+            a.key, a.have, f"in {n} of {n_files} state files (e.g. {example}), but the config "
+            f"gives {a.want!r}: those solves are stale; {retry} before merging",
+        )  # fmt: skip
+    raise PglError(f"{example}: {a.reason} ({n} such files); {retry} before merging")
 
 
 def unlisted_states(points: pd.DataFrame, runs_dir: str | os.PathLike) -> list[Path]:
@@ -144,13 +433,34 @@ def unlisted_states(points: pd.DataFrame, runs_dir: str | os.PathLike) -> list[P
     out = []
     for state in sorted(runs_dir.rglob(STATE_FILE)):
         rel = state.parent.relative_to(runs_dir).as_posix()
-        if rel in listed:
+        if rel in listed or "quarantine" in state.relative_to(runs_dir).parts:
             continue
         try:
-            with netCDF4.Dataset(state, "r") as nc:
-                failed = "status" in nc.ncattrs() and nc.getncattr("status") in RECORD_STATUSES
-        except OSError:
-            failed = True  # unreadable: nothing to keep
-        if not failed:
+            kind, attrs, _ = read_header(state)
+        except PglError:
+            continue  # unreadable: nothing to keep
+        if kind == "run" and str(attrs.get("status")) not in RECORD_STATUSES:
             out.append(state)
     return out
+
+
+__all__ = [
+    "NOT_SETTINGS",
+    "REQUEST_FILE",
+    "Audit",
+    "Problem",
+    "audit_points",
+    "audit_state",
+    "audit_study",
+    "check_states",
+    "check_version",
+    "differences",
+    "file_record",
+    "params_record",
+    "point_record",
+    "record_key",
+    "request_params",
+    "spec_record",
+    "sync_requests",
+    "unlisted_states",
+]

@@ -1,27 +1,27 @@
-"""Finished points of an interrupted batch are kept, not recomputed.
+"""Finished points are kept, not recomputed, whenever their batch runs again.
 
 Snakemake deletes every output of a job before it (re)runs it, so a batch job killed after
-some of its points were written would otherwise solve them all again. Each point the batch
-finishes is hard-linked as ``runs/<point>/.solved.<key>.nc`` (:func:`keep`), ``key`` the hash
-of the point's run parameters and ``numerics_version``; a rerun of the batch with the same
-parameters links that file back as ``state.nc`` (:func:`reuse`: same file, same inode and
-mtime, nothing recomputed); the batch removes its links once every point is written
-(:func:`release`), so ``--forcerun`` of a finished batch does recompute. A link costs no disk
-space while ``state.nc`` exists. Failure records are not kept (a rerun retries them).
+some of its points were written, or a batch that runs again because it gained a point (a new
+grid value, another ``resources.batch_size``) or because one of its points is stale, would
+otherwise solve them all again. Each point a batch finishes is hard-linked as
+``runs/<point>/.solved.<key>.nc`` (:func:`keep`), ``key`` the hash of the point's provenance
+record (:func:`pglsolver.study.provenance.point_record`: every setting that changes the
+fields, the point's coordinates, ``numerics_version``; not FFTW threads or planning); a rerun
+links that file back as ``state.nc`` (:func:`reuse`: same file, same inode and mtime, nothing
+recomputed) after checking that what the file records is that record (a swapped or stale file
+is never linked back). A link costs no disk space while ``state.nc`` is the same file; the
+kept copy of older settings is removed once the point is solved again. Failure records are
+not kept (a rerun retries them); ``not_applicable`` records are (solving again gives the same).
 """
 
 from __future__ import annotations
 
 import contextlib
-import hashlib
-import json
 import logging
 import os
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
-
-from pglsolver import NUMERICS_VERSION
 
 log = logging.getLogger(__name__)
 
@@ -30,29 +30,34 @@ _PREFIX = ".solved."
 
 def solved_path(out: str | os.PathLike, params: Mapping[str, Any]) -> Path:
     """``.solved.<key>.nc`` next to ``out``: the kept copy of a solve with these parameters."""
-    text = json.dumps(dict(params), sort_keys=True, default=str) + f"|{NUMERICS_VERSION}"
-    key = hashlib.sha1(text.encode()).hexdigest()[:16]
+    from pglsolver.study.provenance import params_record, record_key
+
     out = Path(out)
-    return out.with_name(f"{_PREFIX}{key}{out.suffix}")
+    return out.with_name(f"{_PREFIX}{record_key(params_record(params))}{out.suffix}")
 
 
-def _complete_solve(path: Path) -> bool:
-    """Whether ``path`` is a readable run file of a finished (not failed) solve, or the record
-    of a point whose start does not exist (``not_applicable``: solving it again gives the same)."""
-    import netCDF4
+def _complete_solve(path: Path, params: Mapping[str, Any]) -> bool:
+    """Whether ``path`` is a complete run file (or ``not_applicable`` record) of exactly
+    ``params`` (:func:`pglsolver.study.provenance.audit_state`)."""
+    from pglsolver.study.provenance import audit_state, params_record
 
-    try:
-        with netCDF4.Dataset(path, "r") as nc:
-            status = nc.getncattr("status")
-            return status == "not_applicable" or ("psi_re" in nc.variables and status != "failed")
-    except (OSError, RuntimeError, AttributeError):
+    if not path.is_file():
         return False
+    a = audit_state(path, params_record(params))
+    if a.reason is not None:
+        log.info("not reused: %s %s", path, a.reason)
+        return False
+    if a.kind == "run":
+        return True
+    from pglsolver.io import read_status
+
+    return read_status(path)["status"] == "not_applicable"
 
 
 def reuse(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
     """Link the kept solve of ``params`` back as ``out``; False when there is none."""
     kept, out = solved_path(out, params), Path(out)
-    if not kept.is_file() or not _complete_solve(kept):
+    if not kept.is_file() or not _complete_solve(kept, params):
         return False
     if out.exists():
         if out.samefile(kept):
@@ -63,25 +68,32 @@ def reuse(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
     return True
 
 
-def keep(out: str | os.PathLike, params: Mapping[str, Any]) -> None:
-    """Hard-link a finished solve ``out`` as its kept copy (older kept copies removed)."""
+def keep(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
+    """Hard-link a finished solve ``out`` of ``params`` as its kept copy (kept copies of
+    other parameters removed); False when ``out`` is not such a solve."""
     out = Path(out)
     kept = solved_path(out, params)
     for old in out.parent.glob(f"{_PREFIX}*{out.suffix}"):
         if old != kept:
             with contextlib.suppress(FileNotFoundError):
                 old.unlink()
-    if not _complete_solve(out):
-        return
-    with contextlib.suppress(FileExistsError):
-        try:
-            os.link(out, kept)
-        except OSError as exc:  # a file system without hard links: no resume, no harm
-            if not isinstance(exc, FileExistsError):
-                log.debug("cannot keep %s: %s", out, exc)
-
-
-def release(out: str | os.PathLike, params: Mapping[str, Any]) -> None:
-    """Remove the kept copy of ``out`` (its batch is complete)."""
+    if not _complete_solve(out, params):
+        return False
+    if kept.exists() and kept.samefile(out):
+        return True
     with contextlib.suppress(FileNotFoundError):
-        solved_path(out, params).unlink()
+        kept.unlink()
+    try:
+        os.link(out, kept)
+    except OSError as exc:  # a file system without hard links: no resume, no harm
+        log.debug("cannot keep %s: %s", out, exc)
+        return False
+    return True
+
+
+def release(out: str | os.PathLike) -> None:
+    """Remove every kept copy next to ``out`` (the point is solved again from scratch)."""
+    out = Path(out)
+    for old in out.parent.glob(f"{_PREFIX}*{out.suffix}"):
+        with contextlib.suppress(FileNotFoundError):
+            old.unlink()

@@ -156,7 +156,10 @@ def test_interrupted_batch_does_not_recompute_finished_points(study, monkeypatch
     solve_batch(runs, states)
     assert solved == [states[1]]  # only the unfinished point was solved
     assert os.stat(states[0]).st_ino == kept  # the same file, linked back
-    assert not [p for p in os.listdir(os.path.dirname(states[0])) if ".solved." in p]
+    for s, r in zip(states, runs, strict=True):  # each point kept once, as its state.nc
+        d = os.path.dirname(s)
+        assert [p for p in os.listdir(d) if ".solved." in p] == [resume.solved_path(s, r).name]
+        assert os.path.samefile(resume.solved_path(s, r), s)  # a link: no disk space
 
 
 def test_config_is_read_alone_and_merged_like_snakemake(tmp_path):

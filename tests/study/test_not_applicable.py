@@ -123,7 +123,8 @@ def test_retry_keeps_not_applicable_points(study, tmp_path, monkeypatch):
     assert len(na) == 2
     before = {p: (p / STATE_FILE).stat().st_mtime_ns for p in na}
     counts = prepare(load_config("study.yaml"))
-    assert counts == {"finished": 6, "failed": 0, "not_applicable": 2, "missing": 0}
+    assert counts == {"finished": 6, "failed": 0, "not_applicable": 2, "missing": 0,
+                      "quarantined": 0}
     for p in na:
         assert (p / STATE_FILE).stat().st_mtime_ns == before[p]
         assert read_status(p / STATE_FILE)["status"] == "not_applicable"
@@ -133,7 +134,9 @@ def test_retry_keeps_not_applicable_points(study, tmp_path, monkeypatch):
                   p.parent not in na)  # fmt: skip
     from pglsolver.io import write_atomic
 
-    write_atomic(failure_record({}, RuntimeError("boom"), 0.0), failed)
+    with xr.open_dataset(failed) as ds:  # a failure record of the point's own parameters
+        params = json.loads(ds.attrs["spec_json"])
+    write_atomic(failure_record(params, RuntimeError("boom"), 0.0), failed)
     counts = prepare(load_config("study.yaml"))
     assert counts["failed"] == 1
     assert counts["not_applicable"] == 2

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import json
 import os
 import random
 import signal
@@ -119,7 +120,7 @@ def test_retry_fills_holes_and_retries_failed_points(tiny_copy):
     solved = [p for p in states if p not in inapplicable]
     failed, hole = solved[:1], solved[1]
     with xr.open_dataset(failed[0]) as ds:  # as a blow-up would leave it
-        params = {k: v for k, v in ds.attrs.items() if k not in ("status", "history")}
+        params = json.loads(ds.attrs["spec_json"])
     when = failed[0].stat().st_mtime_ns  # the record is as old as the solve that left it
     write_atomic(failure_record(params, BlowUpError("blew up (test)"), 0.0), failed[0])
     os.utime(failed[0], ns=(when, when))
@@ -219,6 +220,9 @@ def test_sigkill_at_random_moments_then_one_restart(tmp_path):
         assert int((status == STATUS_FLAGS["not_run"]).sum()) == 0, msg
         # gamma = 2.5 has a flat state everywhere (s > 1): solved; gamma = 1.2 may fail
         assert all(int(v) in SOLVED_FLAGS for v in status.sel(gamma=2.5).values), msg
-    leftovers = [p for p in study.rglob("*") if p.name.endswith(".tmp") or ".solved." in p.name]
+    leftovers = [p for p in study.rglob("*") if p.name.endswith(".tmp")]
     assert leftovers == [], msg
+    assert not (study / ".running.json").exists(), msg  # the run's claim, released
+    for kept in study.rglob(".solved.*"):  # each kept solve is its point's state: no disk
+        assert kept.samefile(kept.with_name(STATE_FILE)), msg
     assert "Nothing to be done" in run_snakemake(tmp_path, cfg, "-n").stdout, msg

@@ -7,16 +7,31 @@ import os
 import sys
 
 import pglsolver
+from pglsolver.study.jobs import PLAN_ENV, plan_stamp
 
-# The jobs run `python -m pglsolver.cli.job ...`: let that be the interpreter running
+# The jobs run `python -P -m pglsolver.cli.job ...`: let that be the interpreter running
 # Snakemake (the one with pglsolver installed) even when its environment is not activated,
 # e.g. `.venv/bin/snakemake`. A --use-conda environment still comes first on its jobs' PATH.
-envvars:
-    "PATH",
-
-
+# Every job, shell (`-P`: not the working directory's source tree) and script alike, imports
+# the pglsolver that plans the study (PYTHONPATH), and refuses to run under another one
+# (PGLSOLVER_PLANNED, pglsolver.study.jobs.check_plan).
 _path = os.environ["PATH"]
 os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _path])
+os.environ[PLAN_ENV] = plan_stamp()
+if not workflow.deployment_settings.deployment_method:  # no conda env with its own install
+    _pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(pglsolver.__file__)))
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        [_pkg_parent, *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    )
+else:
+    os.environ.setdefault("PYTHONPATH", "")
+
+
+envvars:
+    "PATH",
+    "PYTHONPATH",
+    PLAN_ENV,
+
 from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE
 from pglsolver.study.config import (
     axis_values,
@@ -28,7 +43,7 @@ from pglsolver.study.config import (
 )
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
-from pglsolver.study.provenance import unlisted_states
+from pglsolver.study.provenance import REQUEST_FILE, audit_study, sync_requests, unlisted_states
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 
@@ -58,6 +73,28 @@ if _unlisted and not config["cube"]["drop_points"]:
         f"{_unlisted[0]}): a refinement round's fragment missing from point_files? Add it back, "
         "or set cube: {drop_points: true} to leave them out of the cube"
     )
+# Before any job (pglsolver.study.provenance): each point's request, runs/<point>/.request.json,
+# the input of its solve, holds the parameters it is solved with. It changes when a setting
+# that changes the fields changes, and when the point's state file does not match it (a
+# truncated or foreign file, a point's file swapped with another's, another numerics_version):
+# Snakemake then solves that point again (a batch links its other, matching points back:
+# pglsolver.study.resume). Bad label, cube or theory files are named here; `pgl retry`
+# moves every bad file to quarantine/ with its reason and makes it again.
+if workflow.is_main_process:
+    _stale = sync_requests(config, GRID, f"{STUDY}/runs")
+    if _stale:
+        print(
+            f"pglsolver: {len(_stale)} points of {STUDY} have a state or label file that does "
+            f"not match the config; they are made again (e.g. {_stale[0]})",
+            file=sys.stderr,
+        )
+    _bad = audit_study(config, states=False)
+    if _bad:
+        print(
+            f"pglsolver: {len(_bad)} files of {STUDY} are bad (e.g. {_bad[0]}); "
+            "`pgl retry <config>` moves them to quarantine/ and makes them again",
+            file=sys.stderr,
+        )
 PARAMSPACE = paramspace(GRID)
 POINT = PARAMSPACE.wildcard_pattern
 RUN = f"{STUDY}/runs/{POINT}"
@@ -124,10 +161,21 @@ def previous_state(i):
     return study_previous_state(config, RECORDS[i])
 
 
-def batch_runs(batch):
-    """The RunSpec mappings of a batch's points, as JSON (pglsolver.study.config.solve_params:
-    a chained point's init is the previous point's state file)."""
-    return json.dumps([solve_params(config, RECORDS[i]) for i in batch], sort_keys=True)
+# Who holds the study while Snakemake runs (pid, host, command line): `pgl retry` refuses to
+# unlock a study whose holder is alive (pglsolver.study.owner).
+from pglsolver.study.owner import claim, release_claim
+
+
+onstart:
+    claim(STUDY)
+
+
+onsuccess:
+    release_claim(STUDY)
+
+
+onerror:
+    release_claim(STUDY)
 
 
 def solve_resources(points=1):

@@ -12,6 +12,10 @@ rule merge:
         points=POINTS,
     log:
         f"{LOGS}/merge.log",
+    params:
+        # what the cube holds besides the points' files: changing it remakes the cube
+        cube=json.dumps(config["cube"], sort_keys=True),
+        drift=DRIFT,
     threads: OTHER_THREADS
     resources:
         **OTHER_RESOURCES,

@@ -1,0 +1,271 @@
+"""Fault injection (issue 25): recovery from anything, not only a kill, ends in the cube a clean
+run gives. Each test breaks a copy of a finished tiny study (N = 32, 6 points, batches of 2)
+one way, recovers it with `pgl retry` (or plain Snakemake), and compares the cube with a clean
+run's variable by variable (wall_time excepted)."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import netCDF4
+import numpy as np
+import pytest
+import xarray as xr
+
+from pglsolver.io import LABEL_FILE, STATE_FILE
+
+from .conftest import SNAKEFILE, file_ids, run_snakemake, snakemake_cmd, write_config
+
+REC: dict = {
+    "study": "rec",
+    "grid": {"omega": [0.5, 1.0], "gamma": [1.6, 2.0, 2.5], "init": ["noise"], "seed": [1]},
+    "mesh": {"L": 20.0, "N": 32},
+    "numerics": {"stepper": "etdrk4", "dt": 0.25, "t_end": 4.0, "steady_tol": None},
+    "theory": {"omega_points": 11, "line7_points": 2},
+    "plot": {"dpi": 40},
+    "resources": {"batch_size": 2},
+}
+#: The installed `pgl` (not `python -m`, which would import a source tree in the cwd).
+PGL = str(Path(sys.executable).with_name("pgl"))
+#: The same study with a setting turned on that older state files do not record (issue 25:2).
+REC_STEADY: dict = {**REC, "numerics": {**REC["numerics"], "steady_tol": 1e-3}}
+
+
+def _study(work: Path) -> Path:
+    return work / "results" / "rec"
+
+
+def _states(work: Path) -> list[Path]:
+    return sorted((_study(work) / "runs").glob(f"**/{STATE_FILE}"))
+
+
+def assert_same_cube(a: Path, b: Path) -> None:
+    """Two cubes hold the same variables with the same values (wall_time excepted)."""
+    with xr.open_dataset(a) as x, xr.open_dataset(b) as y:
+        assert set(x.variables) == set(y.variables)
+        for name in x.variables:
+            if name == "wall_time":
+                continue
+            u, v = x[name].values, y[name].values
+            if u.dtype.kind in "fc":
+                assert np.array_equal(u, v, equal_nan=True), name
+            else:
+                assert np.array_equal(u, v), name
+        for key in ("study_config", "numerics_version", "N", "t_end", "steady_tol"):
+            assert x.attrs.get(key) == y.attrs.get(key), key
+
+
+def pgl_retry(work: Path, cfg: Path, *extra: str) -> subprocess.CompletedProcess:
+    """`pgl retry CONFIG -- ARGS` (the documented form) in ``work``."""
+    cmd = [PGL, "retry", str(cfg), "--cores", "2",
+           "-s", str(SNAKEFILE), *extra, "--", "--scheduler", "greedy"]  # fmt: skip
+    return subprocess.run(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=600)  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def clean(tmp_path_factory) -> Path:
+    """The study run once, uninterrupted: the reference."""
+    work = tmp_path_factory.mktemp("rec_clean")
+    run_snakemake(work, write_config(work / "rec.yaml", REC))
+    return work
+
+
+@pytest.fixture(scope="session")
+def clean_steady(tmp_path_factory) -> Path:
+    """The study with steady_tol run once, uninterrupted."""
+    work = tmp_path_factory.mktemp("rec_steady")
+    run_snakemake(work, write_config(work / "rec.yaml", REC_STEADY))
+    return work
+
+
+@pytest.fixture
+def broken(clean, tmp_path) -> Path:
+    """A private copy of the clean study, to break."""
+    dst = tmp_path / "w"
+    shutil.copytree(clean, dst, symlinks=True)
+    return dst
+
+
+def test_retry_after_a_changed_setting_solves_again(broken, clean_steady):
+    """Issue 25:1-2: a setting older files lack (steady_tol) turned on, then `pgl retry`."""
+    cfg = write_config(broken / "rec.yaml", REC_STEADY)
+    before = file_ids(_states(broken))
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert "reused the finished solve" not in _logs(broken)
+    after = file_ids(_states(broken))
+    assert all(after[k] != before[k] for k in before)  # every point solved again
+    for s in _states(broken):
+        with netCDF4.Dataset(s) as nc:
+            assert json.loads(nc.getncattr("spec_json"))["steady_tol"] == 1e-3
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean_steady) / "cube.nc")
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+
+
+def _logs(work: Path) -> str:
+    return "".join(p.read_text() for p in (_study(work) / "logs").rglob("*.log"))
+
+
+def _truncate(path: Path, keep: int = 300) -> None:
+    data = path.read_bytes()
+    os.unlink(path)  # a new file (the kept hard link stays whole, as a copy would)
+    path.write_bytes(data[:keep])
+
+
+def test_retry_quarantines_bad_and_swapped_files_and_solves_them_again(broken, clean):
+    """Issue 25:3-4: truncated, empty, garbage, swapped, foreign-kind, NaN and old-version
+    per-point files, a truncated cube and theory file; one `pgl retry`."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    st = _states(broken)
+    _truncate(st[0])
+    a, b = st[1], st[2]  # two points' state files swapped
+    tmp = a.with_name("swap")
+    os.rename(a, tmp)
+    os.rename(b, a)
+    os.rename(tmp, b)
+    os.unlink(st[3])
+    shutil.copy(st[3].with_name(LABEL_FILE), st[3])  # a label as the state file
+    nan = st[4]  # NaN fields (a new file: the kept link keeps the old one)
+    with xr.open_dataset(nan) as ds:
+        ds = ds.load()
+    ds["psi_re"][:] = np.nan
+    os.unlink(nan)
+    ds.to_netcdf(nan)
+    old = st[5]  # another numerics_version
+    with xr.open_dataset(old) as ds:
+        ds = ds.load()
+    ds.attrs["numerics_version"] = "0"
+    os.unlink(old)
+    ds.to_netcdf(old)
+    st[0].with_name(LABEL_FILE).write_bytes(b"garbage, not netCDF")
+    _truncate(_study(broken) / "cube.nc", 500)
+    theory = next((_study(broken) / "theory").glob("*.nc"))
+    theory.write_bytes(b"")
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert "8 files quarantined" in proc.stdout, proc.stdout[-3000:]
+    reasons = next((_study(broken) / "quarantine").glob("*/reasons.txt")).read_text()
+    for why in ("not a readable netCDF", "the config gives", "is a label file", "NaN",
+                "numerics_version 0", "cube.nc: not a readable", "b~4.0.nc: not a readable"):
+        assert why in reasons, (why, reasons)
+    assert (_study(broken) / "quarantine").glob(f"*/runs/**/{LABEL_FILE}")  # moved along
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+
+
+def test_snakemake_alone_solves_swapped_points_again(broken, clean):
+    """Issue 25:3-4: swapped state files are not merged under the wrong (omega, gamma), an
+    empty label is not read: plain Snakemake sees they do not match and makes those points
+    again (linking their kept solves back)."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    st = _states(broken)
+    a, b = st[0], st[3]
+    tmp = a.with_name("swap")
+    os.rename(a, tmp)
+    os.rename(b, a)
+    os.rename(tmp, b)
+    st[1].with_name(LABEL_FILE).write_bytes(b"")  # and an empty label file
+    proc = run_snakemake(broken, cfg)
+    assert "3 points of results/rec have a state or label file that does not" in proc.stdout
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+
+
+def test_every_job_imports_the_planning_pglsolver(broken, clean):
+    """Issue 25:5: a source tree of another numerics_version in the working directory (a
+    checkout not reinstalled): shell and script jobs alike import the pglsolver that plans."""
+    import pglsolver
+
+    cfg = write_config(broken / "rec.yaml", REC)
+    other = broken / "pglsolver"
+    shutil.copytree(Path(pglsolver.__file__).parent, other,
+                    ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
+    init = other / "__init__.py"
+    init.write_text(init.read_text().replace('NUMERICS_VERSION = "', 'NUMERICS_VERSION = "99'))
+    for s in _states(broken)[:3]:  # three points to solve again, the cube to merge
+        os.unlink(s)
+        for kept in s.parent.glob(".solved.*"):
+            os.unlink(kept)
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    for s in _states(broken):
+        with netCDF4.Dataset(s) as nc:
+            assert nc.getncattr("numerics_version") == pglsolver.NUMERICS_VERSION
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+
+
+def test_a_job_under_another_pglsolver_fails_loudly(monkeypatch):
+    from pglsolver.errors import PglError
+    from pglsolver.study.jobs import PLAN_ENV, check_plan, plan_stamp
+
+    check_plan({PLAN_ENV: plan_stamp()})
+    check_plan({})  # a job run by hand
+    _, version, _ = plan_stamp().split("|")
+    with pytest.raises(PglError, match=r"numerics_version 99\) from /elsewhere"):
+        check_plan({PLAN_ENV: f"/elsewhere|{version}|99"})
+
+
+def test_retry_refuses_while_another_snakemake_holds_the_study(broken, clean):
+    """Issue 25:6: `pgl retry` beside a running Snakemake says who holds the study and
+    changes nothing; the running study ends as a clean one."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    for s in _states(broken):
+        os.unlink(s)
+        for kept in s.parent.glob(".solved.*"):
+            os.unlink(kept)
+    claim = _study(broken) / ".running.json"
+    with open(broken / "run.log", "w") as log:
+        proc = subprocess.Popen(snakemake_cmd(broken, cfg), stdout=log,
+                                stderr=subprocess.STDOUT, start_new_session=True)  # fmt: skip
+    try:
+        deadline = time.monotonic() + 120
+        while not claim.exists() and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert claim.exists(), (broken / "run.log").read_text()[-3000:]
+        retry = pgl_retry(broken, cfg)
+        assert retry.returncode == 2, retry.stdout[-3000:]
+        assert f"held by Snakemake pid {proc.pid}" in retry.stdout, retry.stdout[-3000:]
+        assert "wait for that run to end" in retry.stdout
+        assert proc.wait(timeout=300) == 0, (broken / "run.log").read_text()[-3000:]
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    assert not claim.exists()
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+
+
+def test_a_killed_plot_leaves_the_old_figure_or_a_whole_new_one(broken, clean):
+    """Issue 25:9: SIGKILL during `pgl plot --dpi 600` at random moments; then `pgl retry`."""
+    from PIL import Image
+
+    cfg = write_config(broken / "rec.yaml", REC)
+    study = _study(broken)
+    png = study / "phase_diagram.png"
+    old = png.read_bytes()
+    rng = random.Random(int(os.environ.get("PGL_FAULT_SEED", "25")))
+    cmd = [sys.executable, "-m", "pglsolver.cli", "plot", str(study / "cube.nc"), "-d",
+           str(study), "--dpi", "600"]  # fmt: skip
+    for _ in range(4):
+        p = subprocess.Popen(cmd, cwd=broken, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)  # fmt: skip
+        time.sleep(rng.uniform(1.0, 5.0))
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        data = png.read_bytes()
+        if data != old:  # a complete new picture, never a truncated one
+            with Image.open(png) as im:
+                im.load()
+            old = data
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert not [p for p in study.iterdir() if p.name.endswith(".tmp")]
+    assert_same_cube(study / "cube.nc", _study(clean) / "cube.nc")
