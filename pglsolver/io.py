@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import socket
 import tempfile
 import time
@@ -104,19 +105,52 @@ def history_line(what: str) -> str:
     return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
 
 
+def _yaml_loader() -> type:
+    """A safe YAML loader that refuses a key given twice in one mapping (YAML's last one
+    would silently win)."""
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    def mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice (lines {seen[key]} and "
+                    f"{key_node.start_mark.line + 1})", key_node.start_mark,
+                )  # fmt: skip
+            seen[key] = key_node.start_mark.line + 1
+        return loader.construct_mapping(node)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    return Loader
+
+
+def _yaml_error(exc: Exception) -> str:
+    """A YAML error on one line: what, and where (line and column)."""
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"{problem}{where}"
+
+
 def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
-    """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file."""
+    """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file
+    (invalid YAML and a key given twice in one line)."""
     import yaml
 
     from pglsolver.errors import ParameterError
 
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_yaml_loader())
     except OSError as exc:
         raise ParameterError(field, str(path), f"cannot be read ({exc.strerror})") from None
     except yaml.YAMLError as exc:
-        raise ParameterError(field, str(path), f"is not valid YAML ({exc})") from None
+        raise ParameterError(field, str(path), f"is not valid YAML: {_yaml_error(exc)}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -178,7 +212,14 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | No
     for name, e in (encoding or {}).items():
         enc[name] = {**enc.get(name, {}), **e}
     with _replacing(path) as tmp:
-        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
+        try:
+            ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
+        except RuntimeError as exc:  # the HDF5 library says "HDF error" when the disk is full
+            free = shutil.disk_usage(path.parent).free
+            raise OutputPathError(
+                "output", str(path), f"could not be written ({exc}; {free / 1e6:.3g} MB free "
+                "on its disk): free space there (or choose another folder) and run it again",
+            ) from None  # fmt: skip
     return path
 
 

@@ -31,6 +31,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import pglsolver
 from pglsolver.errors import ParameterError, PglError
@@ -68,8 +69,25 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help='more Snakemake arguments as one string, e.g. --snakemake-args="--keep-going" '
         "(default none; or give them after `--`)",
     )
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, after=[])
+    p.parse_known_args = _split_at_dashes(p.parse_known_args)  # type: ignore[method-assign]
     return p
+
+
+def _split_at_dashes(parse: Any) -> Any:
+    """``parse_known_args`` that hands the words after ``--`` to Snakemake (``after``)."""
+
+    def parse_known_args(args: Any = None, namespace: Any = None) -> Any:
+        words = list(sys.argv[1:] if args is None else args)
+        tail: list[str] = []
+        if "--" in words:
+            i = words.index("--")
+            words, tail = words[:i], words[i + 1 :]
+        ns, rest = parse(words, namespace)
+        ns.after = tail
+        return ns, rest
+
+    return parse_known_args
 
 
 def snakefile(given: Path | None) -> Path:
@@ -84,15 +102,6 @@ def snakefile(given: Path | None) -> Path:
         if cand.is_file():
             return cand
     raise ParameterError("--snakefile", None, "no ./Snakefile and none beside pglsolver (give -s)")
-
-
-def split_args(words: list[str]) -> tuple[list[str], list[str]]:
-    """(configs, Snakemake arguments) of ``pgl retry CONFIG... -- ARGS`` (argparse drops the
-    ``--``: the first word that starts with ``-`` begins the Snakemake arguments)."""
-    for i, w in enumerate(words):
-        if w.startswith("-"):
-            return words[:i], words[i:]
-    return words, []
 
 
 def quarantine(problems: list, study: Path, *, dry_run: bool = False) -> Path | None:
@@ -181,9 +190,7 @@ def run(args: argparse.Namespace) -> int:
     """Check the holder, prepare the run directories, unlock, rerun; Snakemake's exit code."""
     from pglsolver.study.config import load_config
 
-    configs, after = split_args(list(map(str, args.config)))
-    if not configs:
-        raise ParameterError("config", None, "is required (pgl retry CONFIG [-- ARGS])")
+    configs = list(map(str, args.config))
     sf = snakefile(args.snakefile)
     cfg = load_config(configs)
     _refuse_if_held(cfg)
@@ -197,7 +204,7 @@ def run(args: argparse.Namespace) -> int:
     )
     # -P: Snakemake plans with this pglsolver, not a source tree in the working directory
     base = [sys.executable, "-P", "-m", "snakemake", "-s", str(sf), "--configfile", *configs]
-    extra = shlex.split(args.snakemake_args) + after
+    extra = shlex.split(args.snakemake_args) + list(args.after)
     cmds = [[*base, "--unlock"]]
     main_cmd = [*base, "--cores", str(args.cores), "--rerun-incomplete", *extra]
     if holes:

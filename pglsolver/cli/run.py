@@ -13,7 +13,7 @@ from pglsolver.numerics.models import MODELS, W_NORMS
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics, RunSpec
 from pglsolver.numerics.solver import run
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
-from pglsolver.study.limits import MAX_MESH_POINTS
+from pglsolver.study.limits import MAX_MESH_POINTS, run_sizes
 
 _STEPPER_HELP = "; ".join(f"{s.name}: order {s.order}, {s.citation}" for s in SCHEMES.values())
 
@@ -137,6 +137,8 @@ def check_inputs(args: argparse.Namespace, params: dict) -> RunSpec:
     spec = RunSpec.from_dict(params)
     d = spec.domain
     size("N", params.get("N", f"{d.Nx}x{d.Ny}"), d.Nx * d.Ny, MAX_MESH_POINTS, args)
+    for key, value, n, limit in run_sizes(spec):  # steps and snapshot memory
+        size(f"--{key.replace('_', '-')}", value, n, limit, args)
     output_file(args.output, "output", (".nc",))
     if args.checkpoint is not None:
         output_file(args.checkpoint, "checkpoint", (".nc",))

@@ -24,7 +24,14 @@ import pandas as pd
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.params import RunSpec
-from pglsolver.study.limits import MAX_GRID_POINTS, MAX_MESH_POINTS, MAX_SAMPLES, check_size
+from pglsolver.study.limits import (
+    MAX_GRID_POINTS,
+    MAX_LINE7_POINTS,
+    MAX_MESH_POINTS,
+    MAX_SAMPLES,
+    check_size,
+    run_sizes,
+)
 from pglsolver.study.points import (
     AXES,
     FLOAT_AXES,
@@ -134,7 +141,8 @@ def _check_results(results: str) -> None:
 
 
 def _check_sizes(cfg: Mapping[str, Any]) -> None:
-    """Grid points of the study and mesh points of a run within :mod:`.limits`."""
+    """Grid points of the study, mesh points of a run and the theory's samples within
+    :mod:`.limits` (a run's steps and snapshots: :func:`load_config`)."""
     allow = bool(cfg.get("allow_large"))
     n = 1
     for name in grid_axes(cfg):
@@ -148,6 +156,10 @@ def _check_sizes(cfg: Mapping[str, Any]) -> None:
         "mesh.N", mesh.get("N"), nx * ny, MAX_MESH_POINTS, allow_large=allow,
         override="allow_large: true",
     )  # fmt: skip
+    theory = cfg["theory"]
+    for key, limit in (("omega_points", MAX_SAMPLES), ("line7_points", MAX_LINE7_POINTS)):
+        check_size(f"theory.{key}", theory[key], theory[key], limit, allow_large=allow,
+                   override="allow_large: true")  # fmt: skip
 
 
 def load_config(source: ConfigSource) -> dict[str, Any]:
@@ -169,10 +181,14 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     # cross-field checks (dt <= t_end, ...) through the same object a solve builds
     first = {name: axis_values(cfg, name)[0] for name in grid_axes(cfg)}
     try:
-        RunSpec.from_dict(run_params(cfg, first))
+        spec = RunSpec.from_dict(run_params(cfg, first))
     except ParameterError as exc:
         path = _FIELD_PATHS.get(exc.field, exc.field)
         raise ParameterError(path, exc.value, exc.reason) from None
+    allow = bool(cfg.get("allow_large"))
+    for key, value, n, limit in run_sizes(spec):  # every point's: the numerics are the study's
+        check_size(f"numerics.{key}", value, n, limit, allow_large=allow,
+                   override="allow_large: true")  # fmt: skip
     _check_dt(cfg)
     return cfg
 
@@ -208,7 +224,11 @@ def _check_classifier(overrides: Mapping[str, Any]) -> None:
 
 
 def _check_points(cfg: Mapping[str, Any]) -> None:
-    """``point_files`` must be readable fragments; hysteresis takes no extra points."""
+    """``points`` finite, ``point_files`` readable fragments of valid points; hysteresis
+    takes no extra points."""
+    from pglsolver.study.schema import validate_points
+
+    validate_points(cfg.get("points") or [], "")
     extra = extra_points(cfg)
     if cfg["hysteresis"]["enabled"] and len(extra):
         raise ParameterError(

@@ -94,6 +94,7 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     remove_stale_temporaries(out)
     t0 = time.perf_counter()
     try:
+        _check_chained_start(params)
         spec = RunSpec.from_dict(params)
         trackers = []
         if spec.numerics.label_every is not None:
@@ -116,6 +117,24 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     write_atomic(failure_record(params, err, wall, status=status), out)
     return {"status": status, "t_reached": float("nan"), "wall_time": wall,
             "failure_reason": str(err)}  # fmt: skip
+
+
+def _check_chained_start(params: Mapping[str, Any]) -> None:
+    """A sweep point continued from its predecessor's file: when that point was not
+    applicable (its start does not exist, s ≤ 1), neither is this one
+    (:class:`~pglsolver.errors.InapplicableStart`: recorded ``not_applicable``, never
+    ``failed`` and retried)."""
+    init = params.get("init")
+    if not isinstance(init, str) or not init.endswith(".nc") or not Path(init).is_file():
+        return
+    try:
+        st = read_status(init)
+    except (OSError, ValueError):
+        return  # the solve says what is wrong with it
+    if st["status"] == "not_applicable":
+        raise InapplicableStart(
+            "init", init, f"continues a point whose start does not exist ({st['failure_reason']})"
+        )
 
 
 def solve_batch(

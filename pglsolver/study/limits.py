@@ -1,7 +1,8 @@
 """Size limits checked before any work starts, and the explicit override for the brave.
 
-One home for the bounds the CLI and the study config apply: mesh points of one run, points of a
-study, values of one axis, samples of a theory curve. Above a bound the input is refused with
+One home for the bounds the CLI and the study config apply: mesh points, time steps and
+snapshot memory of one run, points of a study, values of one axis, samples of a theory curve
+(and of line 7). Above a bound the input is refused with
 :class:`~pglsolver.errors.SizeLimitError` naming the field, the value and the override
 (``--allow-large`` on the command line, ``allow_large: true`` in a study config).
 """
@@ -27,5 +28,43 @@ def check_size(
     """
     if size > limit and not allow_large:
         raise SizeLimitError(
-            field, value, f"gives {size:.4g}, more than the limit {limit:.4g}; {override} lifts it"
+            field, value, f"gives {_amount(field, size)}, more than the limit "
+            f"{_amount(field, limit)}; {override} lifts it"
         )
+
+
+
+def _amount(field: str, n: float) -> str:
+    """A size as the message says it: bytes of snapshots in GB, steps as steps."""
+    field = field.replace("-", "_")
+    if field.endswith("snapshot_every"):
+        return f"{n / 1e9:.3g} GB of snapshots"
+    if field.endswith("t_end"):
+        return f"{n:.4g} time steps"
+    return f"{n:.4g}"
+
+
+#: Time steps of one run (t_end / dt): 10^7 steps of a 64² mesh take hours.
+MAX_STEPS = 10_000_000
+#: Memory of a run's snapshots (number · Nx · Ny · fields · 8 bytes), in bytes.
+MAX_SNAPSHOT_BYTES = 2 * 1024**3
+#: omega samples of line 7 (one interface boundary-value solve each).
+MAX_LINE7_POINTS = 1000
+
+
+def run_sizes(spec: object) -> list[tuple[str, object, float, float]]:
+    """(field, value, size, limit) of every size of one run that can exhaust time or memory
+    before it ends: its steps (``t_end``) and its snapshots' memory (``snapshot_every``).
+    ``spec`` is a :class:`~pglsolver.numerics.params.RunSpec`."""
+    num, dom = spec.numerics, spec.domain  # type: ignore[attr-defined]
+    out: list[tuple[str, object, float, float]] = [
+        ("t_end", num.t_end, num.t_end / num.dt, MAX_STEPS)
+    ]
+    if num.snapshot_every is not None:
+        fields = 3 if spec.model == "density" else 2  # type: ignore[attr-defined]
+        n = num.t_end / num.snapshot_every + 1
+        out.append(
+            ("snapshot_every", num.snapshot_every, n * dom.Nx * dom.Ny * fields * 8,
+             MAX_SNAPSHOT_BYTES)
+        )  # fmt: skip
+    return out

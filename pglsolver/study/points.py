@@ -240,7 +240,10 @@ def parse_point_path(path: str | os.PathLike) -> dict[str, Any]:
 
 
 def read_fragment(path: str | os.PathLike) -> pd.DataFrame:
-    """The points of a fragment as a point table (columns :data:`AXES`, as ``grid``)."""
+    """The points of a fragment as a point table (columns :data:`AXES`, as ``grid``), each
+    point checked as a config's (:func:`pglsolver.study.schema.validate_points`)."""
+    from pglsolver.study.schema import validate_points
+
     pts = read_yaml_mapping(path, "point_files").get("points")
     if not isinstance(pts, list):
         raise ParameterError("point_files", str(path), "needs a top-level list 'points'")
@@ -249,6 +252,7 @@ def read_fragment(path: str | os.PathLike) -> pd.DataFrame:
         if missing:
             reason = f"points[{i}] lacks {', '.join(missing)}"
             raise ParameterError("point_files", str(path), reason)
+    validate_points(pts, f"point_files {path}: ")
     return point_table(pts)
 
 

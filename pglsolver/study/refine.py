@@ -57,6 +57,14 @@ class RefineError(PglError, ValueError):
 def _points_table(cube: xr.Dataset) -> pd.DataFrame:
     """Solved or failed points of the cube: columns AXES, pattern, status (not_run dropped)."""
     missing = [a for a in AXES if a not in cube.dims]
+    other = [str(d) for d in cube.dims if d not in AXES and d not in ("x", "y", "sweep")]
+    if other and "pattern" in cube and "status" in cube:
+        model = cube.attrs.get("model", "?")
+        raise RefineError(
+            f"cube: a {model} study over ({', '.join(other)}) cannot be refined: refinement "
+            f"fragments hold points in {', '.join(AXES)} only; add values to the config's "
+            f"grid.{other[0]} (or grid.{other[-1]}) instead and rerun the study"
+        )
     if missing or "pattern" not in cube or "status" not in cube:
         what = [*missing] + [v for v in ("pattern", "status") if v not in cube]
         raise RefineError(f"cube: lacks {', '.join(what)} (not a pglsolver result cube)")

@@ -173,6 +173,28 @@ def _schema_file() -> str:
     return str(path)
 
 
+def validate_points(points: Any, where: str) -> None:
+    """Check a list of points (a ``pgl refine`` fragment, ``points:``) against the schema's
+    ``point``, as a config is checked: every axis present, the right types and ranges (γ ≥ 0,
+    seed a non-negative integer, init a known kind) and finite numbers. Raises
+    :class:`ParameterError` naming ``where``, the point and the key (``points[3].gamma``)."""
+    import math
+
+    import jsonschema
+
+    sch = schema()
+    validator = jsonschema.Draft202012Validator({"$defs": sch["$defs"], "$ref": "#/$defs/point"})
+    for i, p in enumerate(points):
+        errors = sorted(validator.iter_errors(p), key=lambda e: list(e.absolute_path))
+        if errors:
+            err = _schema_error(errors[0])
+            raise ParameterError(f"{where}points[{i}].{err.field}".replace(".<top level>", ""),
+                                 err.value, err.reason)  # fmt: skip
+        for key, v in p.items():
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ParameterError(f"{where}points[{i}].{key}", v, "must be a finite number")
+
+
 def validate_schema(cfg: dict[str, Any]) -> dict[str, Any]:
     """snakemake.utils.validate with defaults filled in; errors re-raised with the key path."""
     import jsonschema

@@ -32,7 +32,7 @@ envvars:
     "PYTHONPATH",
     PLAN_ENV,
 
-from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE
+from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_yaml_mapping
 from pglsolver.study.config import (
     axis_values,
     grid,
@@ -57,6 +57,8 @@ _raw = (
     if workflow.config_settings.configfiles
     else dict(config)
 )
+for _f in workflow.config_settings.configfiles:  # as pgl reads them: a key given twice stops
+    read_yaml_mapping(_f, "configfile")
 config.clear()
 config.update(load_config(_raw))
 
