@@ -27,6 +27,20 @@ class Case:
     patch: tuple[str, BaseException] | None = None
 
 
+#: Refinement fragments with one bad point (id, what, the error holds); tests/cli/
+#: test_bad_inputs.py writes ``fragment-<id>.yaml`` with that point.
+FRAGMENTS: list[tuple[str, str, str]] = [
+    ("gamma", "gamma -1", "points[0].gamma=-1.0"),
+    ("init", "init bogus", "points[0].init='bogus'"),
+    ("seed", "seed -1", "points[0].seed=-1"),
+    ("seed-float", "seed 1.5", "points[0].seed=1.5"),
+    ("nan", "gamma NaN", "points[0].gamma=nan"),
+]
+FRAGMENT_POINTS: dict[str, dict[str, Any]] = {
+    "gamma": {"gamma": -1.0}, "init": {"init": "bogus"}, "seed": {"seed": -1},
+    "seed-float": {"seed": 1.5}, "nan": {"gamma": float("nan")},
+}
+
 CASES: list[Case] = [
     # --- pgl query
     Case("query-nan", "query at omega = NaN", ("query", "{cube}", "--omega", "nan"), "omega=nan"),
@@ -81,6 +95,11 @@ CASES: list[Case] = [
              "is a result cube"),
             ("init-corrupt", "--init naming a truncated file",
              ("--init", "{corrupt}", "-o", "{tmp}/x.nc"), "not a readable netCDF"),
+            ("steps-huge", "--dt 1e-9 --t-end 1e9 (10^18 steps)",
+             ("--dt", "1e-9", "--t-end", "1e9", "-o", "{tmp}/x.nc"), "time steps"),
+            ("snapshots-huge", "--snapshot-every 1 at N = 64, t_end 1e6 (65 GB)",
+             ("--N", "64", "--t-end", "1e6", "--snapshot-every", "1", "-o", "{tmp}/x.nc"),
+             "GB of snapshots"),
             ("config-missing", "--config naming a missing file",
              ("--config", "{tmp}/none.yaml", "-o", "{tmp}/x.nc"), "cannot be read"),
         ]
@@ -115,6 +134,19 @@ CASES: list[Case] = [
          config={"mesh": {"N": 32}}),
     Case("merge-stale-t-end", "numerics.t_end changed after the solves", ("merge", "{cfg}"),
          "t_end=0.5", config={"numerics": {"t_end": 1.0}}),
+    Case("merge-t-end-huge", "t_end: 1e12 (10^13 steps)", ("merge", "{cfg}"),
+         "numerics.t_end=1000000000000.0", config={"numerics": {"t_end": 1e12}}),
+    Case("merge-omega-points-huge", "theory.omega_points: 1e9", ("merge", "{cfg}"),
+         "theory.omega_points=1000000000", config={"theory": {"omega_points": 10**9}}),
+    Case("merge-line7-points-huge", "theory.line7_points: 100000", ("merge", "{cfg}"),
+         "theory.line7_points=100000", config={"theory": {"line7_points": 100000}}),
+    *[
+        Case(f"merge-fragment-{cid}", f"a refinement fragment with {what}", ("merge", "{cfg}"),
+             expect, config={"point_files": [f"fragment-{cid}.yaml"]})
+        for cid, what, expect in FRAGMENTS
+    ],
+    Case("merge-duplicate-key", "a config giving a key twice", ("merge", "{dup}"),
+         "key 'study' given twice"),
     Case("merge-output-missing-dir", "-o into a missing folder",
          ("merge", "{cfg}", "-o", "{tmp}/no/cube.nc"), "does not exist"),
     Case("merge-config-missing", "a config that does not exist", ("merge", "{tmp}/none.yaml"),
@@ -122,6 +154,8 @@ CASES: list[Case] = [
     # --- pgl retry
     Case("retry-config-missing", "a config that does not exist", ("retry", "{tmp}/none.yaml"),
          "cannot be read"),
+    Case("retry-snakefile-missing", "-s naming a missing Snakefile",
+         ("retry", "{cfg}", "-s", "{tmp}/none"), "--snakefile="),
     # --- failures no flag can provoke: the one handler in pglsolver.cli.main
     Case("disk-full", "the disk fills up while the cube is written",
          ("merge", "{cfg}", "-o", "{tmp}/cube.nc"), "No space left on device",
@@ -149,6 +183,21 @@ OTHER_SUITES = [
     ("tests/workflow/test_failure_paths.py", "changed settings, a dropped refinement "
      "fragment, a range without num under Snakemake, holes, failed points, SIGKILLs",
      "exactly the affected solves rerun; refused before any job; `pgl retry` finishes"),
+    ("tests/workflow/test_recovery.py", "a setting older state files lack turned on (steady_tol); "
+     "truncated, empty, garbage, swapped, foreign-kind (label or cube as state.nc), NaN-field "
+     "and old-numerics_version point files, a truncated cube and theory file; a source tree "
+     "of another numerics_version in the working directory; `pgl retry` beside a running "
+     "Snakemake; SIGKILL during `pgl plot --dpi 600`",
+     "`pgl retry` quarantines bad files with their reason (plain Snakemake re-solves bad "
+     "state and label files too), solves only what does not match, and ends with the cube of "
+     "a clean run (variable by variable); a retry beside a live run names its pid and changes "
+     "nothing; every job imports the pglsolver that planned the study; a figure is the old "
+     "one or a whole new one"),
+    ("tests/study/test_provenance.py", "a key an older state file lacks, swapped and "
+     "foreign files, a kept solve of other settings, bad refinement fragments, a down-sweep "
+     "from a start that does not exist, sizes of steps and theory samples",
+     "the default is compared; never linked back or merged; one line naming the point and "
+     "key; not_applicable, not failed; refused before work with the limit"),
 ]  # fmt: skip
 
 

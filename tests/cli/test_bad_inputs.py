@@ -14,7 +14,7 @@ from snakemake.utils import update_config
 from pglsolver.cli import main
 from tests.workflow.conftest import ROOT
 
-from .bad_inputs import CASES, render
+from .bad_inputs import CASES, FRAGMENT_POINTS, render
 from .conftest import snapshot
 
 
@@ -31,9 +31,15 @@ def _prepare(case, study: Path, tmp: Path) -> list[str]:
         update_config(raw, case.config)
         cfg = study / f"{case.id}.yaml"
         cfg.write_text(yaml.dump(raw, sort_keys=False))
+    point = {"omega": 0.5, "gamma": 2.0, "b": 4.0, "q": 0.0, "Phi": 0.0, "init": "flat",
+             "seed": 1}  # fmt: skip
+    for cid, bad in FRAGMENT_POINTS.items():
+        (study / f"fragment-{cid}.yaml").write_text(yaml.dump({"points": [{**point, **bad}]}))
+    (tmp / "dup.yaml").write_text(cfg.read_text() + "study: again\n")
     runs = sorted((study / "results" / "clitiny" / "runs").rglob("state.nc"))
     names = {"cube": cube, "run": runs[0], "corrupt": corrupt, "cfg": cfg, "tmp": tmp,
-             "dir_nc": tmp / "d.nc", "n_string": tmp / "n.yaml"}  # fmt: skip
+             "dir_nc": tmp / "d.nc", "n_string": tmp / "n.yaml",
+             "dup": tmp / "dup.yaml"}  # fmt: skip
     return [a.format(**{k: str(v) for k, v in names.items()}) for a in case.argv]
 
 

@@ -218,10 +218,12 @@ def test_retry_refuses_while_another_snakemake_holds_the_study(broken, clean):
     """Issue 25:6: `pgl retry` beside a running Snakemake says who holds the study and
     changes nothing; the running study ends as a clean one."""
     cfg = write_config(broken / "rec.yaml", REC)
-    for s in _states(broken):
+    for s in _states(broken):  # a study from scratch: solves, classify, merge, plots to run
         os.unlink(s)
         for kept in s.parent.glob(".solved.*"):
             os.unlink(kept)
+    for name in ("cube.nc", "points.nc"):
+        os.unlink(_study(broken) / name)
     claim = _study(broken) / ".running.json"
     with open(broken / "run.log", "w") as log:
         proc = subprocess.Popen(snakemake_cmd(broken, cfg), stdout=log,
@@ -269,3 +271,28 @@ def test_a_killed_plot_leaves_the_old_figure_or_a_whole_new_one(broken, clean):
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert not [p for p in study.iterdir() if p.name.endswith(".tmp")]
     assert_same_cube(study / "cube.nc", _study(clean) / "cube.nc")
+
+
+def test_reruns_exactly_as_the_docs_say(broken):
+    """Issue 25:10: resources rerun no solve, cube settings remake the cube, a grid value
+    inserted (batches of 2 shift) solves only its new points."""
+    from .conftest import job_counts, stage_jobs
+
+    old = file_ids(_states(broken))
+    threads = {**REC, "resources": {"batch_size": 2, "solve": {"threads": 2}}}
+    assert "Nothing to be done" in run_snakemake(
+        broken, write_config(broken / "t.yaml", threads), "-n").stdout  # fmt: skip
+    nofields = write_config(broken / "f.yaml", {**REC, "cube": {"fields": False}})
+    proc = run_snakemake(broken, nofields)
+    assert stage_jobs(job_counts(proc.stdout), "solve") == 0
+    assert job_counts(proc.stdout)["merge"] == 1
+    with xr.open_dataset(_study(broken) / "cube.nc") as ds:
+        assert "psi_re" not in ds
+    more = {**REC, "grid": {**REC["grid"], "gamma": [1.6, 1.8, 2.0, 2.5]}}
+    run_snakemake(broken, write_config(broken / "m.yaml", more))
+    now = file_ids(_states(broken))
+    assert {k: now[k] for k in old} == old  # no old point solved again
+    assert len(now) == len(old) + 2  # the two new points
+    regrouped = {**more, "resources": {"batch_size": 3}}
+    run_snakemake(broken, write_config(broken / "r.yaml", regrouped))
+    assert file_ids(_states(broken)) == now  # another batch size: linked back, not solved
