@@ -66,6 +66,10 @@ def _run(args: argparse.Namespace) -> int:
         raise RunFileError("give run files to classify, or --evaluate")
     if args.out and len(args.files) > 1:
         raise RunFileError("--out needs exactly one run file")
+    if args.out:  # before any work: a .nc file in an existing, writable folder
+        from pglsolver.cli.checks import output_file
+
+        output_file(args.out, "--out", (".nc",))
     for i, path in enumerate(args.files):
         label = classify_file(path, out=args.out, settings=settings)
         if i:

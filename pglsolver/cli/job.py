@@ -64,6 +64,16 @@ def _load(cube: str | os.PathLike) -> xr.Dataset:
         return ds.load()
 
 
+def _load_cube(cube: str | os.PathLike) -> xr.Dataset:
+    """:func:`_load` of a cube, with a warning when its numerics_version is not this
+    pglsolver's (:func:`pglsolver.study.provenance.check_version`)."""
+    from pglsolver.study.provenance import check_version
+
+    ds = _load(cube)
+    check_version(ds.attrs, str(cube))
+    return ds
+
+
 def _theory_lines(theory: Sequence[str | os.PathLike] | None) -> dict[float, xr.Dataset] | None:
     """The study's theory files by b (None: none given, the figure computes its lines)."""
     if not theory:
@@ -86,14 +96,14 @@ def plot_hysteresis_file(
     theory lines from the study's theory files where given."""
     from pglsolver.figures import hysteresis_plot
 
-    hysteresis_plot(_load(cube), out, axis=axis, dpi=dpi, theory=_theory_lines(theory))
+    hysteresis_plot(_load_cube(cube), out, axis=axis, dpi=dpi, theory=_theory_lines(theory))
 
 
 def plot_drift_file(cube: str | os.PathLike, out: str | os.PathLike, dpi: int = 150) -> None:
     """drift.png of a drift study (:func:`pglsolver.figures.drift_figure`)."""
     from pglsolver.figures import drift_figure
 
-    drift_figure(_load(cube), out, dpi=dpi)
+    drift_figure(_load_cube(cube), out, dpi=dpi)
 
 
 def plot_study(
@@ -107,7 +117,7 @@ def plot_study(
     """Draw the phase diagram (PNG and SVG) and the gallery of a cube."""
     from pglsolver.figures import gallery, phase_diagram
 
-    ds = _load(cube)
+    ds = _load_cube(cube)
     outs = [p for p in (phase_png, phase_svg) if p is not None]
     phase_diagram(ds, outs, theory=_theory_lines(theory), dpi=dpi)
     if gallery_png is not None:

@@ -186,6 +186,22 @@ def _refuse_if_held(cfg: dict) -> None:
         )
 
 
+def _refuse_if_read_only(cfg: dict) -> None:
+    """A study whose folders cannot be written is named as such (not one of its files)."""
+    import os
+
+    from pglsolver.errors import OutputPathError
+    from pglsolver.study.config import study_dir
+
+    study = study_dir(cfg)
+    for d in (study, study / "runs"):
+        if d.is_dir() and not os.access(d, os.W_OK | os.X_OK):
+            raise OutputPathError(
+                "results", str(d), "is not writable: pgl retry rewrites the study there "
+                "(chmod -R u+w it, or copy the study to a writable folder)",
+            )  # fmt: skip
+
+
 def run(args: argparse.Namespace) -> int:
     """Check the holder, prepare the run directories, unlock, rerun; Snakemake's exit code."""
     from pglsolver.study.config import load_config
@@ -194,6 +210,7 @@ def run(args: argparse.Namespace) -> int:
     sf = snakefile(args.snakefile)
     cfg = load_config(configs)
     _refuse_if_held(cfg)
+    _refuse_if_read_only(cfg)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
     holes = counts["missing"] + (0 if args.keep_failed else counts["failed"])
     print(

@@ -317,7 +317,6 @@ def sync_requests(
     with the reason, which changes it too. A finished state that matches is kept
     (:func:`pglsolver.study.resume.keep`), so that a rerun of its batch links it back.
     """
-    from pglsolver.io import write_text_atomic
     from pglsolver.study import resume
 
     out = []
@@ -332,8 +331,7 @@ def sync_requests(
             current = None
         state = d / STATE_FILE
         if not isinstance(current, dict) or current.get("params") != params:
-            d.mkdir(parents=True, exist_ok=True)
-            write_text_atomic(json.dumps({"params": params}, sort_keys=True), req)
+            _write_request({"params": params}, req, runs_dir)
             continue
         if not state.is_file():
             continue
@@ -347,9 +345,23 @@ def sync_requests(
         if problem is not None:
             out.append(problem)
             stamp = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {problem}"
-            write_text_atomic(json.dumps({"params": params, "recheck": stamp}, sort_keys=True),
-                              req)  # fmt: skip
+            _write_request({"params": params, "recheck": stamp}, req, runs_dir)
     return out
+
+
+def _write_request(body: Mapping[str, Any], req: Path, runs_dir: Path) -> None:
+    """Write a request file; a study folder that cannot be written is named as such."""
+    from pglsolver.errors import OutputPathError
+    from pglsolver.io import write_text_atomic
+
+    try:
+        req.parent.mkdir(parents=True, exist_ok=True)
+        write_text_atomic(json.dumps(dict(body), sort_keys=True), req)
+    except OSError as exc:
+        raise OutputPathError(
+            "results", str(runs_dir.parent), f"cannot be written ({exc.strerror}): a study "
+            "runs in a writable folder (chmod u+w it, or copy the study elsewhere)",
+        ) from None  # fmt: skip
 
 
 def check_version(attrs: Mapping[str, Any], what: str, *, strict: bool = False) -> None:

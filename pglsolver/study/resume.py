@@ -75,15 +75,14 @@ def keep(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
     kept = solved_path(out, params)
     for old in out.parent.glob(f"{_PREFIX}*{out.suffix}"):
         if old != kept:
-            with contextlib.suppress(FileNotFoundError):
+            with contextlib.suppress(OSError):  # gone, or a read-only study: nothing kept
                 old.unlink()
     if not _complete_solve(out, params):
         return False
     if kept.exists() and kept.samefile(out):
         return True
-    with contextlib.suppress(FileNotFoundError):
-        kept.unlink()
     try:
+        kept.unlink(missing_ok=True)
         os.link(out, kept)
     except OSError as exc:  # a file system without hard links: no resume, no harm
         log.debug("cannot keep %s: %s", out, exc)

@@ -75,6 +75,11 @@ CASES: list[Case] = [
          ("refine", "{cube}", "--levels", "40", "-o", "{tmp}/r.yaml"), "--allow-large"),
     Case("refine-output-missing-dir", "-o into a missing folder",
          ("refine", "{cube}", "-o", "{tmp}/no/r.yaml"), "does not exist"),
+    # --- pgl classify
+    Case("classify-out-suffix", "-o not ending in .nc", ("classify", "{run}", "-o", "{tmp}/x.txt"),
+         "must end in .nc"),
+    Case("classify-out-missing-dir", "-o into a missing folder",
+         ("classify", "{run}", "-o", "{tmp}/no/x.nc"), "does not exist"),
     # --- pgl run
     *[
         Case(f"run-{cid}", what, ("run", "--omega", "1", "--gamma", "2", "--b", "4", "--L", "20",
