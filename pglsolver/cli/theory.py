@@ -59,6 +59,12 @@ def _check_range(args: argparse.Namespace) -> None:
     """``--omega start:stop:count`` with a count within the limit (before any allocation)."""
     parts = str(args.omega).split(":")
     if len(parts) == 3:
+        for what, text in (("start", parts[0]), ("stop", parts[1])):
+            try:
+                value = float(text)
+            except ValueError:
+                return  # parse_range names the problem
+            finite(f"--omega {what}", value)
         try:
             count = float(parts[2])
         except ValueError:

@@ -22,6 +22,7 @@ all call. :func:`unlisted_states` finds state files of points the config does no
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -220,9 +221,55 @@ class Problem:
         return f"{self.path}: {self.reason}"
 
 
+#: Which files of a study were audited right, by their stat signature (inode, size, mtime,
+#: ctime: a rewrite, a truncation, a rename or an attribute edit changes it) and record: the
+#: plan reads only the files that changed since (``<study>/.audit_cache.json``).
+AUDIT_CACHE = ".audit_cache.json"
+
+
+class AuditCache:
+    """The files audited right before and now (:data:`AUDIT_CACHE`); never trusted for a file
+    whose signature or expected record changed."""
+
+    def __init__(self, study: str | os.PathLike | None) -> None:
+        self.path = None if study is None else Path(study) / AUDIT_CACHE
+        self.old: dict[str, list] = {}
+        self.new: dict[str, list] = {}
+        if self.path is not None:
+            try:
+                self.old = dict(json.loads(self.path.read_text()))
+            except (OSError, ValueError, TypeError):
+                self.old = {}
+
+    @staticmethod
+    def _sig(f: Path, key: str) -> list:
+        st = f.stat()
+        return [st.st_ino, st.st_size, st.st_mtime_ns, st.st_ctime_ns, key]
+
+    def check(self, f: Path, key: str, audit: Any) -> str | None:
+        """``audit()`` of ``f`` (what is wrong, None: nothing) unless ``f`` was right as it is."""
+        sig = self._sig(f, key)
+        if self.old.get(str(f)) == sig:
+            self.new[str(f)] = sig
+            return None
+        why = audit()
+        if why is None:
+            self.new[str(f)] = self._sig(f, key)
+        return why
+
+    def save(self) -> None:
+        """Keep what was found right (a study that cannot be written keeps none)."""
+        from pglsolver.io import write_text_atomic
+
+        if self.path is None or self.new == self.old:
+            return
+        with contextlib.suppress(OSError):
+            write_text_atomic(json.dumps(self.new), self.path)
+
+
 def audit_points(
     config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike,
-    *, data: bool = True, states: bool = True,
+    *, data: bool = True, states: bool = True, cache: AuditCache | None = None,
 ) -> list[Problem]:  # fmt: skip
     """The state, label and drift files of ``points`` that are wrong (missing ones are not:
     Snakemake makes those). A state file that is wrong makes its label and drift stale too,
@@ -230,18 +277,22 @@ def audit_points(
     label and drift files (of points whose state is right)."""
     out = []
     runs_dir = Path(runs_dir)
+    cache = cache or AuditCache(None)
     drift = bool(config["analysis"].get("drift"))
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         d = runs_dir / path
         state = d / STATE_FILE
         if state.is_file():
-            why = audit_state(state, point_record(config, point), data=data).reason
+            want = point_record(config, point)
+            why = cache.check(state, record_key(want),
+                              lambda: audit_state(state, want, data=data).reason)  # noqa: B023
             if why is not None:
                 if states:
                     out.append(Problem(state, "state", why))
                 continue
         label = d / LABEL_FILE
-        if label.is_file() and (why := audit_label(label)) is not None:
+        if label.is_file() and (why := cache.check(label, "label",
+                                                   lambda: audit_label(label))):  # noqa: B023
             out.append(Problem(label, "label", why))
         if drift and (d / DRIFT_FILE).is_file():
             why = audit_file(d / DRIFT_FILE, "netcdf")
@@ -258,7 +309,10 @@ def audit_study(
     from pglsolver.study.schema import has_eq1_lines
 
     base = study_dir(config)
-    out = audit_points(config, grid(config), base / "runs", data=data, states=states)
+    cache = AuditCache(base)
+    out = audit_points(config, grid(config), base / "runs", data=data, states=states,
+                       cache=cache)  # fmt: skip
+    cache.save()
     for name, kind in (("cube.nc", "cube"), ("points.nc", "points")):
         if (base / name).is_file() and (why := audit_file(base / name, kind)):
             out.append(Problem(base / name, kind, why))
@@ -321,6 +375,7 @@ def sync_requests(
 
     out = []
     runs_dir = Path(runs_dir)
+    cache = AuditCache(runs_dir.parent)
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         d = runs_dir / path
         req = d / REQUEST_FILE
@@ -335,17 +390,22 @@ def sync_requests(
             continue
         if not state.is_file():
             continue
-        why = audit_state(state, params_record(params)).reason
+        want = params_record(params)
+        why = cache.check(state, record_key(want),
+                          lambda: audit_state(state, want).reason)  # noqa: B023
         problem = None if why is None else Problem(state, "state", why)
         if problem is None and not resume.solved_path(state, params).exists():
             resume.keep(state, params)  # a run or a not_applicable record (keep checks)
         label = d / LABEL_FILE
-        if problem is None and label.is_file() and (lwhy := audit_label(label)) is not None:
+        if problem is None and label.is_file() and (
+            lwhy := cache.check(label, "label", lambda: audit_label(label))  # noqa: B023
+        ):
             problem = Problem(label, "label", lwhy)  # its point is made again, the solve linked
         if problem is not None:
             out.append(problem)
             stamp = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {problem}"
             _write_request({"params": params, "recheck": stamp}, req, runs_dir)
+    cache.save()
     return out
 
 

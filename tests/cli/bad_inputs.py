@@ -114,6 +114,8 @@ CASES: list[Case] = [
     # --- pgl theory
     Case("theory-omega-huge", "--omega 0:3:1000000000",
          ("theory", "--omega", "0:3:1000000000", "-o", "{tmp}/l.nc"), "--allow-large"),
+    Case("theory-omega-inf", "--omega 0:inf:3 (a range to infinity)",
+         ("theory", "--omega", "0:inf:3", "-o", "{tmp}/l.nc"), "--omega stop=inf"),
     Case("theory-output-missing-dir", "-o into a missing folder",
          ("theory", "--omega", "0:1:3", "-o", "{tmp}/no/l.nc"), "does not exist"),
     Case("theory-interface-nan", "interface at omega = NaN",
