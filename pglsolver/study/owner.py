@@ -43,12 +43,17 @@ def release_claim(study: str | os.PathLike) -> None:
 
 
 def _alive(pid: int) -> bool:
+    """Whether ``pid`` runs (on Linux: and is a Snakemake, not a process that reused it)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
     except PermissionError:
-        return True
+        pass
+    cmdline = Path(f"/proc/{pid}/cmdline")
+    if cmdline.parent.is_dir():
+        with contextlib.suppress(OSError):
+            return b"snakemake" in cmdline.read_bytes()
     return True
 
 

@@ -412,11 +412,14 @@ def sync_requests(
 def _write_request(body: Mapping[str, Any], req: Path, runs_dir: Path) -> None:
     """Write a request file; a study folder that cannot be written is named as such."""
     from pglsolver.errors import OutputPathError
-    from pglsolver.io import write_text_atomic
 
     try:
         req.parent.mkdir(parents=True, exist_ok=True)
-        write_text_atomic(json.dumps(dict(body), sort_keys=True), req)
+        # atomic, without fsync (a thousand of them at planning): a request lost to a crash
+        # reads as none and is written again
+        tmp = req.with_name(f"{req.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(dict(body), sort_keys=True))
+        os.replace(tmp, req)
     except OSError as exc:
         raise OutputPathError(
             "results", str(runs_dir.parent), f"cannot be written ({exc.strerror}): a study "

@@ -91,8 +91,17 @@ def clean_steady(tmp_path_factory) -> Path:
 def broken(clean, tmp_path) -> Path:
     """A private copy of the clean study, to break."""
     dst = tmp_path / "w"
-    shutil.copytree(clean, dst, symlinks=True)
+    subprocess.run(["cp", "-a", str(clean), str(dst)], check=True)  # hard links kept
     return dst
+
+
+def content_ids(paths) -> dict[str, tuple[int, str]]:
+    """(inode, sha256) of each file: unchanged means not solved again (Snakemake sets the
+    mtime of every output of a job that ran, also of a kept solve it linked back)."""
+    import hashlib
+
+    return {str(p): (p.stat().st_ino, hashlib.sha256(p.read_bytes()).hexdigest())
+            for p in paths}  # fmt: skip
 
 
 def test_retry_after_a_changed_setting_solves_again(broken, clean_steady):
@@ -278,7 +287,7 @@ def test_reruns_exactly_as_the_docs_say(broken):
     inserted (batches of 2 shift) solves only its new points."""
     from .conftest import job_counts, stage_jobs
 
-    old = file_ids(_states(broken))
+    old = content_ids(_states(broken))
     threads = {**REC, "resources": {"batch_size": 2, "solve": {"threads": 2}}}
     assert "Nothing to be done" in run_snakemake(
         broken, write_config(broken / "t.yaml", threads), "-n").stdout  # fmt: skip
@@ -290,9 +299,9 @@ def test_reruns_exactly_as_the_docs_say(broken):
         assert "psi_re" not in ds
     more = {**REC, "grid": {**REC["grid"], "gamma": [1.6, 1.8, 2.0, 2.5]}}
     run_snakemake(broken, write_config(broken / "m.yaml", more))
-    now = file_ids(_states(broken))
+    now = content_ids(_states(broken))
     assert {k: now[k] for k in old} == old  # no old point solved again
     assert len(now) == len(old) + 2  # the two new points
     regrouped = {**more, "resources": {"batch_size": 3}}
     run_snakemake(broken, write_config(broken / "r.yaml", regrouped))
-    assert file_ids(_states(broken)) == now  # another batch size: linked back, not solved
+    assert content_ids(_states(broken)) == now  # another batch size: linked back, not solved
