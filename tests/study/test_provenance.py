@@ -171,3 +171,16 @@ def test_sizes_that_exhaust_time_or_memory_are_refused_before_work(extra, expect
         load_config({**base, **extra})
     assert "allow_large: true lifts it" in str(info.value)
     assert load_config({**base, **extra, "allow_large": True})["allow_large"]
+
+
+def test_plot_warns_on_a_cube_of_another_numerics_version(study, tmp_path, caplog):
+    """Issue 25:12: the README says `pgl plot` warns; the figure jobs do."""
+    from pglsolver.cli.job import plot_study
+
+    _, states = study
+    cube = states[0].parents[8] / "cube.nc"
+    with netCDF4.Dataset(cube, "a") as nc:
+        nc.setncattr("numerics_version", "0")
+    with caplog.at_level("WARNING"):
+        plot_study(cube, None, tmp_path / "p.png", dpi=30)
+    assert "made with numerics_version 0" in caplog.text
