@@ -184,3 +184,22 @@ def test_plot_warns_on_a_cube_of_another_numerics_version(study, tmp_path, caplo
     with caplog.at_level("WARNING"):
         plot_study(cube, None, tmp_path / "p.png", dpi=30)
     assert "made with numerics_version 0" in caplog.text
+
+
+def test_refining_a_density_cube_says_what_to_do_instead():
+    """Issue 25:11: a density cube (axes K, epsilon) is not 'not a pglsolver result cube'."""
+    import numpy as np
+    import xarray as xr
+
+    from pglsolver.study.refine import RefineError, refine_points
+
+    dims = ("omega", "epsilon", "b", "K", "init", "seed")
+    shape = (1, 2, 1, 3, 1, 1)
+    coords = {"omega": [3.5], "epsilon": [0.01, 0.02], "b": [2.0], "K": [0.8, 1.2, 1.6],
+              "init": ["noise"], "seed": [1]}  # fmt: skip
+    cube = xr.Dataset({"pattern": (dims, np.zeros(shape, np.int8)),
+                       "status": (dims, np.zeros(shape, np.int8))}, coords=coords,
+                      attrs={"model": "density"})  # fmt: skip
+    with pytest.raises(RefineError, match=r"a density study over \(epsilon, K\) cannot be "
+                                          r"refined.*add values to the config's grid"):
+        refine_points(cube)
