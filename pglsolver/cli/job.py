@@ -137,11 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = stage("solve", "solve one grid point")
     s.add_argument("--params", required=True, help="the RunSpec mapping as JSON")
     s.add_argument("--out", required=True)
-    sb = stage("solve-batch", "solve several points (their request files, else a JSON list of "
-               "RunSpec mappings on stdin)")  # fmt: skip
+    sb = stage("solve-batch", "solve several points (a JSON list of RunSpec mappings on stdin)")
     sb.add_argument("--out", nargs="+", required=True, help="one state file per point")
-    sb.add_argument("--requests", nargs="+", help="one request file per point (.request.json)")
-    sb.add_argument("--threads", type=int, help="FFTW threads of every point (the rule's)")
     for name, help in (("classify", "classify one state file"), ("drift", "drift of one run")):
         p = stage(name, help)
         p.add_argument("state")
@@ -169,13 +166,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.stage == "solve":
             jobs.solve_point(json.loads(args.params), args.out)
         elif args.stage == "solve-batch":
-            if args.requests:
-                runs = [json.loads(Path(r).read_text())["params"] for r in args.requests]
-            else:
-                runs = json.loads(sys.stdin.read())
-            if args.threads is not None:  # not a run parameter: changing it reruns nothing
-                runs = [{**r, "threads": args.threads} for r in runs]
-            jobs.solve_batch(runs, args.out)
+            jobs.solve_batch(json.loads(sys.stdin.read()), args.out)
         elif args.stage == "classify":
             jobs.classify_point(args.state, args.out, json.loads(args.settings))
         elif args.stage == "classify-batch":

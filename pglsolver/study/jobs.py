@@ -150,8 +150,15 @@ def solve_batch(
 
     if len(runs) != len(outs):
         raise ValueError(f"{len(runs)} parameter sets for {len(outs)} outputs")
+    from pglsolver.io import write_text_atomic
+    from pglsolver.study.provenance import RECHECK_FILE, RECHECK_KEY
+
     infos = []
     for params, out in zip(runs, outs, strict=True):
+        params = dict(params)
+        mark = params.pop(RECHECK_KEY, None)  # not a run parameter: the plan's recheck mark
+        if mark is not None:  # kept, so the plan gives the same mark once the point is right
+            write_text_atomic(str(mark), Path(out).with_name(RECHECK_FILE))
         if resume.reuse(out, params):
             infos.append(read_status(out))
             continue

@@ -15,7 +15,8 @@ nothing): unreadable, another kind of file (a label or a cube copied as ``state.
 another ``numerics_version``, a differing setting or coordinate (swapped files), non-finite
 fields. It is what the merge (:func:`check_states`), the batch's reuse of a kept solve
 (:mod:`pglsolver.study.resume`), the workflow's plan (``workflow/rules/common.smk``: a stale
-point is solved again) and ``pgl retry`` (:func:`audit_study`: quarantined, then solved again)
+point is solved again, :func:`plan_rechecks`) and ``pgl retry`` (:func:`audit_study`:
+quarantined, then solved again)
 all call. :func:`unlisted_states` finds state files of points the config does not list;
 :func:`check_version` compares a cube's ``numerics_version`` when it is opened.
 """
@@ -344,87 +345,51 @@ def _theory_mismatch(path: Path, config: Mapping[str, Any]) -> str | None:
     return None
 
 
-#: The request of a point's solve, ``runs/<point>/.request.json``: the input of its solve
-#: job, holding the parameters it solves (:func:`sync_requests`).
-REQUEST_FILE = ".request.json"
+#: A point's recheck mark: the key in its solve's parameters, and the file the solve keeps it
+#: in (``runs/<point>/.recheck``), so that the mark stays the same once the point is right.
+RECHECK_KEY = "_recheck"
+RECHECK_FILE = ".recheck"
 
 
-def request_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
-    """The parameters a point's solve gets (:func:`~pglsolver.study.config.solve_params`)
-    without the FFTW threads (a resource: the solve rule's threads), as JSON reads them."""
-    from pglsolver.study.config import solve_params
-
-    params = {k: v for k, v in solve_params(config, point).items() if k != "threads"}
-    return json.loads(json.dumps(params, sort_keys=True, default=str))
-
-
-def sync_requests(
+def plan_rechecks(
     config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike
-) -> list[Problem]:
-    """Write each point's :data:`REQUEST_FILE` where its parameters changed, and mark the
-    points whose state file does not match them or whose label file is bad; those files.
+) -> tuple[dict[int, str], list[Problem]]:
+    """The recheck marks of ``points`` (by row), and the files found wrong; reads only.
 
-    The request is the input of the point's solve job: Snakemake reruns a job when the
-    content of an input changed since it ran (it compares checksums). A changed setting
-    changes the request; a state file that is wrong for an unchanged request (truncated,
-    foreign, swapped, another numerics_version: :func:`audit_state`) gets a ``recheck`` entry
-    with the reason, which changes it too. A finished state that matches is kept
-    (:func:`pglsolver.study.resume.keep`), so that a rerun of its batch links it back.
+    A point whose state file does not match its record (:func:`audit_state`: truncated,
+    foreign, swapped, another numerics_version) or whose label file is bad gets a new mark
+    (the time and the reason); Snakemake sees its batch's params change and runs it again. A
+    point whose solve kept a mark (:data:`RECHECK_FILE`, written by
+    :func:`pglsolver.study.jobs.solve_batch`) gets that mark again, so its batch's params stay
+    what they were when it ran.
     """
-    from pglsolver.study import resume
-
-    out = []
+    out: dict[int, str] = {}
+    problems = []
     runs_dir = Path(runs_dir)
     cache = AuditCache(runs_dir.parent)
-    for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
+    for i, (path, point) in enumerate(
+        zip(point_paths(points), points.to_dict("records"), strict=True)
+    ):
         d = runs_dir / path
-        req = d / REQUEST_FILE
-        params = request_params(config, point)
-        try:
-            current = json.loads(req.read_text())
-        except (OSError, ValueError):
-            current = None
         state = d / STATE_FILE
-        if not isinstance(current, dict) or current.get("params") != params:
-            _write_request({"params": params}, req, runs_dir)
-            continue
+        with contextlib.suppress(OSError):
+            out[i] = (d / RECHECK_FILE).read_text()
         if not state.is_file():
             continue
-        want = params_record(params)
+        want = point_record(config, point)
         why = cache.check(state, record_key(want),
                           lambda: audit_state(state, want).reason)  # noqa: B023
         problem = None if why is None else Problem(state, "state", why)
-        if problem is None and not resume.solved_path(state, params).exists():
-            resume.keep(state, params)  # a run or a not_applicable record (keep checks)
         label = d / LABEL_FILE
         if problem is None and label.is_file() and (
             lwhy := cache.check(label, "label", lambda: audit_label(label))  # noqa: B023
         ):
             problem = Problem(label, "label", lwhy)  # its point is made again, the solve linked
         if problem is not None:
-            out.append(problem)
-            stamp = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {problem}"
-            _write_request({"params": params, "recheck": stamp}, req, runs_dir)
+            problems.append(problem)
+            out[i] = f"{time.strftime('%Y-%m-%dT%H:%M:%S')} {problem.reason}"
     cache.save()
-    return out
-
-
-def _write_request(body: Mapping[str, Any], req: Path, runs_dir: Path) -> None:
-    """Write a request file; a study folder that cannot be written is named as such."""
-    from pglsolver.errors import OutputPathError
-
-    try:
-        req.parent.mkdir(parents=True, exist_ok=True)
-        # atomic, without fsync (a thousand of them at planning): a request lost to a crash
-        # reads as none and is written again
-        tmp = req.with_name(f"{req.name}.{os.getpid()}.tmp")
-        tmp.write_text(json.dumps(dict(body), sort_keys=True))
-        os.replace(tmp, req)
-    except OSError as exc:
-        raise OutputPathError(
-            "results", str(runs_dir.parent), f"cannot be written ({exc.strerror}): a study "
-            "runs in a writable folder (chmod u+w it, or copy the study elsewhere)",
-        ) from None  # fmt: skip
+    return out, problems
 
 
 def check_version(attrs: Mapping[str, Any], what: str, *, strict: bool = False) -> None:
@@ -521,7 +486,8 @@ def unlisted_states(points: pd.DataFrame, runs_dir: str | os.PathLike) -> list[P
 
 __all__ = [
     "NOT_SETTINGS",
-    "REQUEST_FILE",
+    "RECHECK_FILE",
+    "RECHECK_KEY",
     "Audit",
     "Problem",
     "audit_points",
@@ -532,10 +498,9 @@ __all__ = [
     "differences",
     "file_record",
     "params_record",
+    "plan_rechecks",
     "point_record",
     "record_key",
-    "request_params",
     "spec_record",
-    "sync_requests",
     "unlisted_states",
 ]

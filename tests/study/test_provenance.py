@@ -23,9 +23,9 @@ from pglsolver.study.provenance import (
     NOT_SETTINGS,
     audit_state,
     params_record,
+    plan_rechecks,
     point_record,
     spec_record,
-    sync_requests,
 )
 from tests.cli.conftest import BASE, solved_study  # noqa: F401  (the session fixture)
 
@@ -110,22 +110,25 @@ def test_threads_are_not_a_setting(study):
 
 
 def test_the_plan_marks_a_stale_point_once(study):
-    """A point whose state does not match gets a recheck in its request (Snakemake reruns a
-    job whose input changed); once it matches, the request stays as it is."""
+    """A point whose state does not match gets a recheck mark (its batch's params change, so
+    Snakemake reruns it); once the solve kept the mark, the plan gives the same one."""
+    from pglsolver.study.jobs import solve_batch
+    from pglsolver.study.provenance import RECHECK_FILE, RECHECK_KEY
+
     cfg, states = study
     runs = states[0].parents[7]
     pts = grid(cfg)
-    assert sync_requests(cfg, pts, runs) == []  # requests written
-    reqs = sorted(runs.rglob(".request.json"))
-    first = [r.read_text() for r in reqs]
-    assert sync_requests(cfg, pts, runs) == []
-    assert [r.read_text() for r in reqs] == first  # stable
+    assert plan_rechecks(cfg, pts, runs) == ({}, [])
     with netCDF4.Dataset(states[0], "a") as nc:
         nc.setncattr("numerics_version", "0")
-    stale = sync_requests(cfg, pts, runs)
+    marks, stale = plan_rechecks(cfg, pts, runs)
     assert [p.path for p in stale] == [states[0]]
-    assert "recheck" in json.loads(reqs[0].read_text())
-    assert reqs[1].read_text() == first[1]
+    assert list(marks) == [0]
+    assert "numerics_version 0" in marks[0]
+    runs_ = [run_params(cfg, p) for p in pts.to_dict("records")]
+    solve_batch([{**runs_[0], RECHECK_KEY: marks[0]}, runs_[1]], states)
+    assert states[0].with_name(RECHECK_FILE).read_text() == marks[0]
+    assert plan_rechecks(cfg, pts, runs) == (marks, [])  # the same params: stable
 
 
 def test_fragment_points_are_checked_like_a_config(tmp_path):

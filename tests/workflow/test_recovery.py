@@ -289,8 +289,8 @@ def test_reruns_exactly_as_the_docs_say(broken):
 
     old = content_ids(_states(broken))
     threads = {**REC, "resources": {"batch_size": 2, "solve": {"threads": 2}}}
-    assert "Nothing to be done" in run_snakemake(
-        broken, write_config(broken / "t.yaml", threads), "-n").stdout  # fmt: skip
+    run_snakemake(broken, write_config(broken / "t.yaml", threads))
+    assert content_ids(_states(broken)) == old  # jobs ran, linked their kept solves back
     nofields = write_config(broken / "f.yaml", {**REC, "cube": {"fields": False}})
     proc = run_snakemake(broken, nofields)
     assert stage_jobs(job_counts(proc.stdout), "solve") == 0

@@ -30,7 +30,7 @@ for _i, _batch in enumerate(BATCHES):
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -P -m pglsolver.cli.job classify-batch --settings {params.settings:q}"
+            "python -m pglsolver.cli.job classify-batch --settings {params.settings:q}"
             " --log {log:q} --states {input:q} --out {output:q}"
 
 
@@ -52,4 +52,4 @@ rule drift:
     conda:
         "../envs/pglsolver.yaml"
     shell:
-        "python -P -m pglsolver.cli.job drift {input:q} {output:q} --log {log:q}"
+        "python -m pglsolver.cli.job drift {input:q} {output:q} --log {log:q}"

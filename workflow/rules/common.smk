@@ -9,15 +9,17 @@ import sys
 import pglsolver
 from pglsolver.study.jobs import PLAN_ENV, plan_stamp
 
-# The jobs run `python -P -m pglsolver.cli.job ...`: let that be the interpreter running
+# The jobs run `python -m pglsolver.cli.job ...`: let that be the interpreter running
 # Snakemake (the one with pglsolver installed) even when its environment is not activated,
 # e.g. `.venv/bin/snakemake`. A --use-conda environment still comes first on its jobs' PATH.
-# Every job, shell (`-P`: not the working directory's source tree) and script alike, imports
-# the pglsolver that plans the study (PYTHONPATH), and refuses to run under another one
-# (PGLSOLVER_PLANNED, pglsolver.study.jobs.check_plan).
+# Every job, shell and script alike, imports the pglsolver that plans the study: never a
+# source tree in its working directory (PYTHONSAFEPATH, as `python -P`), that package's
+# folder first (PYTHONPATH); and it refuses to run under another one (PGLSOLVER_PLANNED,
+# pglsolver.study.jobs.check_plan).
 _path = os.environ["PATH"]
 os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _path])
 os.environ[PLAN_ENV] = plan_stamp()
+os.environ["PYTHONSAFEPATH"] = "1"
 if not workflow.deployment_settings.deployment_method:  # no conda env with its own install
     _pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(pglsolver.__file__)))
     os.environ["PYTHONPATH"] = os.pathsep.join(
@@ -30,6 +32,7 @@ else:
 envvars:
     "PATH",
     "PYTHONPATH",
+    "PYTHONSAFEPATH",
     PLAN_ENV,
 
 from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_yaml_mapping
@@ -43,7 +46,7 @@ from pglsolver.study.config import (
 )
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
-from pglsolver.study.provenance import REQUEST_FILE, audit_study, sync_requests, unlisted_states
+from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks, unlisted_states
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 
@@ -75,15 +78,16 @@ if _unlisted and not config["cube"]["drop_points"]:
         f"{_unlisted[0]}): a refinement round's fragment missing from point_files? Add it back, "
         "or set cube: {drop_points: true} to leave them out of the cube"
     )
-# Before any job (pglsolver.study.provenance): each point's request, runs/<point>/.request.json,
-# the input of its solve, holds the parameters it is solved with. It changes when a setting
-# that changes the fields changes, and when the point's state file does not match it (a
-# truncated or foreign file, a point's file swapped with another's, another numerics_version):
-# Snakemake then solves that point again (a batch links its other, matching points back:
-# pglsolver.study.resume). Bad label, cube or theory files are named here; `pgl retry`
-# moves every bad file to quarantine/ with its reason and makes it again.
+# Before any job (pglsolver.study.provenance, reading only): a point whose state file does not
+# match what the config asks (a truncated or foreign file, a point's file swapped with
+# another's, a label or cube copied there, NaN fields, another numerics_version) or whose label
+# file is bad gets a recheck mark in its batch's params, so Snakemake runs the batch again (its
+# matching points are linked back: pglsolver.study.resume); the solve keeps the mark in
+# runs/<point>/.recheck, so it stays the same afterwards. Bad cube or theory files are named
+# here; `pgl retry` moves every bad file to quarantine/ with its reason and makes it again.
+RECHECK = {}
 if workflow.is_main_process:
-    _stale = sync_requests(config, GRID, f"{STUDY}/runs")
+    RECHECK, _stale = plan_rechecks(config, GRID, f"{STUDY}/runs")
     if _stale:
         print(
             f"pglsolver: {len(_stale)} points of {STUDY} have a state or label file that does "
@@ -161,6 +165,19 @@ def previous_state(i):
     """Hysteresis: the state file of the point before point i in its sweep (None: a fresh
     start, and always None outside a hysteresis study)."""
     return study_previous_state(config, RECORDS[i])
+
+
+def batch_runs(batch):
+    """The RunSpec mappings of a batch's points, as JSON (pglsolver.study.config.solve_params:
+    a chained point's init is the previous point's state file), with the recheck mark of a
+    point whose files do not match (RECHECK)."""
+    runs = []
+    for i in batch:
+        run = solve_params(config, RECORDS[i])
+        if i in RECHECK:
+            run[RECHECK_KEY] = RECHECK[i]
+        runs.append(run)
+    return json.dumps(runs, sort_keys=True)
 
 
 # Who holds the study while Snakemake runs (pid, host, command line): `pgl retry` refuses to

@@ -21,7 +21,7 @@ rule hysteresis_plot:
     conda:
         "../envs/pglsolver.yaml"
     shell:
-        "python -P -m pglsolver.cli.job plot-hysteresis {input.cube:q} {output:q}"
+        "python -m pglsolver.cli.job plot-hysteresis {input.cube:q} {output:q}"
         " --theory {input.theory:q} --axis {params.axis} --dpi {params.dpi} --log {log:q}"
 
 
@@ -40,5 +40,5 @@ rule drift_plot:
     conda:
         "../envs/pglsolver.yaml"
     shell:
-        "python -P -m pglsolver.cli.job plot-drift {input:q} {output:q}"
+        "python -m pglsolver.cli.job plot-drift {input:q} {output:q}"
         " --dpi {params.dpi} --log {log:q}"
