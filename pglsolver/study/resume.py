@@ -7,7 +7,7 @@ otherwise solve them all again. Each point a batch finishes is hard-linked as
 ``runs/<point>/.solved.<key>.nc`` (:func:`keep`), ``key`` the hash of the point's provenance
 record (:func:`pglsolver.study.provenance.point_record`: every setting that changes the
 fields, the point's coordinates, ``numerics_version``; not FFTW threads or planning); a rerun
-links that file back as ``state.nc`` (:func:`reuse`: same file, same inode and mtime, nothing
+links that file back as ``state.nc`` (:func:`reuse`: the same file, inode and bytes, nothing
 recomputed) after checking that what the file records is that record (a swapped or stale file
 is never linked back). A link costs no disk space while ``state.nc`` is the same file; the
 kept copy of older settings is removed once the point is solved again. Failure records are
