@@ -206,3 +206,19 @@ def test_refining_a_density_cube_says_what_to_do_instead():
     with pytest.raises(RefineError, match=r"a density study over \(epsilon, K\) cannot be "
                                           r"refined.*add values to the config's grid"):
         refine_points(cube)
+
+
+def test_a_write_that_fails_in_hdf5_names_the_file_and_the_free_space(tmp_path, monkeypatch):
+    """Issue 25:12: a full disk reads as HDF5's 'HDF error' from netCDF4; say what to do."""
+    import xarray as xr
+
+    from pglsolver.errors import OutputPathError
+
+    def full(self, *args, **kwargs):
+        raise RuntimeError("NetCDF: HDF error")
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    with pytest.raises(OutputPathError, match=r"could not be written .*MB free on its disk: "
+                                              r"free space there"):  # fmt: skip
+        write_atomic(xr.Dataset({"a": ("x", [1.0])}), tmp_path / "c.nc")
+    assert list(tmp_path.iterdir()) == []  # no temporary left
