@@ -218,7 +218,7 @@ def test_a_write_that_fails_in_hdf5_names_the_file_and_the_free_space(tmp_path, 
         raise RuntimeError("NetCDF: HDF error")
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
-    with pytest.raises(OutputPathError, match=r"could not be written .*MB free on its disk: "
+    with pytest.raises(OutputPathError, match=r"could not be written .*MB free on its disk\): "
                                               r"free space there"):  # fmt: skip
         write_atomic(xr.Dataset({"a": ("x", [1.0])}), tmp_path / "c.nc")
     assert list(tmp_path.iterdir()) == []  # no temporary left
