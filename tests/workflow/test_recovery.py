@@ -288,9 +288,6 @@ def test_reruns_exactly_as_the_docs_say(broken):
     from .conftest import job_counts, stage_jobs
 
     old = content_ids(_states(broken))
-    threads = {**REC, "resources": {"batch_size": 2, "solve": {"threads": 2}}}
-    run_snakemake(broken, write_config(broken / "t.yaml", threads))
-    assert content_ids(_states(broken)) == old  # jobs ran, linked their kept solves back
     nofields = write_config(broken / "f.yaml", {**REC, "cube": {"fields": False}})
     proc = run_snakemake(broken, nofields)
     assert stage_jobs(job_counts(proc.stdout), "solve") == 0
@@ -305,3 +302,6 @@ def test_reruns_exactly_as_the_docs_say(broken):
     regrouped = {**more, "resources": {"batch_size": 3}}
     run_snakemake(broken, write_config(broken / "r.yaml", regrouped))
     assert content_ids(_states(broken)) == now  # another batch size: linked back, not solved
+    threads = {**regrouped, "resources": {"batch_size": 3, "solve": {"threads": 2}}}
+    run_snakemake(broken, write_config(broken / "t.yaml", threads))
+    assert content_ids(_states(broken)) == now  # the jobs ran and linked their solves back
