@@ -215,6 +215,8 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | No
         try:
             ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
         except RuntimeError as exc:  # the HDF5 library says "HDF error" when the disk is full
+            if "HDF error" not in str(exc):
+                raise
             free = shutil.disk_usage(path.parent).free
             raise OutputPathError(
                 "output", str(path), f"could not be written ({exc}; {free / 1e6:.3g} MB free "
