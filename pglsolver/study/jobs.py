@@ -58,7 +58,8 @@ def check_plan(environ: Mapping[str, str] | None = None) -> None:
     """Refuse to run a job under another pglsolver than the one that planned the study.
 
     ``PGLSOLVER_PLANNED`` (set by ``workflow/rules/common.smk``) names the planner's package
-    folder, version and numerics_version; a job that imported another copy (a source tree
+    folder (``*``: any, a conda environment's own install), version and numerics_version; a
+    job that imported another copy (a source tree
     in the working directory beside an installed package, an install not redone after a
     numerics change) raises :class:`~pglsolver.errors.PglError` naming both. Without the
     variable (a job run by hand) nothing is checked.
@@ -67,8 +68,10 @@ def check_plan(environ: Mapping[str, str] | None = None) -> None:
     if not want:
         return
     have = plan_stamp()
-    if want != have:
-        w, h = want.split("|"), have.split("|")
+    w, h = want.split("|"), have.split("|")
+    if w[0] == "*":  # a conda environment's own install: its version must match, not its folder
+        h[0] = "*"
+    if w != h:
         raise PglError(
             f"this job imported pglsolver {h[1]} (numerics_version {h[2]}) from {h[0]}, but "
             f"the study was planned with pglsolver {w[1]} (numerics_version {w[2]}) from "

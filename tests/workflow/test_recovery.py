@@ -213,6 +213,7 @@ def test_every_job_imports_the_planning_pglsolver(broken, clean):
 
 
 def test_a_job_under_another_pglsolver_fails_loudly(monkeypatch):
+    import pglsolver
     from pglsolver.errors import PglError
     from pglsolver.study.jobs import PLAN_ENV, check_plan, plan_stamp
 
@@ -221,6 +222,9 @@ def test_a_job_under_another_pglsolver_fails_loudly(monkeypatch):
     _, version, _ = plan_stamp().split("|")
     with pytest.raises(PglError, match=r"numerics_version 99\) from /elsewhere"):
         check_plan({PLAN_ENV: f"/elsewhere|{version}|99"})
+    check_plan({PLAN_ENV: f"*|{version}|{pglsolver.NUMERICS_VERSION}"})  # conda: any folder
+    with pytest.raises(PglError, match="numerics_version 99"):
+        check_plan({PLAN_ENV: f"*|{version}|99"})
 
 
 def test_retry_refuses_while_another_snakemake_holds_the_study(broken, clean):

@@ -25,8 +25,9 @@ if not workflow.deployment_settings.deployment_method:  # no conda env with its 
     os.environ["PYTHONPATH"] = os.pathsep.join(
         [_pkg_parent, *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
     )
-else:
+else:  # a conda environment has its own install: the same version, any folder
     os.environ.setdefault("PYTHONPATH", "")
+    os.environ[PLAN_ENV] = "*|" + plan_stamp().split("|", 1)[1]
 
 
 envvars:
