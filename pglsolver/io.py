@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import shutil
 import socket
 import tempfile
 import time
@@ -106,19 +107,52 @@ def history_line(what: str) -> str:
     return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
 
 
+def _yaml_loader() -> type:
+    """A safe YAML loader that refuses a key given twice in one mapping (YAML's last one
+    would silently win)."""
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    def mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node)
+            if key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} given twice (lines {seen[key]} and "
+                    f"{key_node.start_mark.line + 1})", key_node.start_mark,
+                )  # fmt: skip
+            seen[key] = key_node.start_mark.line + 1
+        return loader.construct_mapping(node)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    return Loader
+
+
+def _yaml_error(exc: Exception) -> str:
+    """A YAML error on one line: what, and where (line and column)."""
+    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    return f"{problem}{where}"
+
+
 def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
-    """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file."""
+    """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file
+    (invalid YAML and a key given twice in one line)."""
     import yaml
 
     from pglsolver.errors import ParameterError
 
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml.load(path.read_text(), Loader=_yaml_loader())
     except OSError as exc:
         raise ParameterError(field, str(path), f"cannot be read ({exc.strerror})") from None
     except yaml.YAMLError as exc:
-        raise ParameterError(field, str(path), f"is not valid YAML ({exc})") from None
+        raise ParameterError(field, str(path), f"is not valid YAML: {_yaml_error(exc)}") from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -180,7 +214,16 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | No
     for name, e in (encoding or {}).items():
         enc[name] = {**enc.get(name, {}), **e}
     with _replacing(path) as tmp:
-        ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
+        try:
+            ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
+        except RuntimeError as exc:  # the HDF5 library says "HDF error" when the disk is full
+            if "HDF error" not in str(exc):
+                raise
+            free = shutil.disk_usage(path.parent).free
+            raise OutputPathError(
+                "output", str(path), f"could not be written ({exc}; {free / 1e6:.3g} MB free "
+                "on its disk): free space there (or choose another folder) and run it again",
+            ) from None  # fmt: skip
     return path
 
 
@@ -189,6 +232,17 @@ def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
     path = Path(path)
     with _replacing(path) as tmp:
         Path(tmp).write_text(text)
+    return path
+
+
+def savefig_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Path:
+    """``fig.savefig(path, **kwargs)`` atomically (as :func:`write_atomic`): a kill while a
+    large figure is written leaves the previous picture or none, never a truncated one. The
+    format comes from the suffix of ``path`` (unless ``format`` is given)."""
+    path = Path(path)
+    kwargs.setdefault("format", path.suffix.lstrip(".") or None)
+    with _replacing(path) as tmp:
+        fig.savefig(tmp, **kwargs)
     return path
 
 
@@ -312,8 +366,11 @@ FILE_KINDS: dict[str, str] = {
 }
 
 
-def file_kind(path: str | os.PathLike) -> str:
-    """The kind of a netCDF file (a key of :data:`FILE_KINDS`) from its header alone.
+def read_header(
+    path: str | os.PathLike, data: tuple[str, ...] = ()
+) -> tuple[str, dict[str, Any], dict[str, np.ndarray]]:
+    """(kind, global attributes, the variables named in ``data`` that exist) of a netCDF
+    file, opened once; the kind is a key of :data:`FILE_KINDS`, told from the header alone.
 
     Raises :class:`RunFileError` when ``path`` is missing, a directory, unreadable or not
     netCDF (a corrupt or truncated file).
@@ -328,21 +385,34 @@ def file_kind(path: str | os.PathLike) -> str:
     try:
         with netCDF4.Dataset(path, "r") as nc:
             dims, names = set(nc.dimensions), set(nc.variables)
-            attrs = set(nc.ncattrs())
-            status = nc.getncattr("status") if "status" in attrs else None
-    except (OSError, RuntimeError, ValueError) as exc:
+            attrs = {k: nc.getncattr(k) for k in nc.ncattrs()}
+            arrays = {}
+            for name in data:
+                if name in names:
+                    nc[name].set_auto_mask(False)
+                    arrays[name] = np.asarray(nc[name][...])
+    except (OSError, RuntimeError, ValueError, IndexError) as exc:
         raise RunFileError(f"{path}: not a readable netCDF file ({exc})") from None
+    status = attrs.get("status")
     if {"pattern", "status"} <= names:
-        return "points" if "point" in dims else "cube"
-    if "pattern" in names:
-        return "label"
-    if "gamma" in names and "line" in dims:
-        return "theory"
-    if status in RECORD_STATUSES and "psi_re" not in names:
-        return "failure"
-    if {"psi_re", "psi_im"} <= names:
-        return "run" if "spec_json" in attrs or "numerics_version" in attrs else "psi"
-    return "netcdf"
+        kind = "points" if "point" in dims else "cube"
+    elif "pattern" in names:
+        kind = "label"
+    elif "gamma" in names and "line" in dims:
+        kind = "theory"
+    elif status in RECORD_STATUSES and "psi_re" not in names:
+        kind = "failure"
+    elif {"psi_re", "psi_im"} <= names:
+        kind = "run" if "spec_json" in attrs or "numerics_version" in attrs else "psi"
+    else:
+        kind = "netcdf"
+    return kind, attrs, arrays
+
+
+def file_kind(path: str | os.PathLike) -> str:
+    """The kind of a netCDF file (a key of :data:`FILE_KINDS`) from its header alone
+    (:func:`read_header`)."""
+    return read_header(path)[0]
 
 
 def expect_kind(path: str | os.PathLike, field: str, *kinds: str) -> str:

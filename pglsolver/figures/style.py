@@ -324,8 +324,11 @@ def save(
     meta: Mapping[str, str] | None = None,
 ) -> None:
     """Save ``fig`` to ``out`` (one path or several; format from each suffix) and close it; a
-    PNG carries ``meta`` (:func:`provenance`) as text chunks."""
+    PNG carries ``meta`` (:func:`provenance`) as text chunks. Each file is written atomically:
+    a kill mid-write leaves the old picture."""
+    from pglsolver.io import savefig_atomic
+
     for p in [out] if isinstance(out, (str, os.PathLike)) else out:
         png = str(p).lower().endswith(".png")
-        fig.savefig(p, dpi=dpi, metadata=dict(meta) if meta and png else None)
+        savefig_atomic(fig, p, dpi=dpi, metadata=dict(meta) if meta and png else None)
     plt.close(fig)

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from pglsolver import __version__
+from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver._lazy import lazy_import
 from pglsolver.analysis.patterns import flag_attrs, pattern_code
 from pglsolver.errors import InapplicableStart, PglError
@@ -44,6 +44,43 @@ xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 log = logging.getLogger(__name__)
 
+#: The environment variable through which a study's plan (the Snakemake process) names the
+#: pglsolver its jobs must import: ``<package folder>|<version>|<numerics_version>``.
+PLAN_ENV = "PGLSOLVER_PLANNED"
+
+
+def plan_stamp() -> str:
+    """The :data:`PLAN_ENV` value of this pglsolver (what a job compares with its own)."""
+    import pglsolver
+
+    return f"{Path(pglsolver.__file__).resolve().parent}|{__version__}|{NUMERICS_VERSION}"
+
+
+def check_plan(environ: Mapping[str, str] | None = None) -> None:
+    """Refuse to run a job under another pglsolver than the one that planned the study.
+
+    ``PGLSOLVER_PLANNED`` (set by ``workflow/rules/common.smk``) names the planner's package
+    folder (``*``: any, a conda environment's own install), version and numerics_version; a
+    job that imported another copy (a source tree
+    in the working directory beside an installed package, an install not redone after a
+    numerics change) raises :class:`~pglsolver.errors.PglError` naming both. Without the
+    variable (a job run by hand) nothing is checked.
+    """
+    want = (os.environ if environ is None else environ).get(PLAN_ENV)
+    if not want:
+        return
+    have = plan_stamp()
+    w, h = want.split("|"), have.split("|")
+    if w[0] == "*":  # a conda environment's own install: its version must match, not its folder
+        h[0] = "*"
+    if w != h:
+        raise PglError(
+            f"this job imported pglsolver {h[1]} (numerics_version {h[2]}) from {h[0]}, but "
+            f"the study was planned with pglsolver {w[1]} (numerics_version {w[2]}) from "
+            f"{w[0]}: run Snakemake with the interpreter of the pglsolver you mean, or "
+            "reinstall it (pip install -e .) so that both are the same"
+        )
+
 
 def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, Any]:
     """Solve one grid point (the flat :class:`~pglsolver.numerics.params.RunSpec` mapping).
@@ -62,6 +99,7 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     remove_stale_temporaries(out)
     t0 = time.perf_counter()
     try:
+        _check_chained_start(params)
         spec = RunSpec.from_dict(params)
         trackers = []
         if spec.numerics.label_every is not None:
@@ -86,28 +124,52 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
             "failure_reason": str(err)}  # fmt: skip
 
 
+def _check_chained_start(params: Mapping[str, Any]) -> None:
+    """A sweep point continued from its predecessor's file: when that point was not
+    applicable (its start does not exist, s ≤ 1), neither is this one
+    (:class:`~pglsolver.errors.InapplicableStart`: recorded ``not_applicable``, never
+    ``failed`` and retried)."""
+    init = params.get("init")
+    if not isinstance(init, str) or not init.endswith(".nc") or not Path(init).is_file():
+        return
+    try:
+        st = read_status(init)
+    except (OSError, ValueError):
+        return  # the solve says what is wrong with it
+    if st["status"] == "not_applicable":
+        raise InapplicableStart(
+            "init", init, f"continues a point whose start does not exist ({st['failure_reason']})"
+        )
+
+
 def solve_batch(
     runs: Sequence[Mapping[str, Any]], outs: Sequence[str | os.PathLike]
 ) -> list[dict[str, Any]]:
     """:func:`solve_point` for each (params, out) pair in one process (imports made once).
 
-    Each point is written as soon as it is solved; a rerun of an interrupted batch links the
-    points it had finished back instead of solving them again (:mod:`pglsolver.study.resume`).
+    Each point is written as soon as it is solved and kept; a rerun of the batch (interrupted,
+    grown, or with a stale point) links the points whose kept solve matches their parameters
+    back instead of solving them again (:mod:`pglsolver.study.resume`).
     """
     from pglsolver.study import resume
 
     if len(runs) != len(outs):
         raise ValueError(f"{len(runs)} parameter sets for {len(outs)} outputs")
+    from pglsolver.io import write_text_atomic
+    from pglsolver.study.provenance import RECHECK_FILE, RECHECK_KEY
+
     infos = []
     for params, out in zip(runs, outs, strict=True):
+        params = dict(params)
+        mark = params.pop(RECHECK_KEY, None)  # not a run parameter: the plan's recheck mark
+        if mark is not None:  # kept, so the plan gives the same mark once the point is right
+            write_text_atomic(str(mark), Path(out).with_name(RECHECK_FILE))
         if resume.reuse(out, params):
             infos.append(read_status(out))
             continue
         log.info("batch: solving %s", out)
         infos.append(solve_point(params, out))
         resume.keep(out, params)
-    for params, out in zip(runs, outs, strict=True):
-        resume.release(out, params)
     return infos
 
 

@@ -7,17 +7,36 @@ import os
 import sys
 
 import pglsolver
+from pglsolver.study.jobs import PLAN_ENV, plan_stamp
 
 # The jobs run `python -m pglsolver.cli.job ...`: let that be the interpreter running
 # Snakemake (the one with pglsolver installed) even when its environment is not activated,
 # e.g. `.venv/bin/snakemake`. A --use-conda environment still comes first on its jobs' PATH.
-envvars:
-    "PATH",
-
-
+# Every job, shell and script alike, imports the pglsolver that plans the study: never a
+# source tree in its working directory (PYTHONSAFEPATH, as `python -P`), that package's
+# folder first (PYTHONPATH); and it refuses to run under another one (PGLSOLVER_PLANNED,
+# pglsolver.study.jobs.check_plan).
 _path = os.environ["PATH"]
 os.environ["PATH"] = os.pathsep.join([os.path.dirname(sys.executable), _path])
-from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE
+os.environ[PLAN_ENV] = plan_stamp()
+os.environ["PYTHONSAFEPATH"] = "1"
+if not workflow.deployment_settings.deployment_method:  # no conda env with its own install
+    _pkg_parent = os.path.dirname(os.path.dirname(os.path.abspath(pglsolver.__file__)))
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        [_pkg_parent, *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    )
+else:  # a conda environment has its own install: the same version, any folder
+    os.environ.setdefault("PYTHONPATH", "")
+    os.environ[PLAN_ENV] = "*|" + plan_stamp().split("|", 1)[1]
+
+
+envvars:
+    "PATH",
+    "PYTHONPATH",
+    "PYTHONSAFEPATH",
+    PLAN_ENV,
+
+from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_yaml_mapping
 from pglsolver.study.config import (
     axis_values,
     grid,
@@ -28,7 +47,7 @@ from pglsolver.study.config import (
 )
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
-from pglsolver.study.provenance import unlisted_states
+from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks, unlisted_states
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 
@@ -42,6 +61,8 @@ _raw = (
     if workflow.config_settings.configfiles
     else dict(config)
 )
+for _f in workflow.config_settings.configfiles:  # as pgl reads them: a key given twice stops
+    read_yaml_mapping(_f, "configfile")
 config.clear()
 config.update(load_config(_raw))
 
@@ -58,6 +79,29 @@ if _unlisted and not config["cube"]["drop_points"]:
         f"{_unlisted[0]}): a refinement round's fragment missing from point_files? Add it back, "
         "or set cube: {drop_points: true} to leave them out of the cube"
     )
+# Before any job (pglsolver.study.provenance, reading only): a point whose state file does not
+# match what the config asks (a truncated or foreign file, a point's file swapped with
+# another's, a label or cube copied there, NaN fields, another numerics_version) or whose label
+# file is bad gets a recheck mark in its batch's params, so Snakemake runs the batch again (its
+# matching points are linked back: pglsolver.study.resume); the solve keeps the mark in
+# runs/<point>/.recheck, so it stays the same afterwards. Bad cube or theory files are named
+# here; `pgl retry` moves every bad file to quarantine/ with its reason and makes it again.
+RECHECK = {}
+if workflow.is_main_process:
+    RECHECK, _stale = plan_rechecks(config, GRID, f"{STUDY}/runs")
+    if _stale:
+        print(
+            f"pglsolver: {len(_stale)} points of {STUDY} have a state or label file that does "
+            f"not match the config; they are made again (e.g. {_stale[0]})",
+            file=sys.stderr,
+        )
+    _bad = audit_study(config, states=False)
+    if _bad:
+        print(
+            f"pglsolver: {len(_bad)} files of {STUDY} are bad (e.g. {_bad[0]}); "
+            "`pgl retry <config>` moves them to quarantine/ and makes them again",
+            file=sys.stderr,
+        )
 PARAMSPACE = paramspace(GRID)
 POINT = PARAMSPACE.wildcard_pattern
 RUN = f"{STUDY}/runs/{POINT}"
@@ -126,8 +170,32 @@ def previous_state(i):
 
 def batch_runs(batch):
     """The RunSpec mappings of a batch's points, as JSON (pglsolver.study.config.solve_params:
-    a chained point's init is the previous point's state file)."""
-    return json.dumps([solve_params(config, RECORDS[i]) for i in batch], sort_keys=True)
+    a chained point's init is the previous point's state file), with the recheck mark of a
+    point whose files do not match (RECHECK)."""
+    runs = []
+    for i in batch:
+        run = solve_params(config, RECORDS[i])
+        if i in RECHECK:
+            run[RECHECK_KEY] = RECHECK[i]
+        runs.append(run)
+    return json.dumps(runs, sort_keys=True)
+
+
+# Who holds the study while Snakemake runs (pid, host, command line): `pgl retry` refuses to
+# unlock a study whose holder is alive (pglsolver.study.owner).
+from pglsolver.study.owner import claim, release_claim
+
+
+onstart:
+    claim(STUDY)
+
+
+onsuccess:
+    release_claim(STUDY)
+
+
+onerror:
+    release_claim(STUDY)
 
 
 def solve_resources(points=1):

@@ -5,9 +5,12 @@
 # state.nc, so it is marked failed in the cube and the other points go on. The batch's run
 # parameters are its params (a change reruns that batch) and reach the job on stdin (no limit
 # on the command line's length); numerics_version: a bump of pglsolver's numerics reruns every
-# solve, and nothing else does. In a hysteresis study the input is the previous point's
-# state.nc, the run's init (chained jobs). (shell: rather than script: spares each of these
-# many small jobs the import of Snakemake.)
+# solve. A point whose state file does not match its parameters gets a recheck mark in them
+# (common.smk), so its batch runs again. Whatever makes a batch run again (a new point in it,
+# another batch size or threads, a stale point), its points whose kept solve matches are
+# linked back, not solved (pglsolver.study.resume). In a hysteresis study the input is the
+# previous point's state.nc, the run's init (chained jobs). (shell: rather than script: spares
+# each of these many small jobs the import of Snakemake.)
 for _i, _batch in enumerate(BATCHES):
     _states = batch_files(_batch, STATE_FILE)
 
