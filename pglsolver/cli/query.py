@@ -8,6 +8,7 @@ import sys
 from collections.abc import Mapping
 from typing import Any
 
+from pglsolver.errors import QueryError
 from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.points import ALL_AXES, SWEEP, SWEEPS
 
@@ -124,6 +125,25 @@ def run_command(config: Mapping[str, Any], point: Mapping[str, Any], out: str = 
     return shlex.join([*words, "-o", out])
 
 
+def _recorded_config(cube: str, text: str | None) -> dict[str, Any]:
+    """The study config a cube records in its ``study_config`` attribute, as a mapping; a cube
+    without one, or with one that is not a YAML mapping, raises :class:`QueryError` saying so."""
+    import yaml
+
+    fix = "re-make the cube with `snakemake` (or `pgl merge`) from the study's config"
+    if not text:
+        raise QueryError(f"{cube} records no study_config: --as-command needs it; {fix}")
+    try:
+        raw = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        where = getattr(exc, "problem_mark", None)
+        at = f" (line {where.line + 1})" if where is not None else ""
+        raise QueryError(f"{cube}: its study_config is not valid YAML{at}; {fix}") from None
+    if not isinstance(raw, dict):
+        raise QueryError(f"{cube}: its study_config is not a mapping of settings; {fix}")
+    return raw
+
+
 def run(args: argparse.Namespace) -> int:
     """Print the matching points; exit code 1 (and a line on stderr) when none match."""
     from pglsolver.study.cube import cube_axes, open_cube
@@ -136,11 +156,9 @@ def run(args: argparse.Namespace) -> int:
         axes = cube_axes(ds)
     df["run_file"] = run_files(df, args.cube, axes)
     if args.as_command and len(df):
-        import yaml
-
         from pglsolver.study.config import load_config
 
-        cfg = load_config(yaml.safe_load(study_config))
+        cfg = load_config(_recorded_config(args.cube, study_config))
         for _, row in df.iterrows():
             point = {a: row[a] for a in (*ALL_AXES, SWEEP) if a in row.index}  # K: its zeta
             print(run_command(cfg, point))

@@ -18,6 +18,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
+from pglsolver.figures.style import provenance, save
+
 __all__ = ["branch_figure", "omega_figure", "profiles_figure", "stability_runs", "sup_osc_figure"]
 
 
@@ -83,8 +85,7 @@ def branch_figure(ds: xr.Dataset, path: str | os.PathLike, zoom: float = 0.02) -
     axes[2].legend(fontsize=8, loc="upper right")
     fig.suptitle(f"super-oscillon branch, $\\omega$ = {ds.attrs['omega']:g}, "
                  f"b = {ds.attrs['b']:g} (domain R = {ds.attrs['radius']:g})")  # fmt: skip
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save(fig, path, 90, provenance())
 
 
 def _fold_name(ds: xr.Dataset, j: int) -> str:
@@ -113,8 +114,7 @@ def profiles_figure(ds: xr.Dataset, path: str | os.PathLike, rmax: float = 25.0)
         ax.set_xlabel("r")
     axes[0, 0].legend(fontsize=8)
     fig.suptitle(f"profiles at the folds, $\\omega$ = {ds.attrs['omega']:g}, b = {ds.attrs['b']:g}")
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save(fig, path, 90, provenance())
 
 
 def omega_figure(
@@ -156,8 +156,7 @@ def omega_figure(
     bx.set_ylabel(r"$\gamma - \gamma_7(\omega)$ (symlog, linear within $10^{-5}$)")
     bx.legend(fontsize=8)
     bx.set_title("folds against line 7", fontsize=10)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save(fig, path, 90, provenance())
 
 
 def sup_osc_figure(states, modes, path: str | os.PathLike, rmax: float = 20.0) -> None:
@@ -186,5 +185,4 @@ def sup_osc_figure(states, modes, path: str | os.PathLike, rmax: float = 20.0) -
     axes[1, 0].legend(fontsize=8)
     fig.suptitle(f"stable super-oscillons, $\\omega$ = {states[0].omega:g}, "
                  f"b = {states[0].b:g} (Fig. sup_osc)")  # fmt: skip
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    save(fig, path, 90, provenance())

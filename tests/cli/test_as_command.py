@@ -8,6 +8,7 @@ import shlex
 from pathlib import Path
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from pglsolver.cli import main
@@ -56,3 +57,25 @@ def test_study_defaults_are_the_run_defaults():
     assert cfg["grid"]["seed"] == [InitSpec.seed]
     assert cfg["grid"]["init"] == [InitSpec.kind]
     assert cfg["numerics"]["steady_tol"] is Numerics.steady_tol
+
+
+@pytest.mark.parametrize(
+    ("study_config", "says"),
+    [(None, "records no study_config"), ("a: [1", "not valid YAML"), ("- 1\n- 2", "not a mapping")],
+)
+def test_as_command_without_a_readable_study_config(solved_study, tmp_path, capsys,
+                                                    study_config, says):
+    """A cube whose study_config is missing or broken: one line naming the cube, exit 2."""
+    cube = tmp_path / "cube.nc"
+    with xr.open_dataset(solved_study / "results/clitiny/cube.nc") as ds:
+        copy = ds.load()
+    if study_config is None:
+        del copy.attrs["study_config"]
+    else:
+        copy.attrs["study_config"] = study_config
+    copy.to_netcdf(cube)
+    assert _run_in(solved_study, ["query", str(cube), "--gamma", "2.5", "--as-command"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert says in err[0]
+    assert str(cube) in err[0]

@@ -16,7 +16,7 @@ from pglsolver.errors import ParameterError
 from pglsolver.io import STATE_FILE
 from pglsolver.study.config import grid, load_config, run_params
 from pglsolver.study.points import point_paths
-from pglsolver.study.provenance import check_states, expected_settings
+from pglsolver.study.provenance import check_states, point_record
 from tests.cli.conftest import build_study
 
 #: 1 × 2 (omega, gamma), N = 16, t = 1, in float32 with the numpy kernels forced
@@ -79,7 +79,7 @@ def test_precision_identifies_the_solve(study):
     """The float32 state files match their own config, and are stale for a float64 one."""
     loaded = _load(TINY, study)
     pts = grid(loaded)
-    assert expected_settings(loaded, pts.to_dict("records")[0])["precision"] == "float32"
+    assert point_record(loaded, pts.to_dict("records")[0])["precision"] == "float32"
     runs = study / "results/f32tiny/runs"
     assert check_states(loaded, pts, runs)["precision"] == "float32"
     cfg = copy.deepcopy(TINY)
