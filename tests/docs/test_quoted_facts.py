@@ -207,8 +207,8 @@ def test_study_times_agree_wherever_quoted() -> None:
         assert f"{measured} on" in text(doc), doc
         assert "about 13 minutes" not in text(doc)
     readme = text("README.md")
-    quick = re.search(r"The study alone took (\d+)–(\d+) s on 2 cores", readme).groups()
-    assert f"The default study takes {quick[0]}–{quick[1]} s on 2 cores" in readme
+    quick = re.search(r"The study alone took (\d+(?:–\d+)?) s on 2 cores", readme).group(1)
+    assert f"The default study takes {quick} s on 2 cores" in readme
 
 
 def test_quoted_test_count_is_the_collected_count() -> None:
