@@ -178,3 +178,22 @@ def test_block_operator_compiled_equals_chunked(rng, dtype):
             op.apply(x.copy() if kw else out, out, tmp, **kw)
             outs.append(out)
         assert np.array_equal(*outs), kw
+
+
+def test_auto_compiles_only_meshes_where_it_pays(monkeypatch):
+    """``auto`` takes numba from AUTO_MIN_POINTS points up (numba installed), numpy below;
+    an explicit request and the environment variable win over the mesh size."""
+    monkeypatch.delenv(kernels.ENV, raising=False)
+    big, small = kernels.AUTO_MIN_POINTS, kernels.AUTO_MIN_POINTS - 1
+    assert kernels.resolve("auto", small) == "numpy"
+    assert kernels.resolve("auto", big) == ("numba" if kernels.available() else "numpy")
+    assert kernels.resolve("auto") == ("numba" if kernels.available() else "numpy")
+    if kernels.available():
+        assert kernels.resolve("numba", 16) == "numba"
+        monkeypatch.setenv(kernels.ENV, "numba")
+        assert kernels.resolve("auto", 16) == "numba"
+    spec = _spec("sh")  # a small mesh: auto runs the numpy reference
+    monkeypatch.delenv(kernels.ENV, raising=False)
+    _, st = _step(spec, "split", "float64", "auto")
+    assert np.prod(Grid(spec.domain).shape) < big
+    assert st.kern is None

@@ -11,7 +11,9 @@ products and ETDRK4's stage combinations) has two implementations with the same 
   operand once. They agree with the reference to round-off (tests/numerics/test_kernels.py).
 
 ``Numerics.kernels`` (``pgl run --kernels``, a study's ``numerics.kernels``) picks one: ``auto``
-(the default) takes numba where it is importable, unless the environment variable
+(the default) takes numba where it is importable and the mesh has at least
+:data:`AUTO_MIN_POINTS` points (on smaller meshes a step costs about the same either way and
+loading numba, ~0.8 s a process, would not pay), unless the environment variable
 ``PGLSOLVER_KERNELS`` says ``numpy`` (or ``numba``); ``numpy`` and ``numba`` force one. numba
 is imported only when the compiled path is used, and its machine code is cached on disk
 (:func:`cache_dir`): only the first run on a machine compiles.
@@ -35,6 +37,10 @@ log = logging.getLogger(__name__)
 KERNELS = ("auto", "numpy", "numba")
 #: environment variable that decides what ``auto`` means (``numpy`` forces the reference path)
 ENV = "PGLSOLVER_KERNELS"
+#: ``auto`` compiles only meshes of at least this many points (N = 128 in 2-D): below, the
+#: numpy passes work in cache and the compiled ones save less per step than numba's load
+#: costs a process (benchmarks/bench_solver.py, README "Speed")
+AUTO_MIN_POINTS = 128 * 128
 
 
 def available() -> bool:
@@ -45,10 +51,11 @@ def available() -> bool:
         return False
 
 
-def resolve(requested: str = "auto") -> str:
-    """The implementation that runs for ``requested`` (one of :data:`KERNELS`): ``numpy`` or
-    ``numba``. ``auto`` reads :data:`ENV` (unset or ``auto``: numba where installed); asking for
-    ``numba`` where it is not installed raises :class:`ParameterError` naming ``kernels``."""
+def resolve(requested: str = "auto", points: int | None = None) -> str:
+    """The implementation that runs for ``requested`` (one of :data:`KERNELS`) on a mesh of
+    ``points`` grid points (None: any): ``numpy`` or ``numba``. ``auto`` reads :data:`ENV`
+    (unset or ``auto``: numba where installed and ``points`` ≥ :data:`AUTO_MIN_POINTS`); asking
+    for ``numba`` where it is not installed raises :class:`ParameterError` naming ``kernels``."""
     if requested not in KERNELS:
         raise ParameterError("kernels", requested, f"must be one of {', '.join(KERNELS)}")
     choice = requested
@@ -57,7 +64,8 @@ def resolve(requested: str = "auto") -> str:
         if choice not in KERNELS:
             raise ParameterError(ENV, choice, f"must be one of {', '.join(KERNELS)}")
     if choice == "auto":
-        return "numba" if available() else "numpy"
+        small = points is not None and points < AUTO_MIN_POINTS
+        return "numba" if available() and not small else "numpy"
     if choice == "numba" and not available():
         raise ParameterError(
             "kernels", requested, "asks for numba, which is not installed (pip install numba)"
@@ -107,12 +115,13 @@ def compiled() -> ModuleType:
     return _COMPILED
 
 
-def load(requested: str = "auto") -> ModuleType | None:
-    """The compiled kernels when ``requested`` resolves to numba (:func:`resolve`), else None
+def load(requested: str = "auto", points: int | None = None) -> ModuleType | None:
+    """The compiled kernels when ``requested`` resolves to numba on a mesh of ``points``
+    (:func:`resolve`), else None
     (the numpy reference). A numba that is installed but fails to import (a broken install, a
     numpy it does not support) falls back to numpy under ``auto`` with a warning, and raises
     :class:`ParameterError` naming ``kernels`` when numba was asked for."""
-    if resolve(requested) == "numpy":
+    if resolve(requested, points) == "numpy":
         return None
     try:
         return compiled()

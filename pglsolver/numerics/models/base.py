@@ -49,7 +49,7 @@ class Model:
         #: real dtype of the fields (float64 or float32); spectra are the matching complex
         self.dtype = np.dtype(precision)
         #: the compiled kernels, or None: the numpy reference (:func:`kernels.load`)
-        self.kern = load_kernels(kernels)
+        self.kern = load_kernels(kernels, int(np.prod(grid.shape)))
         self._ffts: dict[int, RealFFT2] = {}
 
     @property
