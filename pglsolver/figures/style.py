@@ -212,6 +212,11 @@ def mark_cells(
     return marks
 
 
+#: the band between the onset line and a grid's first value (drawn, not computed)
+BELOW_GRID_COLOR = "0.6"
+BELOW_GRID_LABEL = "below the grid: not computed"
+
+
 def mark_handles(marks: set[str]) -> list[Any]:
     """Legend entries of the marks of :func:`mark_cells` (in a fixed order)."""
     out: list[Any] = []
@@ -226,6 +231,8 @@ def mark_handles(marks: set[str]) -> list[Any]:
         out.append(plt.Line2D([], [], color="k", marker="x", ls="", label="failed solve"))
     if "not_applicable" in marks:
         out.append(Patch(fc=NOT_APPLICABLE_COLOR, ec="0.5", label=NOT_APPLICABLE_LABEL))
+    if "below_grid" in marks:
+        out.append(Patch(fc="w", ec=BELOW_GRID_COLOR, hatch="..", label=BELOW_GRID_LABEL))
     return out
 
 
@@ -278,9 +285,11 @@ def line_handle(k: int, label: str) -> plt.Line2D:
     return plt.Line2D([], [], color=LINE_COLORS[k], ls=LINE_STYLES[k], lw=1.4, label=label)
 
 
-def line_number_bbox(color: str) -> dict[str, Any]:
-    """The circled box around a theory line's number."""
-    return {"boxstyle": "circle,pad=0.12", "fc": "w", "ec": color, "lw": 0.6}
+def line_number_bbox(color: str, round: bool = False) -> dict[str, Any]:
+    """The circled box around a theory line's number (``round``: a rounded box, for a label
+    shared by several lines)."""
+    style = "round,pad=0.15" if round else "circle,pad=0.12"
+    return {"boxstyle": style, "fc": "w", "ec": color, "lw": 0.6}
 
 
 #: The PNG text keys of :func:`provenance` (tests/docs check committed pictures against them).
@@ -288,14 +297,18 @@ PROVENANCE_KEYS = ("Software", "numerics_version", "classifier_version", "study"
 
 
 def config_hash(config: Mapping[str, Any] | None) -> str:
-    """First 12 hex digits of the SHA-256 of a validated study config (keys sorted), "none"
-    for no config: the same config file gives the same hash on every machine."""
+    """First 12 hex digits of the SHA-256 of a validated study config's settings that differ
+    from the schema's defaults (:func:`~pglsolver.study.schema.non_default`, keys sorted),
+    "none" for no config: the same config file gives the same hash on every machine, and a
+    key added to the schema with a default does not change it."""
     import hashlib
     import json
 
+    from pglsolver.study.schema import non_default
+
     if not config:
         return "none"
-    text = json.dumps(config, sort_keys=True, default=str, separators=(",", ":"))
+    text = json.dumps(non_default(config), sort_keys=True, default=str, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 

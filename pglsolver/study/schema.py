@@ -213,3 +213,26 @@ def validate_schema(cfg: dict[str, Any]) -> dict[str, Any]:
             raise _schema_error(cause) from None
         raise
     return cfg
+
+
+def non_default(cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The settings of a validated config that differ from the schema's defaults (nested
+    sections kept only where something in them differs). A key added to the schema later,
+    with a default, leaves this unchanged for every existing config."""
+
+    def strip(value: Any, node: Mapping[str, Any]) -> Any:
+        props = node.get("properties")
+        if not isinstance(value, Mapping) or not props:
+            return value
+        out = {}
+        for key, v in value.items():
+            sub = props.get(key, {})
+            if "default" in sub and v == sub["default"]:
+                continue
+            v = strip(v, sub)
+            if isinstance(v, Mapping) and not v and key in props:
+                continue
+            out[key] = v
+        return out
+
+    return strip(cfg, schema())

@@ -15,6 +15,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 from PIL import Image
 
 from pglsolver import NUMERICS_VERSION
@@ -88,6 +89,21 @@ def test_config_hash_is_the_hash_of_the_validated_config() -> None:
     other = {**cfg, "numerics": {**cfg["numerics"], "dt": cfg["numerics"]["dt"] / 2}}
     assert config_hash(other) != config_hash(cfg)
     assert config_hash(None) == "none"
+
+
+def test_config_hash_ignores_settings_left_at_their_defaults() -> None:
+    """A key the schema gains later, with a default, must not invalidate the stamps of
+    pictures made before: a setting written out at its default hashes as one left out."""
+    from pglsolver.study.schema import non_default
+
+    raw = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    cfg = load_config(str(ROOT / "config" / "config.yaml"))
+    spelled = load_config({**raw, "numerics": {**raw.get("numerics", {}), "precision": "float64"}})
+    assert config_hash(spelled) == config_hash(cfg)
+    assert "precision" not in non_default(cfg).get("numerics", {})
+    single = load_config({**raw, "numerics": {**raw.get("numerics", {}), "precision": "float32"}})
+    assert non_default(single)["numerics"]["precision"] == "float32"
+    assert config_hash(single) != config_hash(cfg)
 
 
 # --- the default study: README's region-by-region text against docs/default/*.csv ---------
@@ -248,3 +264,22 @@ def test_paper_b4_labyrinth_boundaries() -> None:
     assert phrase in text("docs/paper_b4.md")
     where = f"in {len(ls)} columns (ω = {ls.omega.min():g}–{ls.omega.max():g})"
     assert where in text("docs/paper_b4.md")
+
+
+def test_resolution_float32_table_is_the_committed_results() -> None:
+    """docs/resolution.md's single-precision table: agreement with the reference and with the
+    float64 setting (label, status, stop time), counted from docs/resolution/*.jsonl."""
+    f32, f64 = "n128_split_dt0.1_stop_f32", "n128_split_dt0.1_stop"
+    for start, name in (("noise", "results"), ("interface", "interface")):
+        rows = [json.loads(line) for line in (ROOT / f"docs/resolution/{name}.jsonl").open()]
+        by: dict[str, dict] = {}
+        for r in rows:
+            by.setdefault(r["setting"], {})[(r["omega"], r["gamma"])] = r
+        ref, a, b = by["ref"], by[f64], by[f32]
+        assert set(a) == set(b) == set(ref)
+        n = len(b)
+        agree = sum(b[k]["pattern"] == ref[k]["pattern"] for k in b)
+        same = [sum(a[k][f] == b[k][f] for k in b) for f in ("pattern", "status", "t_reached")]
+        row = (f"| {start} | {f32} | {100 * agree / n:.1f} % ({agree}/{n}) | "
+               f"{same[0]}/{n} | {same[1]}/{n} | {same[2]}/{n} |")  # fmt: skip
+        assert row in text("docs/resolution.md"), row
