@@ -37,6 +37,9 @@ REC: dict = {
 PGL = str(Path(sys.executable).with_name("pgl"))
 #: The same study with a setting turned on that older state files do not record (issue 25:2).
 REC_STEADY: dict = {**REC, "numerics": {**REC["numerics"], "steady_tol": 1e-3}}
+#: What the recoveries are judged by (the figures are remade from these, and cost more jobs
+#: than the tiny solves: the runs that compare cubes stop at them)
+TARGETS = ("results/rec/cube.nc", "results/rec/points.nc")
 
 
 def _study(work: Path) -> Path:
@@ -66,7 +69,7 @@ def assert_same_cube(a: Path, b: Path) -> None:
 def pgl_retry(work: Path, cfg: Path, *extra: str) -> subprocess.CompletedProcess:
     """`pgl retry CONFIG -- ARGS` (the documented form) in ``work``."""
     cmd = [PGL, "retry", str(cfg), "--cores", "2",
-           "-s", str(SNAKEFILE), *extra, "--", "--scheduler", "greedy"]  # fmt: skip
+           "-s", str(SNAKEFILE), *extra, "--", "--scheduler", "greedy", *TARGETS]  # fmt: skip
     return subprocess.run(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, timeout=600)  # fmt: skip
 
@@ -83,7 +86,7 @@ def clean(tmp_path_factory) -> Path:
 def clean_steady(tmp_path_factory) -> Path:
     """The study with steady_tol run once, uninterrupted."""
     work = tmp_path_factory.mktemp("rec_steady")
-    run_snakemake(work, write_config(work / "rec.yaml", REC_STEADY))
+    run_snakemake(work, write_config(work / "rec.yaml", REC_STEADY), *TARGETS)
     return work
 
 
@@ -117,7 +120,7 @@ def test_retry_after_a_changed_setting_solves_again(broken, clean_steady):
         with netCDF4.Dataset(s) as nc:
             assert json.loads(nc.getncattr("spec_json"))["steady_tol"] == 1e-3
     assert_same_cube(_study(broken) / "cube.nc", _study(clean_steady) / "cube.nc")
-    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
 
 
 def _logs(work: Path) -> str:
@@ -168,7 +171,7 @@ def test_retry_quarantines_bad_and_swapped_files_and_solves_them_again(broken, c
         assert why in reasons, (why, reasons)
     assert (_study(broken) / "quarantine").glob(f"*/runs/**/{LABEL_FILE}")  # moved along
     assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
-    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
 
 
 def test_snakemake_alone_solves_swapped_points_again(broken, clean):
@@ -183,10 +186,10 @@ def test_snakemake_alone_solves_swapped_points_again(broken, clean):
     os.rename(b, a)
     os.rename(tmp, b)
     st[1].with_name(LABEL_FILE).write_bytes(b"")  # and an empty label file
-    proc = run_snakemake(broken, cfg)
+    proc = run_snakemake(broken, cfg, *TARGETS)
     assert "3 points of results/rec have a state or label file that does not" in proc.stdout
     assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
-    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n").stdout
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
 
 
 def test_every_job_imports_the_planning_pglsolver(broken, clean):
@@ -239,7 +242,7 @@ def test_retry_refuses_while_another_snakemake_holds_the_study(broken, clean):
         os.unlink(_study(broken) / name)
     claim = _study(broken) / ".running.json"
     with open(broken / "run.log", "w") as log:
-        proc = subprocess.Popen(snakemake_cmd(broken, cfg), stdout=log,
+        proc = subprocess.Popen(snakemake_cmd(broken, cfg, *TARGETS), stdout=log,
                                 stderr=subprocess.STDOUT, start_new_session=True)  # fmt: skip
     try:
         deadline = time.monotonic() + 120
@@ -293,19 +296,19 @@ def test_reruns_exactly_as_the_docs_say(broken):
 
     old = content_ids(_states(broken))
     nofields = write_config(broken / "f.yaml", {**REC, "cube": {"fields": False}})
-    proc = run_snakemake(broken, nofields)
+    proc = run_snakemake(broken, nofields, *TARGETS)
     assert stage_jobs(job_counts(proc.stdout), "solve") == 0
     assert job_counts(proc.stdout)["merge"] == 1
     with xr.open_dataset(_study(broken) / "cube.nc") as ds:
         assert "psi_re" not in ds
     more = {**REC, "grid": {**REC["grid"], "gamma": [1.6, 1.8, 2.0, 2.5]}}
-    run_snakemake(broken, write_config(broken / "m.yaml", more))
+    run_snakemake(broken, write_config(broken / "m.yaml", more), *TARGETS)
     now = content_ids(_states(broken))
     assert {k: now[k] for k in old} == old  # no old point solved again
     assert len(now) == len(old) + 2  # the two new points
-    regrouped = {**more, "resources": {"batch_size": 3}}
-    run_snakemake(broken, write_config(broken / "r.yaml", regrouped))
-    assert content_ids(_states(broken)) == now  # another batch size: linked back, not solved
-    threads = {**regrouped, "resources": {"batch_size": 3, "solve": {"threads": 2}}}
-    run_snakemake(broken, write_config(broken / "t.yaml", threads))
-    assert content_ids(_states(broken)) == now  # the jobs ran and linked their solves back
+    # another batch size and threads (batches of 2 regrouped into 3): the jobs run and link
+    # their kept solves back, none is solved
+    regrouped = {**more, "resources": {"batch_size": 3, "solve": {"threads": 2}}}
+    proc = run_snakemake(broken, write_config(broken / "r.yaml", regrouped), *TARGETS)
+    assert stage_jobs(job_counts(proc.stdout), "solve") > 0
+    assert content_ids(_states(broken)) == now
