@@ -246,6 +246,14 @@ def savefig_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Path:
     return path
 
 
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike) -> Iterator[str]:
+    """A temporary path to write ``path``'s new content to, moved onto ``path`` when the
+    block succeeds (as :func:`write_atomic`), for writers that take a file name."""
+    with _replacing(Path(path)) as tmp:
+        yield tmp
+
+
 #: A temporary of another host (a cluster node) counts as abandoned after this many seconds.
 FOREIGN_TMP_AGE = 24 * 3600.0
 

@@ -30,6 +30,7 @@ from scipy.spatial import cKDTree
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures.style import (
+    BELOW_GRID_COLOR,
     FADE,
     LINE_COLORS,
     LINE_NAMES,
@@ -161,6 +162,9 @@ def phase_diagram(
             _draw_lines(ax, t, xlim, ylim)
         if density:
             drawn.update(density_lines(ax, ds, sel, (x, y), xlim))
+            if ylim[0] < yv.min():  # between the onset and the first ε: nothing was run
+                ax.axhspan(ylim[0], yv.min(), fc="none", ec=BELOW_GRID_COLOR, hatch="..", lw=0)
+                marks.add("below_grid")
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
         ax.set_xlabel(AXIS_LABELS.get(x, x))
@@ -304,8 +308,39 @@ def _draw_points(
     return set(pat[classed].tolist()), marks
 
 
+def _number_slots(
+    anchors: list[list], ylim: tuple
+) -> list[tuple[float, float, float, tuple[int, ...]]]:
+    """Where the lines' numbers go, right of the window: ``anchors`` are [γ, ω, k] where each
+    line leaves it. Lines ending closer than a third of a label apart share one label ("2=4=5":
+    at the figure's size they are one line); labels are then pushed apart by at least
+    :data:`_NUMBER_GAP` of the γ range (and down from the top), each joined to its line's end
+    by a leader.
+    Returns (label γ, line γ, line ω, numbers)."""
+    gap = _NUMBER_GAP * (ylim[1] - ylim[0])
+    groups: list[list] = []
+    for y, x, k in sorted(anchors):
+        if groups and y - groups[-1][0][0] < gap / 3 and abs(x - groups[-1][0][1]) < 1e-9:
+            groups[-1].append([y, x, k])
+        else:
+            groups.append([[y, x, k]])
+    slots = []
+    prev = -np.inf
+    for grp in groups:
+        y_line = float(np.mean([a[0] for a in grp]))
+        y_text = max(y_line, prev + gap)
+        prev = y_text
+        slots.append([y_text, y_line, grp[0][1], tuple(sorted(a[2] for a in grp))])
+    top = ylim[1]  # pushed past the top: move the highest labels down, keeping the gaps
+    for slot in reversed(slots):
+        slot[0] = min(slot[0], top)
+        top = slot[0] - gap
+    return [tuple(slot) for slot in slots]
+
+
 def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
-    """Theory lines, each numbered where it leaves the window (numbers kept apart)."""
+    """Theory lines, each numbered right of the window with a leader to where it leaves it
+    (coincident lines share a number, numbers kept apart)."""
     omega = t["omega"].values
     anchors = []
     for k in t["line"].values:
@@ -318,22 +353,18 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
         if inside.any():
             i = np.flatnonzero(inside)[-1]
             anchors.append([float(g[i]), float(omega[i]), k])
-    # spread the numbers vertically so that close lines stay readable
-    gap = _NUMBER_GAP * (ylim[1] - ylim[0])
-    anchors.sort()
-    for j in range(1, len(anchors)):
-        anchors[j][0] = max(anchors[j][0], anchors[j - 1][0] + gap)
-    for y, x, k in anchors:
-        c = LINE_COLORS.get(k, "k")
+    for y_text, y_line, x, ks in _number_slots(anchors, ylim):
+        c = LINE_COLORS.get(ks[0], "k") if len(ks) == 1 else "k"
         ax.annotate(
-            str(k),
-            (x, min(y, ylim[1])),
-            xytext=(4, 0),
-            textcoords="offset points",
+            "=".join(str(k) for k in ks),
+            (x, min(y_line, ylim[1])),
+            xytext=(xlim[1] + 0.015 * (xlim[1] - xlim[0]), y_text),
+            textcoords="data",
             fontsize=8,
             fontweight="bold",
             va="center",
             color=c,
             annotation_clip=False,
-            bbox=line_number_bbox(c),
+            bbox=line_number_bbox(c, round=len(ks) > 1),
+            arrowprops={"arrowstyle": "-", "color": c, "lw": 0.6, "shrinkA": 0, "shrinkB": 0},
         )

@@ -55,7 +55,15 @@ def spectrum_panel(ax: plt.Axes, k: np.ndarray, lam: np.ndarray, sigma: float | 
     if top > 0:
         i = int(np.argmax(lam))
         ax.plot(k[i], lam[i], "v", color="C3", ms=7, label=f"max λ = {top:.3g} at k = {k[i]:.3g}")
-    ax.set_yscale("symlog", linthresh=top if top > 0 else 1e-3 * float(np.max(np.abs(lam)) or 1))
+    linthresh = top if top > 0 else 1e-3 * float(np.max(np.abs(lam)) or 1)
+    ax.set_yscale("symlog", linthresh=linthresh)
+    lo, hi = ax.get_ylim()
+    # ticks at 0 and at the decades outside the linear band: those inside it collide with 0
+    decades = 10.0 ** np.arange(np.floor(np.log10(linthresh)) + 1, np.ceil(np.log10(max(
+        abs(lo), abs(hi), linthresh))) + 1)  # fmt: skip
+    ticks = sorted({0.0, *(d for d in decades if d <= hi), *(-d for d in decades if -d >= lo)})
+    ax.set_yticks(ticks)
+    ax.yaxis.set_minor_locator(plt.NullLocator())
     ax.set_xlabel("k")
     ax.set_ylabel(r"growth rate $\lambda(k)$ (symlog)")
     state = "stable" if not bands else "unstable"
@@ -84,6 +92,7 @@ def interface_figure(
     ax1.legend(fontsize=8)
     ax1.set_title(f"interface, ω = {iface.omega:g}, γ = {iface.gamma:g}, b = {iface.b:g}")
     spectrum_panel(ax2, k, lam, sigma)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    from pglsolver.figures.style import provenance, save
+
+    save(fig, path, 100, provenance())
     return fig

@@ -12,6 +12,7 @@ from pglsolver.analysis.classify import theory_point
 from pglsolver.analysis.features import estimate_theta, phase_locked
 from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Member, synthetic_members
 from pglsolver.analysis.validation import classify_member, solver_members
+from pglsolver.figures.style import provenance, save
 
 #: Colour range of A/a for members with a flat-state amplitude a (rolls reach about 2.5 a).
 A_OVER_A_RANGE = 2.5
@@ -53,7 +54,7 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
         for kind in SYNTHETIC_CLASSES:
             members.extend(list(synthetic_members(1, seed=1, classes=(kind,))))
     nrows = int(np.ceil(len(members) / ncols))
-    fig, axes = plt.subplots(nrows, ncols, figsize=(2.3 * ncols, 2.6 * nrows), squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(2.3 * ncols, 3.0 * nrows), squeeze=False)
     for ax in axes.ravel():
         ax.axis("off")
     for ax, m in zip(axes.ravel(), members, strict=False):
@@ -61,14 +62,13 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
         ax.imshow(A, cmap="RdBu_r", vmin=-v, vmax=v, origin="lower",
                   extent=(0, m.box[0], 0, m.box[1]))  # fmt: skip
         text, ok = title(m)
-        ax.set_title(f"{text}\n{scale}", fontsize=7, color="black" if ok else "red")
+        ax.set_title(f"{text} · {scale}", fontsize=7, color="black" if ok else "red")
     fig.suptitle("classifier validation set: A = Re(psi e^{-i theta}); red title = prediction"
                  " differs from the eye label", fontsize=10)  # fmt: skip
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (2.6 * nrows)))
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (3.0 * nrows)), h_pad=1.2)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
+    save(fig, path, DPI, provenance())
     _palette(path)
     return path
 
@@ -76,7 +76,15 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
 def _palette(path: Path) -> None:
     """Rewrite the PNG with a 256-colour palette (a few times smaller, same look)."""
     from PIL import Image  # matplotlib's own dependency
+    from PIL.PngImagePlugin import PngInfo
+
+    from pglsolver.io import atomic_path
 
     with Image.open(path) as im:
+        meta = PngInfo()
+        for key, value in im.info.items():
+            if isinstance(value, str):  # the provenance text chunks
+                meta.add_text(key, value)
         small = im.convert("RGB").quantize(colors=256)
-    small.save(path, optimize=True)
+    with atomic_path(path) as tmp:
+        small.save(tmp, format="PNG", optimize=True, pnginfo=meta)

@@ -39,12 +39,10 @@ UNSTAMPED = {
     "docs/figures/drift_gallery.png": "scripts/docs_pictures.py results/drift docs/figures "
     "--prefix drift_",
     "docs/figures/drift_phase_diagram.png": "as drift_gallery.png",
-    "docs/figures/interface_spectrum.png": "pgl theory interface --plot (docs/figures.md)",
     "docs/figures/refined_gallery.png": "the refined study of docs/figures.md",
     "docs/figures/refined_phase_diagram.png": "as refined_gallery.png",
     "docs/paper_b4/gallery.png": "scripts/docs_pictures.py results/paper_b4 docs/paper_b4",
     "docs/paper_b4/phase_diagram.png": "as docs/paper_b4/gallery.png",
-    "docs/validation_gallery.png": "pglsolver.figures.validation (docs/classify.md)",
 }
 
 

@@ -191,3 +191,24 @@ def test_hysteresis_outlines_differing_branches(tmp_path):
     assert "branches differ at gamma = 1" in fig.axes[0].get_title()
     with pytest.raises(ValueError, match="no sweep"):
         hysteresis_plot(cube(), tmp_path / "x.png")
+
+
+def test_line_numbers_are_apart_inside_and_shared_by_coincident_lines():
+    """Issue 24: numbers sit right of the window joined to their line's end; lines ending
+    closer than a third of a label apart share one label; labels are at least the gap apart
+    and none above the window's top."""
+    from pglsolver.figures.diagram import _NUMBER_GAP, _number_slots
+
+    ylim = (1.0, 3.5)
+    gap = _NUMBER_GAP * (ylim[1] - ylim[0])
+    ends = {1: 1.46, 2: 2.24, 4: 2.245, 5: 2.25, 3: 2.45, 6: 2.62, 7: 3.49, 8: 3.5}
+    slots = _number_slots([[g, 2.0, k] for k, g in ends.items()], ylim)
+    labels = [s[3] for s in slots]
+    assert (2, 4, 5) in labels
+    assert sorted(k for grp in labels for k in grp) == sorted(ends)
+    y = np.array([s[0] for s in slots])
+    assert np.all(np.diff(y) >= gap - 1e-12)
+    assert y.max() <= ylim[1]
+    for _, y_line, x, ks in slots:  # the leader starts on the line(s) it names
+        assert x == 2.0
+        assert min(ends[k] for k in ks) <= y_line <= max(ends[k] for k in ks)

@@ -226,3 +226,25 @@ def test_unstable_band_ends_where_the_growth_rate_crosses_zero():
     assert lo == 0.0
     assert hi == pytest.approx(0.3, abs=1e-3)
     assert unstable_bands(k, -(k**2)) == []
+
+
+def test_spectrum_ticks_leave_the_linear_band_to_zero():
+    """Issue 24: the symlog axis of λ(k) labels 0 and the decades outside its linear band only
+    (before, ±1e-3 sat on top of 0); the band's top is the largest growth rate."""
+    import matplotlib.pyplot as plt
+
+    from pglsolver.figures.interface import spectrum_panel
+
+    k = np.linspace(0, 1, 41)
+    lam = 0.00624 * np.sin(np.pi * k / 0.28) * (k < 0.28) - 2.0 * (k - 0.28) * (k >= 0.28)
+    fig, ax = plt.subplots()
+    spectrum_panel(ax, k, lam, sigma=None)
+    ticks = ax.get_yticks()
+    lo, hi = ax.get_ylim()
+    assert 0.0 in ticks
+    nonzero = ticks[ticks != 0]
+    assert np.all(np.abs(nonzero) > lam.max())
+    assert np.all((ticks >= lo) & (ticks <= hi))
+    assert np.allclose(np.log10(np.abs(nonzero)), np.round(np.log10(np.abs(nonzero))))
+    assert any(t < -0.5 for t in ticks)  # the decay side keeps its decades
+    plt.close(fig)
