@@ -2,7 +2,7 @@
 
     python scripts/docs_pictures.py results/default docs/default
     python scripts/docs_pictures.py results/hysteresis docs/figures --prefix hysteresis_
-    python scripts/docs_pictures.py results/default docs/default --explorer-shot
+    python scripts/docs_pictures.py results/default docs/default --explorer-shot --points-csv
 
 Draws phase_diagram.png, gallery.png (and hysteresis.png / drift.png of such a study) and the
 boundary table from ``<results>/cube.nc`` and its theory files at ``--dpi`` (90), stamped with
@@ -84,6 +84,23 @@ def explorer_shot(cube: Path, out: Path, cell: str | None) -> dict:
     }
 
 
+def write_lines_csv(cube: Path, theory: Path, dst: Path) -> None:
+    """γ of lines 1–7 (columns line1..line7, NaN where a line does not exist) at each ω of the
+    cube, interpolated linearly in the study's theory file (its ω are 5–20× denser)."""
+    import numpy as np
+    import pandas as pd
+    import xarray as xr
+
+    with xr.open_dataset(cube) as c, xr.open_dataset(theory) as t:
+        omega = np.unique(c["omega"].values)
+        cols = {"omega": omega}
+        for k in t["line"].values:
+            g = t["gamma"].sel(line=k)
+            cols[f"line{int(k)}"] = g.interp(omega=omega).values
+    pd.DataFrame(cols).to_csv(dst, index=False, float_format="%.6g")
+    print(dst, dst.stat().st_size)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, help="the study's results folder (holds cube.nc)")
@@ -93,6 +110,9 @@ def main() -> None:
     ap.add_argument("--max-kb", type=int, default=350)
     ap.add_argument("--explorer-shot", action="store_true")
     ap.add_argument("--cell", help="id of the cell to pin in the screenshot (cell-P-K)")
+    ap.add_argument("--points-csv", action="store_true",
+                    help="also write every point's class and status (pgl query --format csv) as "
+                         "points.csv, the table the docs tests count from")  # fmt: skip
     args = ap.parse_args()
 
     from pglsolver.cli import main as pgl
@@ -117,6 +137,23 @@ def main() -> None:
                 shrink(dst, args.max_kb)
             print(dst, dst.stat().st_size)
     shutil.rmtree(tmp)
+    if args.points_csv:
+        import contextlib
+        import io
+
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            assert pgl(["query", str(cube), "--format", "csv"]) == 0
+        import pandas as pd
+
+        table = pd.read_csv(io.StringIO(buf.getvalue()))
+        axes = ("b", "q", "Phi", "init", "seed", "sweep")
+        drop = ["run_file", *(a for a in axes if a in table and table[a].nunique() == 1)]
+        dst = args.docs / f"{args.prefix}points.csv"
+        table.drop(columns=drop).to_csv(dst, index=False)
+        print(dst, dst.stat().st_size)
+        if theory:  # lines 1-7 at the grid's omega, for the docs tests' region counts
+            write_lines_csv(cube, theory[0], args.docs / f"{args.prefix}lines.csv")
     if args.explorer_shot:
         shot = args.docs / (args.prefix + "explorer.png")
         facts = explorer_shot(cube, shot, args.cell)

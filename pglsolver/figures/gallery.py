@@ -152,9 +152,19 @@ def gallery(
                      label=f"Re ψ, shared scale{own}")  # fmt: skip
     note = f" (y stretched: box {nx} × {ny} cells)" if stretched else ""
     shown = _count(ds, sels) if not thinned else ""
-    fig.suptitle(f"final Re ψ{note}{shown}{study_suffix(ds)}{thinned}", fontsize=11)
+    title = f"final Re ψ{note}{shown}{study_suffix(ds)}{thinned}"
+    fig.suptitle(_wrap(title, fig.get_figwidth(), 11), fontsize=11)
     save(fig, out, dpi, provenance(full))
     return fig
+
+
+def _wrap(text: str, width_in: float, fontsize: float) -> str:
+    """``text`` broken into lines that fit a figure ``width_in`` inches wide at ``fontsize``
+    points (a character is about 0.55 em), its own line breaks kept."""
+    import textwrap
+
+    chars = max(20, int(width_in * 72 / (0.55 * fontsize)))
+    return "\n".join(textwrap.fill(line, chars) for line in text.split("\n"))
 
 
 def _count(ds: xr.Dataset, sels: list) -> str:

@@ -41,8 +41,6 @@ UNSTAMPED = {
     "docs/figures/drift_phase_diagram.png": "as drift_gallery.png",
     "docs/figures/refined_gallery.png": "the refined study of docs/figures.md",
     "docs/figures/refined_phase_diagram.png": "as refined_gallery.png",
-    "docs/paper_b4/gallery.png": "scripts/docs_pictures.py results/paper_b4 docs/paper_b4",
-    "docs/paper_b4/phase_diagram.png": "as docs/paper_b4/gallery.png",
 }
 
 
@@ -176,6 +174,53 @@ def test_paper_b4_line_1_distances() -> None:
     assert phrase in text("README.md")
     assert f"all within {d.abs().max():.2g}" in text("README.md")
     assert f"{int(s.inside.sum())} of {len(s)} within one grid step" in text("docs/paper_b4.md")
+
+
+def _b4_points() -> pd.DataFrame:
+    """docs/paper_b4/points.csv with lines 1-7 at each point's ω (docs/paper_b4/lines.csv)."""
+    pts = pd.read_csv(ROOT / "docs/paper_b4/points.csv")
+    return pts.merge(pd.read_csv(ROOT / "docs/paper_b4/lines.csv"), on="omega")
+
+
+def _counts(sub: pd.DataFrame) -> str:
+    """"flat 369, stripes 243, ...": class counts, largest first (ties by name)."""
+    c = sub.pattern.str.replace("_", " ").value_counts()
+    items = sorted(c.items(), key=lambda kv: (-kv[1], kv[0]))
+    return ", ".join(f"{name} {n}" for name, n in items)
+
+
+def test_paper_b4_counts_are_the_committed_points() -> None:
+    """docs/paper_b4.md's counts per start and region, from docs/paper_b4/points.csv."""
+    pts = _b4_points()
+    doc = text("docs/paper_b4.md")
+    noise = pts[pts.init == "noise"]
+    iface = pts[(pts.init == "interface") & (pts.status != "not_applicable")]
+    na = pts[(pts.init == "interface") & (pts.status == "not_applicable")]
+    assert f"**Result from noise** ({len(noise)} points): {_counts(noise)}." in doc
+    assert (f"**Result from two interfaces** (right panel; {len(iface)} points with flat "
+            f"states): {_counts(iface)}.") in doc  # fmt: skip
+    assert f"Not applicable: {len(na)}," in doc
+    assert (na.status == "not_applicable").all()
+    # above line 7, and at small ω where lines 3-7 do not exist
+    above = iface[(iface.gamma > iface.line7) | iface.line7.isna()]
+    assert set(above.pattern) == {"interface"}
+    for d in (doc, text("README.md")):
+        assert f"all {len(above)} points keep their straight walls" in d
+    same = noise.merge(above[["omega", "gamma"]], on=["omega", "gamma"])
+    assert f"From noise the same points end {_counts(same)}." in doc
+    mid = iface[(iface.gamma > iface.line3) & (iface.gamma <= iface.line7)]
+    assert f"**Between lines 3 and 7: interfaces are unstable.** {len(mid)} points." in doc
+    agree = noise.merge(mid, on=["omega", "gamma"], suffixes=("_n", "_i"))
+    agree = int((agree.pattern_n == agree.pattern_i).sum())
+    assert f"Noise and interface starts agree on {agree} of the {len(mid)}" in " ".join(doc.split())
+    low = iface[(iface.gamma >= iface.line2) & (iface.gamma <= iface.line3)]
+    assert set(low.pattern) == {"stripes"}
+    assert f"stripes from both starts at all {len(low)} points" in doc
+    assert len(above) + len(mid) + len(low) == len(iface)  # the regions cover the start
+    prov_n = int((noise.status == "provisional").sum())
+    prov_i = int((iface.status == "provisional").sum())
+    assert f"Provisional (still changing at the cap): {prov_n} (" in doc
+    assert f"Provisional: {prov_i}." in doc
 
 
 # --- listings, times and counts -------------------------------------------------------------

@@ -174,8 +174,11 @@ def test_gallery_of_the_paper_grid_is_thinned_to_at_most_8_by_14_tiles(tmp_path)
         assert f"={v}" in labels.replace(" ", "")
     assert "=0.1" not in labels.replace(" ", "")
     assert "=0.9" not in labels.replace(" ", "")
+    title = fig.get_suptitle()
     assert ("thinned: every 5th ω (7 of 31: 0, 0.5, …, 3) and every 4th γ (9 of 33: 0.8, 1.2, "
-            "…, 4): 63 of 1023 points a panel") in fig.get_suptitle()  # fmt: skip
+            "…, 4): 63 of 1023 points a panel") in " ".join(title.split())  # fmt: skip
+    # wrapped to the figure's width (at 11 pt a character is about 0.55 em)
+    assert max(map(len, title.split("\n"))) <= fig.get_figwidth() * 72 / (0.55 * 11)
 
 
 def test_gallery_of_the_default_grid_shows_every_point(tmp_path):
