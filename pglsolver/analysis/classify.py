@@ -28,6 +28,7 @@ from pglsolver.io import (
     read_psi,
     write_atomic,
 )
+from pglsolver.numerics.models import DEFAULT_MODEL, is_eq1
 from pglsolver.theory.linear import flat_state
 
 __all__ = [
@@ -69,7 +70,7 @@ def theory_point(attrs: dict[str, Any]) -> tuple[float, float, float | None] | N
     and when ω or γ is missing or not a finite number. A NaN eps or q counts as absent (0); b is
     None when unknown.
     """
-    if str(attrs.get("model", "pgle")) != "pgle":
+    if not is_eq1(str(attrs.get("model", DEFAULT_MODEL))):
         return None
     try:
         shifts = [float(attrs.get(k, 0.0)) for k in ("eps", "q")]

@@ -74,6 +74,7 @@ from pglsolver.analysis.classify import (
 )
 from pglsolver.analysis.features import FEATURE_INFO
 from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
+from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
 from pglsolver.numerics.trackers import OnDiagnostics, RunState, Tracker
@@ -115,7 +116,7 @@ def linear_rate(spec: RunSpec) -> float | None:
     ψ = 0's (cond1) otherwise; None for models other than pgle (no time scale: the window is
     ``label_window``).
     """
-    if spec.model != "pgle":
+    if not is_eq1(spec.model):
         return None
     p, d = spec.params, spec.domain
     mx = 2 * math.pi * np.arange(d.Nx // 2 + 1) / d.Lx
@@ -160,7 +161,7 @@ def interface_rate(spec: RunSpec) -> InterfaceRate | None:
     spectrum cannot be computed (the window is then infinite: :func:`settle_window`); None
     too where s ≤ 1 (no flat states: that start does not exist, ``make_initial`` refuses it).
     """
-    if spec.model != "pgle" or spec.init.kind != "interface":
+    if not is_eq1(spec.model) or spec.init.kind != "interface":
         return None
     if not _has_flat_states(spec.params):
         return None

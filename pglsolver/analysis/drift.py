@@ -38,6 +38,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.errors import PglError
+from pglsolver.numerics.models import DEFAULT_MODEL, is_eq1
 from pglsolver.theory.interface import drift, interface_fd
 from pglsolver.theory.linear import flat_state
 
@@ -107,7 +108,7 @@ def _open(ds_or_path: xr.Dataset | str | os.PathLike) -> tuple[xr.Dataset, str]:
 
 
 def _attrs(ds: xr.Dataset, name: str) -> dict[str, float]:
-    if ds.attrs.get("model", "pgle") != "pgle":
+    if not is_eq1(ds.attrs.get("model", DEFAULT_MODEL)):
         raise DriftDataError(
             f"{name}: model={ds.attrs.get('model')!r}; drift needs a pgle run (eq1 with eq_11)"
         )

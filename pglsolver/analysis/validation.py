@@ -22,6 +22,7 @@ from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
 from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Member, synthetic_members
 from pglsolver.analysis.validation_runs import catalogue, split
 from pglsolver.io import CONVENTIONS, history_line, read_psi, write_atomic
+from pglsolver.numerics.models import DEFAULT_MODEL
 
 DATA_PATH = Path(__file__).resolve().parents[1] / "data" / "validation.nc"
 
@@ -88,7 +89,7 @@ def store_solver_members(runs_dir: str | Path, path: str | Path = DATA_PATH) -> 
         vals = [float(r[5].get(key, np.nan)) for r in rows]
         data[key] = ("member", np.array(vals), {"long_name": f"run parameter {key}"})
     for key in _STR_KEYS:
-        vals = [str(r[5].get(key, "pgle" if key == "model" else "")) for r in rows]
+        vals = [str(r[5].get(key, DEFAULT_MODEL if key == "model" else "")) for r in rows]
         data[key] = ("member", np.array(vals, dtype=object), {"long_name": f"run {key}"})
     ds = xr.Dataset(data, coords={"member": np.arange(n)})
     ds.attrs = {

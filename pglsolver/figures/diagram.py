@@ -59,6 +59,7 @@ from pglsolver.figures.style import (
 )
 from pglsolver.figures.sweep import sweep_figure
 from pglsolver.io import STATUS_FLAGS
+from pglsolver.numerics.models import model_class
 from pglsolver.study.cube import point_form
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
@@ -134,8 +135,9 @@ def phase_diagram(
         xlim = tuple(edges(xv[:1]))
     if ylim[0] == ylim[1]:
         ylim = tuple(edges(yv[:1]))
-    density = model == "density"
-    if density and y == ONSET_AXIS and ylim[0] > 0:  # show the onset ε = 0 below the grid
+    cls = model_class(model)
+    own_lines = _OWN_THEORY_LINES.get(cls.own_theory) if cls is not None else None
+    if y == ONSET_AXIS and ylim[0] > 0:  # show the onset ε = 0 below the grid
         ylim = (-0.08 * ylim[1], ylim[1])
     if not eq1:
         theory = None
@@ -159,8 +161,8 @@ def phase_diagram(
         t = theory.get(float(sel["b"])) if theory else None
         if t is not None:
             _draw_lines(ax, t, xlim, ylim)
-        if density:
-            drawn.update(density_lines(ax, ds, sel, (x, y), xlim))
+        if own_lines is not None:
+            drawn.update(own_lines(ax, ds, sel, (x, y), xlim))
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
         ax.set_xlabel(AXIS_LABELS.get(x, x))
@@ -232,6 +234,11 @@ def density_lines(
             gc = float(density_theory.onset_gamma(om, b, rho0))
             out[label] = ax.axhline(gc, lw=1.4, zorder=4, label=label, **style)
     return out
+
+
+#: A model's own theory (:attr:`~pglsolver.numerics.models.base.Model.own_theory`, a module of
+#: :mod:`pglsolver.theory`) -> what draws its lines on a panel.
+_OWN_THEORY_LINES = {"density": density_lines}
 
 
 def _draw_cells(

@@ -14,6 +14,7 @@ import numpy as np
 
 from pglsolver.errors import ParameterError
 from pglsolver.numerics.initial import locked_frame
+from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import RunSpec
 
 #: the diagnostics time series of a run, in the order they are written
@@ -33,7 +34,7 @@ def diagnostics(
 ) -> dict[str, float]:
     """One sample of :data:`DIAGNOSTICS` of the state X with ∂tX = dX, (R, θ) = ``frame``."""
     R, theta = frame
-    ncomp = 1 if spec.model == "sh" else 2
+    ncomp = MODELS[spec.model].psi_components()
     psi2 = np.sum(X[:ncomp] ** 2, axis=0)
     A = X[0] * math.cos(theta) + (X[1] * math.sin(theta) if ncomp == 2 else 0.0)
     norm = math.sqrt(float(np.sum(psi2)))

@@ -14,43 +14,28 @@ import math
 
 import numpy as np
 
-from pglsolver.errors import InapplicableStart, ParameterError
+from pglsolver.errors import ParameterError
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import InitSpec, RunSpec
-from pglsolver.theory import TheoryError
-from pglsolver.theory.linear import flat_growth_rate, flat_state, trivial_growth_rate
 
 
 def locked_frame(spec: RunSpec) -> tuple[float, float]:
-    """(R, θ) of the flat states ψ = ±R e^{iθ} of the run's model (eq1); SH has A = ±1, θ = 0.
+    """(R, θ) of the flat states ψ = ±R e^{iθ} of the run's model (its
+    :meth:`~pglsolver.numerics.models.base.Model.flat_frame`: eq1's, A = ±1 for SH).
 
     :class:`~pglsolver.errors.InapplicableStart` (a :class:`ParameterError`) naming ``gamma``
     where s ≤ 1 (no flat states), with the message of :func:`pglsolver.theory.linear.flat_state`:
     the starts built from them (``flat``, ``interface``, ``spot``, ``hexagons``) do not exist
     there.
     """
-    if spec.model == "sh":
-        return 1.0, 0.0
-    p = spec.params
-    try:
-        return flat_state(p.omega, p.gamma)
-    except TheoryError as exc:
-        reason = str(exc).removeprefix(f"gamma={p.gamma!r}: ")
-        raise InapplicableStart("gamma", p.gamma, reason) from None
+    return MODELS[spec.model].flat_frame(spec.params)
 
 
 def _compose(spec: RunSpec, grid: Grid, A: np.ndarray) -> np.ndarray:
-    """State from the phase-locked real profile A: ψ = A e^{iθ} (+ ρ = ρ0 for the density model)."""
+    """State from the phase-locked real profile A: ψ = A e^{iθ}, the other components uniform."""
     _, theta = locked_frame(spec)
-    if spec.model == "sh":
-        return A[None].copy()
-    X = np.empty((len(MODELS[spec.model].components), *grid.shape))
-    X[0] = A * math.cos(theta)
-    X[1] = A * math.sin(theta)
-    if spec.model == "density":
-        X[2] = spec.params.rho0
-    return X
+    return MODELS[spec.model].compose(spec.params, A, theta)
 
 
 def _interface_width(R: float) -> float:
@@ -62,14 +47,12 @@ def make_initial(spec: RunSpec, grid: Grid) -> np.ndarray:
     """The initial state of ``spec`` (not for file continuation: see
     :func:`pglsolver.numerics.runfile.load_field`)."""
     init: InitSpec = spec.init
-    ncomp = len(MODELS[spec.model].components)
+    model = MODELS[spec.model]
     X_, Y_ = grid.mesh()
     Lx, Ly = grid.domain.Lx, grid.domain.Ly
     kind = init.kind
     if kind == "noise":
-        X = np.zeros((ncomp, *grid.shape))
-        if spec.model == "density":
-            X[2] = spec.params.rho0
+        X = model.compose(spec.params, np.zeros(grid.shape), 0.0)
     elif kind == "flat":
         R, _ = locked_frame(spec)
         X = _compose(spec, grid, np.full(grid.shape, init.sign * R))
@@ -101,7 +84,7 @@ def add_noise(spec: RunSpec, grid: Grid, X: np.ndarray, amplitude: float) -> np.
     (``noise``) and of a continued file (``perturb``) alike."""
     if amplitude > 0:
         rng = np.random.default_rng(spec.init.seed)
-        for c in range(min(X.shape[0], 2)):
+        for c in range(MODELS[spec.model].psi_components()):
             X[c] += amplitude * smooth_noise(grid, rng)
     return X
 
@@ -131,19 +114,14 @@ def smooth_noise(grid: Grid, rng: np.random.Generator, kmax: float = NOISE_KMAX)
 
 
 def most_unstable_k(spec: RunSpec, kmax: float = 4.0) -> float:
-    """Wavenumber of fastest growth of the flat state (or of ψ = 0 below s = 1).
+    """Wavenumber of fastest growth of the base state of the run's model (its
+    :meth:`~pglsolver.numerics.models.base.Model.most_unstable_k`).
 
-    Maximises :func:`pglsolver.theory.linear.flat_growth_rate` (eq4), or
-    ``trivial_growth_rate`` (cond1) where there are no flat states, on a fine k grid; for sh1
-    the maximum of −2 + δk² − k⁴ is at k² = δ/2.
+    eq1: the maximum of :func:`pglsolver.theory.linear.flat_growth_rate` (eq4), or
+    ``trivial_growth_rate`` (cond1) where there are no flat states, on a fine k grid; sh1: the
+    maximum of −2 + δk² − k⁴ at k² = δ/2.
     """
-    if spec.model == "sh":
-        return math.sqrt(max(spec.params.delta, 1e-12) / 2)
-    p = spec.params
-    k = np.linspace(1e-3, kmax, 4000)
-    flat = p.gamma**2 - p.omega**2 > 1
-    rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
-    return float(k[np.argmax(rate)])
+    return MODELS[spec.model].most_unstable_k(spec.params, kmax)
 
 
 def _hexagon_profile(spec: RunSpec, grid: Grid, X_: np.ndarray, Y_: np.ndarray) -> np.ndarray:

@@ -21,7 +21,7 @@ from pglsolver.errors import ParameterError
 from pglsolver.numerics._fft import PLANNERS, PRECISIONS
 from pglsolver.numerics.grid import Domain
 from pglsolver.numerics.kernels import KERNELS
-from pglsolver.numerics.models import MODELS, ModelParams
+from pglsolver.numerics.models import DEFAULT_MODEL, MODELS, ModelParams
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 from pglsolver.numerics.validate import choice, integer, nonneg, positive, set_field
 
@@ -161,7 +161,7 @@ class RunSpec:
         and missing required keys raise :class:`ParameterError` naming them.
         """
         d = {k: v for k, v in dict(d).items() if v is not None}
-        model = choice("model", d.pop("model", "pgle"), tuple(MODELS))
+        model = choice("model", d.pop("model", DEFAULT_MODEL), tuple(MODELS))
         pcls = MODELS[model].params_class
         known = {f.name for f in fields(pcls)} | {f.name for f in fields(Numerics)}
         known |= set(_INIT_KEYS) | {"L", "N", "Lx", "Ly", "Nx", "Ny"}

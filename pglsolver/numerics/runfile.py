@@ -24,6 +24,7 @@ from pglsolver.io import read_psi, run_dataset
 from pglsolver.numerics.diagnostics import DIAGNOSTICS
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import add_noise
+from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import INIT_KINDS, RunSpec
 from pglsolver.numerics.steppers import SCHEMES
 
@@ -51,13 +52,10 @@ class History:
 
 
 def fields(spec: RunSpec, X: np.ndarray) -> dict[str, np.ndarray]:
-    """The named fields of the state X: ``psi_re``, ``psi_im`` (zero for sh1), ``rho``."""
-    if spec.model == "sh":
-        return {"psi_re": X[0], "psi_im": np.zeros_like(X[0])}
-    out = {"psi_re": X[0], "psi_im": X[1]}
-    if spec.model == "density":
-        out["rho"] = X[2]
-    return out
+    """The named fields of the state X in the run file (the model's
+    :meth:`~pglsolver.numerics.models.base.Model.file_form`: ``psi_re``, ``psi_im`` (zero for
+    sh1), then its other components, e.g. ``rho``)."""
+    return MODELS[spec.model].file_form(X)
 
 
 def spec_json(spec: RunSpec) -> str:
@@ -161,13 +159,12 @@ def _clock(value: object, path: str) -> float:
 
 
 def _state(spec: RunSpec, grid: Grid, ds: xr.Dataset, psi: np.ndarray) -> np.ndarray:
-    """The model's state X from the complex ψ of a file (ρ from the file, else ρ0)."""
-    if spec.model == "sh":
-        return psi.real[None].copy()
-    X = [psi.real, psi.imag]
-    if spec.model == "density":
-        X.append(ds["rho"].values if "rho" in ds else np.full(grid.shape, spec.params.rho0))
-    return np.array(X)
+    """The model's state X from the complex ψ of a file (its other components from the file,
+    else uniform: ρ0 for ρ)."""
+    model = MODELS[spec.model]
+    own = [n for n in model.components if n not in ("psi_re", "psi_im")]
+    others = {n: ds[n].values for n in own if n in ds}
+    return model.from_file(psi, others, spec.params)
 
 
 @dataclass
@@ -197,7 +194,8 @@ def load_checkpoint(path: Path, spec: RunSpec) -> Checkpoint:
         raise refuse("is not a checkpoint (no checkpoint_step): a finished run file?")
     if ds.attrs.get("spec_json") != spec_json(spec):
         raise refuse("was written by a run with other parameters")
-    names = list(fields(spec, np.zeros((3, 1, 1))))
+    model = MODELS[spec.model]
+    names = list(model.file_fields)
     try:
         X = np.array([ds[n].values for n in names])
         hist = History()
@@ -219,6 +217,5 @@ def load_checkpoint(path: Path, spec: RunSpec) -> Checkpoint:
         raise refuse(f"is incomplete ({type(exc).__name__}: {exc})") from None
     if X.shape[1:] != (spec.domain.Ny, spec.domain.Nx) or not np.all(np.isfinite(X)):
         raise refuse("holds no finite field of the run's mesh")
-    if spec.model == "sh":
-        X = X[:1]
+    X = X[[names.index(c) for c in model.components]]
     return Checkpoint(step, X, hist, t0, wall)

@@ -11,6 +11,7 @@ one point, :func:`chain_previous` its predecessor in a hysteresis sweep.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import itertools
 import math
 import os
@@ -23,6 +24,7 @@ import pandas as pd
 
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
+from pglsolver.numerics.models import MODELS, is_eq1
 from pglsolver.numerics.params import RunSpec
 from pglsolver.study.limits import (
     MAX_GRID_POINTS,
@@ -194,8 +196,9 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
 
 
 def _check_dt(cfg: Mapping[str, Any]) -> None:
-    """The stepper must be stable at the study's largest γ (pglsolver.numerics.stability)."""
-    if cfg["model"]["name"] != "pgle" or "gamma" not in grid_axes(cfg):
+    """The stepper must be stable at the study's largest γ (pglsolver.numerics.stability; the
+    rule is eq1's: :attr:`~pglsolver.numerics.models.base.Model.eq1`)."""
+    if not is_eq1(cfg["model"]["name"]) or "gamma" not in grid_axes(cfg):
         return
     from pglsolver.numerics.stability import check_dt
 
@@ -293,16 +296,21 @@ def chain_previous(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[
     return prev
 
 
+def _unused_axes(model: str) -> tuple[str, ...]:
+    """The standard axes (:data:`~pglsolver.study.points.FLOAT_AXES`) that are no parameter of
+    ``model`` (every point has them; its runs do not take them)."""
+    own = {f.name for f in dataclasses.fields(MODELS[model].params_class)}
+    return tuple(a for a in FLOAT_AXES if a not in own)
+
+
 def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
     """The flat mapping :meth:`~pglsolver.numerics.params.RunSpec.from_dict` of one grid point."""
     model = config["model"]["name"]
     d: dict[str, Any] = {"model": model}
     d.update({k: config["model"][k] for k in MODEL_KEYS[model]})
     d.update(run_values(config, point))  # the axes (K -> zeta, epsilon -> gamma) over those
-    if model == "density":
-        # the density model has no subharmonic forcing
-        d.pop("q")
-        d.pop("Phi")
+    for axis in _unused_axes(model):  # e.g. q, Phi: the density model has no subharmonic drive
+        d.pop(axis, None)
     mesh = config["mesh"]
     d["L"] = mesh["L"]
     d["N"] = mesh["N"]

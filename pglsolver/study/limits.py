@@ -61,7 +61,9 @@ def run_sizes(spec: object) -> list[tuple[str, object, float, float]]:
         ("t_end", num.t_end, num.t_end / num.dt, MAX_STEPS)
     ]
     if num.snapshot_every is not None:
-        fields = 3 if spec.model == "density" else 2  # type: ignore[attr-defined]
+        from pglsolver.numerics.models import MODELS
+
+        fields = len(MODELS[spec.model].file_fields)  # type: ignore[attr-defined]
         n = num.t_end / num.snapshot_every + 1
         out.append(
             ("snapshot_every", num.snapshot_every, n * dom.Nx * dom.Ny * fields * 8,

@@ -1,16 +1,17 @@
 """Grid points of a study: their axes, point tables, ``name~value`` paths and point-list files.
 
 A point is one value per axis of :data:`AXES` (plus ``sweep`` in a hysteresis study). A study
-may also vary parameters of its model (:data:`MODEL_AXES`, e.g. the density model's coupling
-``K``) and give γ as ``epsilon``, its relative distance above the onset (:data:`ONSET_AXIS`):
-:func:`grid_axes` names a study's axes, :func:`check_grid_axes` refuses those its model does
-not have, and :func:`run_values` turns a point into its run parameters (K -> ζ, ε -> γ). A point
-table is a DataFrame with the axes as columns and the dtypes of :func:`typed`; the study's grid
-(:func:`pglsolver.study.config.grid`), the ``points:`` list of a config and the fragments of
-``pgl refine`` are point tables. A point's directory ``omega~0.25/gamma~1.2/.../seed~1`` is
-:class:`snakemake.utils.Paramspace`'s instance pattern: :func:`paramspace` builds the one the
-workflow uses, and :func:`point_paths` / :func:`parse_point_path` go through it, so paths and
-points convert one way only. A fragment is an explicit point list (YAML)::
+may also vary parameters of its model (:data:`MODEL_AXES`, a view of the model registry, e.g.
+the density model's coupling ``K``) and give γ as ``epsilon``, its relative distance above the
+onset (:data:`ONSET_AXIS`): :func:`grid_axes` names a study's axes, :func:`check_grid_axes`
+refuses those its model does not have, and :func:`run_values` turns a point into its run
+parameters (K -> ζ, ε -> γ). A point table is a DataFrame with the axes as columns and the
+dtypes of :func:`typed`; the study's grid (:func:`pglsolver.study.config.grid`), the
+``points:`` list of a config and the fragments of ``pgl refine`` are point tables. A point's
+directory ``omega~0.25/gamma~1.2/.../seed~1`` is :class:`snakemake.utils.Paramspace`'s instance
+pattern: :func:`paramspace` builds the one the workflow uses, and :func:`point_paths` /
+:func:`parse_point_path` go through it, so paths and points convert one way only. A
+fragment is an explicit point list (YAML)::
 
     points:
     - {omega: 0.75, gamma: 2.0, b: 4.0, q: 0.0, Phi: 0.0, init: noise, seed: 1}
@@ -31,24 +32,25 @@ from snakemake.utils import Paramspace
 
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping, write_text_atomic
+from pglsolver.numerics.models import MODELS
+from pglsolver.study.schema import MODEL_AXES as MODEL_AXES
+from pglsolver.study.schema import validate_points
 
 #: Grid axes in path/dimension order; the numeric ones are rounded by :func:`canonical`.
 AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi", "init", "seed")
 FLOAT_AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi")
 
 #: The grid axis that gives γ as ε = γ/γ_c − 1, its relative distance above the onset γ_c of
-#: the trivial state (in place of ``gamma``), and the models whose onset the package knows.
+#: the trivial state (in place of ``gamma``), and the models whose onset the package knows
+#: (:attr:`~pglsolver.numerics.models.base.Model.has_onset`).
 ONSET_AXIS = "epsilon"
-ONSET_MODELS: tuple[str, ...] = ("density",)
-#: Model parameters a study may vary as grid axes, per model: keys of its ``model:`` section
-#: (:data:`pglsolver.study.schema.MODEL_KEYS`) and derived ones (:data:`DERIVED_AXES`).
-MODEL_AXES: dict[str, tuple[str, ...]] = {
-    "pgle": ("eps", "r0"),
-    "density": ("zeta", "beta", "rho0", "K"),
-}
+ONSET_MODELS: tuple[str, ...] = tuple(m.name for m in MODELS.values() if m.has_onset)
 #: Axes that are not run parameters themselves -> the run parameter each one sets
-#: (:func:`run_values`): K = ζρ0/β sets ζ, ε sets γ.
-DERIVED_AXES: dict[str, str] = {"K": "zeta", ONSET_AXIS: "gamma"}
+#: (:func:`run_values`): the models' derived axes (K = ζρ0/β sets ζ), ε sets γ.
+DERIVED_AXES: dict[str, str] = {
+    **{a: p for m in MODELS.values() for a, p in m.derived_axes.items()},
+    ONSET_AXIS: "gamma",
+}
 #: Every possible axis in path/dimension order: ``epsilon`` in place of ``gamma``, the model
 #: axes after ``Phi`` (a study has :data:`AXES`, or :data:`AXES` with those).
 ALL_AXES: tuple[str, ...] = (
@@ -150,25 +152,23 @@ def run_values(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
     β, ρ0 the point's own where they are axes, else the config's ``model:`` values.
     """
     d = {a: plain(point[a]) for a in ALL_AXES if a in point and a not in DERIVED_AXES}
-    if "K" not in point and ONSET_AXIS not in point:
+    derived = [a for a in DERIVED_AXES if a in point]
+    if not derived:
         return d
     from pglsolver.theory._common import TheoryError
-    from pglsolver.theory.density import forcing_at, zeta_at
 
+    model = MODELS[config["model"]["name"]]
     par = {**config["model"], **d}
-    if "K" in point:
+    for axis in derived:
+        value = float(point[axis])
         try:
-            d["zeta"] = zeta_at(float(point["K"]), float(par["beta"]), float(par["rho0"]))
+            if axis == ONSET_AXIS:
+                d["gamma"] = model.onset_gamma(value, float(d["omega"]), float(d["b"]), par)
+            else:
+                d[DERIVED_AXES[axis]] = model.derived_value(axis, value, par)
         except TheoryError as exc:
-            raise ParameterError("grid.K", plain(point["K"]), str(exc)) from None
-    if ONSET_AXIS in point:
-        eps = float(point[ONSET_AXIS])
-        try:
-            d["gamma"] = float(
-                forcing_at(eps, float(d["omega"]), float(d["b"]), float(par["rho0"]))
-            )
-        except TheoryError as exc:
-            raise ParameterError(f"grid.{ONSET_AXIS}", eps, str(exc)) from None
+            shown = value if axis == ONSET_AXIS else plain(point[axis])
+            raise ParameterError(f"grid.{axis}", shown, str(exc)) from None
     return d
 
 
@@ -242,8 +242,6 @@ def parse_point_path(path: str | os.PathLike) -> dict[str, Any]:
 def read_fragment(path: str | os.PathLike) -> pd.DataFrame:
     """The points of a fragment as a point table (columns :data:`AXES`, as ``grid``), each
     point checked as a config's (:func:`pglsolver.study.schema.validate_points`)."""
-    from pglsolver.study.schema import validate_points
-
     pts = read_yaml_mapping(path, "point_files").get("points")
     if not isinstance(pts, list):
         raise ParameterError("point_files", str(path), "needs a top-level list 'points'")

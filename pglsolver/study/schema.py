@@ -22,27 +22,33 @@ from pglsolver.errors import ParameterError
 from pglsolver.io import write_text_atomic
 from pglsolver.numerics._fft import PRECISIONS
 from pglsolver.numerics.kernels import KERNELS
-from pglsolver.numerics.models import MODELS
+from pglsolver.numerics.models import MODELS, is_eq1
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
-from pglsolver.study.points import MODEL_AXES
 
-#: The models a study can run (those of :data:`~pglsolver.numerics.models.MODELS` the schema
-#: has parameter keys for; ``sh`` has none) -> their keys under ``model:``.
+#: The models a study can run -> their keys under ``model:`` (a view of the registry: each
+#: model's :attr:`~pglsolver.numerics.models.base.Model.config_keys`; ``sh`` has none, so a
+#: study does not run it).
 MODEL_KEYS: dict[str, tuple[str, ...]] = {
-    "pgle": ("eps", "r0", "w_norm"),
-    "density": ("zeta", "beta", "rho0"),
+    m.name: m.config_keys for m in MODELS.values() if m.config_keys is not None
+}
+#: Model parameters a study may vary as grid axes, per model (a view of the registry: each
+#: model's :attr:`~pglsolver.numerics.models.base.Model.grid_axes`): keys of its ``model:``
+#: section and derived ones (:data:`pglsolver.study.points.DERIVED_AXES`).
+MODEL_AXES: dict[str, tuple[str, ...]] = {
+    m.name: m.grid_axes for m in MODELS.values() if m.grid_axes
 }
 #: The models whose phase diagram gets the theory lines 1–7 of eq1 (Fig. phase,
-#: :func:`pglsolver.theory.phase_lines`); a study of another model gets no theory files, and its
-#: figures draw that model's own theory (density: :mod:`pglsolver.theory.density`).
-EQ1_LINE_MODELS: tuple[str, ...] = ("pgle",)
+#: :func:`pglsolver.theory.phase_lines`; :attr:`~pglsolver.numerics.models.base.Model.eq1`); a
+#: study of another model gets no theory files, and its figures draw that model's own theory
+#: (density: :mod:`pglsolver.theory.density`).
+EQ1_LINE_MODELS: tuple[str, ...] = tuple(m.name for m in MODELS.values() if m.eq1)
 
 
 def has_eq1_lines(model: str | None) -> bool:
     """Whether lines 1–7 of eq1 belong on the phase diagram of a ``model`` study (None: pgle,
-    a cube that names no model)."""
-    return (model or "pgle") in EQ1_LINE_MODELS
+    a cube that names no model): :func:`pglsolver.numerics.models.is_eq1`."""
+    return is_eq1(model or None)
 
 
 #: Schema keys whose default is the run default of :mod:`pglsolver.numerics.params` (the one
@@ -57,12 +63,9 @@ RUN_DEFAULTS: dict[str, tuple[type, dict[str, str]]] = {
 }
 
 
-#: Descriptions of the model axes that are no key of ``model:`` (derived:
-#: :data:`~pglsolver.study.points.DERIVED_AXES`).
-_DERIVED_AXIS_TEXT = {
-    "K": "coupling K = zeta rho0/beta of the density model (eq0b): sets zeta = K beta/rho0 "
-    "per point (rolls for K < 1, squares for K > 1: pglsolver.theory.density)",
-}
+#: Descriptions of the model axes that are no key of ``model:`` (derived axes: each model's
+#: :attr:`~pglsolver.numerics.models.base.Model.axis_descriptions`).
+_DERIVED_AXIS_TEXT = {a: t for m in MODELS.values() for a, t in m.axis_descriptions.items()}
 _BOUNDS = ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
 
 
@@ -135,7 +138,7 @@ def schema() -> dict[str, Any]:
     schemes of :data:`~pglsolver.numerics.steppers.SCHEMES` (default ``DEFAULT_STEPPER``),
     ``model.name`` those of ``MODELS`` with keys in :data:`MODEL_KEYS`, the init
     kinds those of :data:`~pglsolver.numerics.params.INIT_KINDS`, a grid axis per model
-    parameter of :data:`~pglsolver.study.points.MODEL_AXES`; the run defaults of
+    parameter of the models' ``grid_axes``; the run defaults of
     :data:`RUN_DEFAULTS` and ``grid.init``/``grid.seed`` ([InitSpec.kind], [InitSpec.seed])
     from the dataclasses, so a study point and a lone ``pgl run`` share them."""
     sch = yaml.safe_load(SCHEMA_PATH.read_text())

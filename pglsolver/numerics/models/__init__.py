@@ -1,7 +1,10 @@
 """One module per equation, each with its coefficients class; :data:`MODELS` registers them.
 
 :data:`MODELS` is the one list of model names: :class:`~pglsolver.numerics.params.RunSpec`,
-the CLI and the initial states read names, coefficient classes and components from it.
+the CLI, the initial states, the run file, the study's schema and grid and the figures read a
+model's facts from its class (:class:`~pglsolver.numerics.models.base.Model`: components, file
+fields, flat states, config keys, grid axes, whether eq1's theory applies, its onset). A new
+model is one module and one entry of :data:`MODELS`.
 """
 
 from __future__ import annotations
@@ -12,11 +15,27 @@ from pglsolver.numerics.models.density import DensityModel, DensityParams
 from pglsolver.numerics.models.pgle import PGLE, W_NORMS, PGLEParams
 from pglsolver.numerics.models.swift_hohenberg import SHParams, SwiftHohenberg
 
+#: the model of a run (and of a file) that names none
+DEFAULT_MODEL = "pgle"
+
 #: name -> model class (which carries ``params_class`` and ``components``)
 MODELS: dict[str, type[Model]] = {m.name: m for m in (PGLE, SwiftHohenberg, DensityModel)}
 
 #: the coefficients of any registered model
 ModelParams = PGLEParams | SHParams | DensityParams
+
+
+def model_class(name: str | None) -> type[Model] | None:
+    """The registered class of model ``name`` (None: ``pgle``, a file that names no model);
+    None for a name that is not registered."""
+    return MODELS.get(DEFAULT_MODEL if name is None else name)
+
+
+def is_eq1(name: str | None) -> bool:
+    """Whether eq1's theory applies to runs of model ``name`` (:attr:`Model.eq1`; None: pgle,
+    a file that names no model; an unknown name: False)."""
+    cls = model_class(name)
+    return bool(cls is not None and cls.eq1)
 
 
 def build_model(
@@ -36,6 +55,7 @@ def build_model(
 
 
 __all__ = [
+    "DEFAULT_MODEL",
     "MODELS",
     "PGLE",
     "W_NORMS",
@@ -47,4 +67,6 @@ __all__ = [
     "SHParams",
     "SwiftHohenberg",
     "build_model",
+    "is_eq1",
+    "model_class",
 ]

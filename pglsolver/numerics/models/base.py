@@ -5,6 +5,14 @@ components, each block a real (m × m) matrix function of k² (m ≤ 2), evaluat
 distinct values of k²; the nonlinear part N(X) is evaluated in real space; a constant forcing F
 (ncomp,) acts on the k = 0 mode and is handled exactly by the steppers.
 
+A model class is also the one home of what differs between models for the rest of the package
+(the initial states, the run file, the study's config and grid, the theory that applies): its
+state's file form (:attr:`Model.file_fields`, :meth:`Model.file_form`, :meth:`Model.from_file`),
+its flat state (:meth:`Model.flat_frame`), its config keys and grid axes, whether eq1's theory
+applies (:attr:`Model.eq1`) and its onset (:meth:`Model.onset_gamma`). These are class-level
+facts (classmethods): callers hold a spec, not a built model. Nothing outside
+:mod:`pglsolver.numerics.models` switches on a model's name.
+
 A model works in one precision (``precision``: the dtype of the fields its steppers hold,
 float64 or float32) and with one implementation of its pointwise work (``kern``: None for the
 numpy reference, else the compiled kernels of :mod:`pglsolver.numerics.kernels`).
@@ -12,8 +20,13 @@ numpy reference, else the compiled kernels of :mod:`pglsolver.numerics.kernels`)
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
+from pglsolver.errors import InapplicableStart
 from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.kernels import load as load_kernels
@@ -32,6 +45,27 @@ class Model:
     components: tuple[str, ...] = ()
     #: True when :meth:`nonlinear_flow` solves the nonlinear sub-problem exactly.
     exact_flow: bool = False
+    #: the fields of its run file, in order (:meth:`file_form`): ψ as ``psi_re``, ``psi_im``
+    #: always (a real ψ has ``psi_im`` = 0), then the model's other components
+    file_fields: tuple[str, ...] = ("psi_re", "psi_im")
+    #: the keys of a study config's ``model:`` section (beside ``name``); None: not a model a
+    #: study runs (``pgl run`` only)
+    config_keys: tuple[str, ...] | None = None
+    #: the model parameters a study may vary as grid axes: keys of ``model:`` and derived axes
+    grid_axes: tuple[str, ...] = ()
+    #: derived grid axes -> the parameter each one sets (:meth:`derived_value`)
+    derived_axes: ClassVar[Mapping[str, str]] = {}
+    #: a derived axis -> its description in the config schema
+    axis_descriptions: ClassVar[Mapping[str, str]] = {}
+    #: whether the theory of eq1 applies to its runs: the phase-diagram lines 1–7, the flat
+    #: states' features and growth rates, the interface drift, the steppers' stability rule
+    eq1: bool = False
+    #: the module of :mod:`pglsolver.theory` with its own phase-diagram lines (drawn by the
+    #: figures on its studies' planes), None: none
+    own_theory: str | None = None
+    #: whether :meth:`onset_gamma` knows the onset γ_c of its trivial state (the ``epsilon``
+    #: grid axis of a study, γ = (1 + ε) γ_c)
+    has_onset: bool = False
 
     def __init__(
         self,
@@ -51,6 +85,74 @@ class Model:
         #: the compiled kernels, or None: the numpy reference (:func:`kernels.load`)
         self.kern = load_kernels(kernels)
         self._ffts: dict[int, RealFFT2] = {}
+
+    @classmethod
+    def psi_components(cls) -> int:
+        """How many of the state's first components are ψ (``psi_re``, ``psi_im``): 1 or 2."""
+        return sum(c in ("psi_re", "psi_im") for c in cls.components)
+
+    @classmethod
+    def file_form(cls, X: np.ndarray) -> dict[str, np.ndarray]:
+        """The named fields of the state X for its run file (:attr:`file_fields`); a field
+        that is no component (``psi_im`` of a real ψ) is zeros."""
+        return {
+            n: X[cls.components.index(n)] if n in cls.components else np.zeros_like(X[0])
+            for n in cls.file_fields
+        }
+
+    @classmethod
+    def uniform_values(cls, params: object) -> dict[str, float]:
+        """The uniform value of each component that is not ψ, in a fresh start (none here)."""
+        return {}
+
+    @classmethod
+    def from_file(
+        cls, psi: np.ndarray, others: Mapping[str, np.ndarray], params: object
+    ) -> np.ndarray:
+        """The state X from a file's complex ψ and its other fields ``others`` (name -> array);
+        a component the file lacks takes its :meth:`uniform_values`."""
+        uniform = cls.uniform_values(params)
+        parts = {"psi_re": psi.real, "psi_im": psi.imag}
+        return np.array([
+            parts[c] if c in parts else others[c] if c in others else np.full(psi.shape, uniform[c])
+            for c in cls.components
+        ])  # fmt: skip
+
+    @classmethod
+    def compose(cls, params: object, A: np.ndarray, theta: float) -> np.ndarray:
+        """The state ψ = A e^{iθ} of a phase-locked real profile A (the others uniform)."""
+        uniform = cls.uniform_values(params)
+        X = np.empty((len(cls.components), *A.shape))
+        for i, c in enumerate(cls.components):
+            if c == "psi_re":
+                X[i] = A * math.cos(theta)
+            elif c == "psi_im":
+                X[i] = A * math.sin(theta)
+            else:
+                X[i] = uniform[c]
+        return X
+
+    @classmethod
+    def flat_frame(cls, params: object) -> tuple[float, float]:
+        """(R, θ) of its flat states ψ = ±R e^{iθ}; :class:`InapplicableStart` where there are
+        none (here: none known)."""
+        raise InapplicableStart("model", cls.name, "has no flat states known to the package")
+
+    @classmethod
+    def most_unstable_k(cls, params: object, kmax: float = 4.0) -> float:
+        """The wavenumber of fastest growth of its base state (the hexagon start's)."""
+        raise InapplicableStart("init", "hexagons", f"model {cls.name} knows no unstable k")
+
+    @classmethod
+    def derived_value(cls, axis: str, value: float, params: Mapping[str, float]) -> float:
+        """The parameter value derived axis ``axis`` = ``value`` sets, with the model's other
+        parameters ``params`` (:attr:`derived_axes`); TheoryError where none exists."""
+        raise KeyError(axis)
+
+    @classmethod
+    def onset_gamma(cls, eps: float, omega: float, b: float, params: Mapping[str, float]) -> float:
+        """γ = (1 + ε) γ_c(ω, b, …): ``eps`` above the onset (:attr:`has_onset`)."""
+        raise NotImplementedError(f"model {cls.name} knows no onset")
 
     @property
     def ncomp(self) -> int:

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from pglsolver.numerics.models.base import Block, Model
-from pglsolver.numerics.models.pgle import _fview, pgle_symbol
+from pglsolver.numerics.models.pgle import (
+    _fview,
+    eq1_flat_frame,
+    eq1_most_unstable_k,
+    pgle_symbol,
+)
 from pglsolver.numerics.validate import finite, positive, set_field
 
 
@@ -43,6 +50,47 @@ class DensityModel(Model):
     name = "density"
     params_class = DensityParams
     components = ("psi_re", "psi_im", "rho")
+    file_fields = components
+    config_keys = ("zeta", "beta", "rho0")
+    grid_axes = ("zeta", "beta", "rho0", "K")
+    derived_axes: ClassVar[Mapping[str, str]] = {"K": "zeta"}
+    axis_descriptions: ClassVar[Mapping[str, str]] = {
+        "K": "coupling K = zeta rho0/beta of the density model (eq0b): sets zeta = K beta/rho0 "
+        "per point (rolls for K < 1, squares for K > 1: pglsolver.theory.density)",
+    }
+    has_onset = True
+    own_theory = "density"
+
+    @classmethod
+    def uniform_values(cls, params: DensityParams) -> dict[str, float]:
+        """ρ = ρ0."""
+        return {"rho": params.rho0}
+
+    @classmethod
+    def flat_frame(cls, params: DensityParams) -> tuple[float, float]:
+        """The flat states of eq1's part (:func:`.pgle.eq1_flat_frame`)."""
+        return eq1_flat_frame(params)
+
+    @classmethod
+    def most_unstable_k(cls, params: DensityParams, kmax: float = 4.0) -> float:
+        """That of eq1's part (:func:`.pgle.eq1_most_unstable_k`)."""
+        return eq1_most_unstable_k(params, kmax)
+
+    @classmethod
+    def derived_value(cls, axis: str, value: float, params: Mapping[str, float]) -> float:
+        """``K``: ζ = Kβ/ρ0 (eq0b, :func:`pglsolver.theory.density.zeta_at`)."""
+        if axis != "K":
+            raise KeyError(axis)
+        from pglsolver.theory.density import zeta_at
+
+        return zeta_at(value, float(params["beta"]), float(params["rho0"]))
+
+    @classmethod
+    def onset_gamma(cls, eps: float, omega: float, b: float, params: Mapping[str, float]) -> float:
+        """γ = (1 + ε) γ_c(ω, b, ρ0) (eq0a, :func:`pglsolver.theory.density.forcing_at`)."""
+        from pglsolver.theory.density import forcing_at
+
+        return float(forcing_at(eps, omega, b, float(params["rho0"])))
 
     def __init__(self, params: DensityParams, grid, threads: int = 1, planner: str = "estimate",
                  precision: str = "float64", kernels: str = "auto"):  # fmt: skip

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pglsolver.errors import InapplicableStart
 from pglsolver.numerics.models.base import Block, Model
 from pglsolver.numerics.validate import choice, finite, positive, set_field
 
@@ -69,6 +70,34 @@ def pgle_symbol(p, k2: np.ndarray) -> np.ndarray:
     return M
 
 
+def eq1_flat_frame(p) -> tuple[float, float]:
+    """(R, θ) of the flat states ψ = ±R e^{iθ} of eq1 at ``p.omega``, ``p.gamma``
+    (:func:`pglsolver.theory.linear.flat_state`); :class:`InapplicableStart` naming ``gamma``
+    where s ≤ 1 (no flat states), with that function's reason."""
+    from pglsolver.theory import TheoryError
+    from pglsolver.theory.linear import flat_state
+
+    try:
+        return flat_state(p.omega, p.gamma)
+    except TheoryError as exc:
+        reason = str(exc).removeprefix(f"gamma={p.gamma!r}: ")
+        raise InapplicableStart("gamma", p.gamma, reason) from None
+
+
+def eq1_most_unstable_k(p, kmax: float = 4.0) -> float:
+    """Wavenumber of fastest growth of eq1's flat state (or of ψ = 0 below s = 1).
+
+    Maximises :func:`pglsolver.theory.linear.flat_growth_rate` (eq4), or
+    ``trivial_growth_rate`` (cond1) where there are no flat states, on a fine k grid.
+    """
+    from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
+
+    k = np.linspace(1e-3, kmax, 4000)
+    flat = p.gamma**2 - p.omega**2 > 1
+    rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
+    return float(k[np.argmax(rate)])
+
+
 class PGLE(Model):
     r"""PGLE in the original ψ variables, state X = (Re ψ, Im ψ):
 
@@ -95,6 +124,19 @@ class PGLE(Model):
     params_class = PGLEParams
     components = ("psi_re", "psi_im")
     exact_flow = True
+    config_keys = ("eps", "r0", "w_norm")
+    grid_axes = ("eps", "r0")
+    eq1 = True
+
+    @classmethod
+    def flat_frame(cls, params: PGLEParams) -> tuple[float, float]:
+        """The flat states of eq1 (:func:`eq1_flat_frame`)."""
+        return eq1_flat_frame(params)
+
+    @classmethod
+    def most_unstable_k(cls, params: PGLEParams, kmax: float = 4.0) -> float:
+        """eq1's (:func:`eq1_most_unstable_k`)."""
+        return eq1_most_unstable_k(params, kmax)
 
     def __init__(self, params: PGLEParams, grid, threads: int = 1, planner: str = "estimate",
                  precision: str = "float64", kernels: str = "auto"):  # fmt: skip

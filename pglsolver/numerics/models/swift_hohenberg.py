@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,6 +33,16 @@ class SwiftHohenberg(Model):
     params_class = SHParams
     components = ("psi_re",)
     exact_flow = True
+
+    @classmethod
+    def flat_frame(cls, params: SHParams) -> tuple[float, float]:
+        """The uniform states A = ±1 of sh1: R = 1, θ = 0."""
+        return 1.0, 0.0
+
+    @classmethod
+    def most_unstable_k(cls, params: SHParams, kmax: float = 4.0) -> float:
+        """k² = δ/2, the maximum of −2 + δk² − k⁴ (sh1 about A = ±1)."""
+        return math.sqrt(max(params.delta, 1e-12) / 2)
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """Symbol 1 + δ k² − k⁴ (K, 1, 1)."""
