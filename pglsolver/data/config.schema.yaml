@@ -180,12 +180,8 @@ properties:
         description: "pgle: eq1 (with non-local term when eps > 0); density: eq0a/eq0b."
         type: string
         default: pgle
-      eps: {type: number, default: 0.0, description: "non-local coupling amplitude eps (pgle)"}
-      r0: {type: number, exclusiveMinimum: 0, default: 40.0, description: "range r0 of the non-local coupling (pgle)"}
-      w_norm: {enum: [area, none], default: area, description: "normalisation of the non-local kernel (pgle)"}
-      zeta: {type: number, default: 1.0, description: "coupling zeta of psi and rho (density)"}
-      beta: {type: number, exclusiveMinimum: 0, default: 1.0, description: "diffusion beta of rho (density)"}
-      rho0: {type: number, default: 0.0, description: "mean rho0 of rho (density)"}
+      # the parameter keys (eps, r0, ...) injected from each model's config_schema
+      # (pglsolver.numerics.models) by pglsolver.study.config.schema
   mesh:
     description: "Periodic box L x L on an N x N mesh; Lx, Ly, Nx, Ny override one side (quasi-1D boxes)."
     type: object

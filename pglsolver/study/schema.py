@@ -8,6 +8,7 @@ injected (steppers, models, init kinds); :func:`validate_schema` runs
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import hashlib
@@ -27,10 +28,10 @@ from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 
 #: The models a study can run -> their keys under ``model:`` (a view of the registry: each
-#: model's :attr:`~pglsolver.numerics.models.base.Model.config_keys`; ``sh`` has none, so a
+#: model's :attr:`~pglsolver.numerics.models.base.Model.config_schema`; ``sh`` has none, so a
 #: study does not run it).
 MODEL_KEYS: dict[str, tuple[str, ...]] = {
-    m.name: m.config_keys for m in MODELS.values() if m.config_keys is not None
+    m.name: tuple(m.config_schema) for m in MODELS.values() if m.config_schema is not None
 }
 #: Model parameters a study may vary as grid axes, per model (a view of the registry: each
 #: model's :attr:`~pglsolver.numerics.models.base.Model.grid_axes`): keys of its ``model:``
@@ -136,7 +137,8 @@ def _schema_error(err: Any) -> ParameterError:
 def schema() -> dict[str, Any]:
     """The study schema with the registries' names injected: ``numerics.stepper`` takes the
     schemes of :data:`~pglsolver.numerics.steppers.SCHEMES` (default ``DEFAULT_STEPPER``),
-    ``model.name`` those of ``MODELS`` with keys in :data:`MODEL_KEYS`, the init
+    ``model.name`` those of ``MODELS`` with keys in :data:`MODEL_KEYS` (each key's schema the
+    model's ``config_schema``), the init
     kinds those of :data:`~pglsolver.numerics.params.INIT_KINDS`, a grid axis per model
     parameter of the models' ``grid_axes``; the run defaults of
     :data:`RUN_DEFAULTS` and ``grid.init``/``grid.seed`` ([InitSpec.kind], [InitSpec.seed])
@@ -156,6 +158,10 @@ def schema() -> dict[str, Any]:
     props["hysteresis"]["properties"]["down_start"]["enum"] = ["continue", *INIT_KINDS]
     props["model"]["properties"]["name"]["enum"] = [m for m in MODELS if m in MODEL_KEYS]
     model_keys = props["model"]["properties"]
+    for m in MODELS.values():
+        for key, key_schema in (m.config_schema or {}).items():
+            if model_keys.setdefault(key, copy.deepcopy(dict(key_schema))) != key_schema:
+                raise ValueError(f"model {m.name}: key model.{key} differs from another model's")
     for name in dict.fromkeys(a for axes in MODEL_AXES.values() for a in axes):
         props["grid"]["properties"][name] = _model_axis_schema(name, model_keys.get(name))
     return sch

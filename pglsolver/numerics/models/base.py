@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -48,9 +48,9 @@ class Model:
     #: the fields of its run file, in order (:meth:`file_form`): ψ as ``psi_re``, ``psi_im``
     #: always (a real ψ has ``psi_im`` = 0), then the model's other components
     file_fields: tuple[str, ...] = ("psi_re", "psi_im")
-    #: the keys of a study config's ``model:`` section (beside ``name``); None: not a model a
-    #: study runs (``pgl run`` only)
-    config_keys: tuple[str, ...] | None = None
+    #: the keys of a study config's ``model:`` section (beside ``name``) -> their JSON Schema
+    #: (type, bounds, default, description); None: not a model a study runs (``pgl run`` only)
+    config_schema: ClassVar[Mapping[str, Mapping[str, Any]] | None] = None
     #: the model parameters a study may vary as grid axes: keys of ``model:`` and derived axes
     grid_axes: tuple[str, ...] = ()
     #: derived grid axes -> the parameter each one sets (:meth:`derived_value`)

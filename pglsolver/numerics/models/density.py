@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -51,7 +51,13 @@ class DensityModel(Model):
     params_class = DensityParams
     components = ("psi_re", "psi_im", "rho")
     file_fields = components
-    config_keys = ("zeta", "beta", "rho0")
+    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "zeta": {"type": "number", "default": 1.0,
+                 "description": "coupling zeta of psi and rho (density)"},
+        "beta": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
+                 "description": "diffusion beta of rho (density)"},
+        "rho0": {"type": "number", "default": 0.0, "description": "mean rho0 of rho (density)"},
+    }  # fmt: skip
     grid_axes = ("zeta", "beta", "rho0", "K")
     derived_axes: ClassVar[Mapping[str, str]] = {"K": "zeta"}
     axis_descriptions: ClassVar[Mapping[str, str]] = {

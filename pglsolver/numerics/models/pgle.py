@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -124,7 +126,14 @@ class PGLE(Model):
     params_class = PGLEParams
     components = ("psi_re", "psi_im")
     exact_flow = True
-    config_keys = ("eps", "r0", "w_norm")
+    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "eps": {"type": "number", "default": 0.0,
+                "description": "non-local coupling amplitude eps (pgle)"},
+        "r0": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
+               "description": "range r0 of the non-local coupling (pgle)"},
+        "w_norm": {"enum": list(W_NORMS), "default": "area",
+                   "description": "normalisation of the non-local kernel (pgle)"},
+    }  # fmt: skip
     grid_axes = ("eps", "r0")
     eq1 = True
 
