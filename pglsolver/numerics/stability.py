@@ -1,4 +1,6 @@
-"""Largest safe time step of each stepper for eq1 (the PGLE) at forcing γ.
+"""Largest safe time step of each stepper for eq1 (the PGLE) at forcing γ: the rule a study's
+config is checked against. Each scheme states its own limit (``max_dt``, ``dt_rule`` of its class
+in :data:`~pglsolver.numerics.steppers.SCHEMES`); this module asks it, by the scheme's name.
 
 The split step (:class:`~pglsolver.numerics.steppers.SplitStep`) advances both the linear part
 and the cubic term of eq1 exactly, so no dt makes it unstable: its error grows smoothly with dt
@@ -7,32 +9,27 @@ so it has a stability edge set by the stiffness of that term, ~|ψ|² ~ the flat
 R² = s − 1 ≤ γ − 1 (eq4; s = √(γ² − ω²)). Measured on a small box from noise (L = 25, N = 32,
 t = 48; the edge is where the error against a dt/100 run jumps past 1e-2), at
 γ = 2, 2.5, 3, 3.5, 4 and ω = 0, 1.5, 3: the edge is dt·(γ − 1) = 0.78–0.90 wherever γ ≥ 2
-(no edge below dt = 1 for γ ≤ 1.5 or where the pattern is weak). :func:`max_stable_dt` returns
-:data:`ETDRK4_EDGE_SAFE` / (γ − 1), 0.6 / (γ − 1): 75 % of the lowest edge measured.
+(no edge below dt = 1 for γ ≤ 1.5 or where the pattern is weak).
+:meth:`pglsolver.numerics.steppers.ETDRK4.max_dt` returns :data:`ETDRK4_EDGE_SAFE` / (γ − 1),
+0.6 / (γ − 1): 75 % of the lowest edge measured.
 ``tests/numerics/test_stability.py`` pins both the margin and the edge.
 """
 
 from __future__ import annotations
 
-import math
-
 from pglsolver.errors import ParameterError
-
-#: dt·(γ − 1) that ETDRK4 keeps below for eq1 (75 % of the lowest measured edge, 0.78).
-ETDRK4_EDGE_SAFE = 0.6
+from pglsolver.numerics.steppers import ETDRK4_EDGE_SAFE, SCHEMES
 
 
 def max_stable_dt(stepper: str, gamma: float) -> float:
-    """The largest dt at which ``stepper`` is safe for eq1 at forcing ``gamma`` (inf: no limit).
-
-    ``split``: inf (exact linear and cubic flows). ``etdrk4``: 0.6 / (γ − 1) for γ > 1, inf
-    for γ ≤ 1 (patterns there are weak: |ψ|² ≪ 1).
-    """
-    if stepper == "split":
-        return math.inf
-    if stepper == "etdrk4":
-        return ETDRK4_EDGE_SAFE / (gamma - 1.0) if gamma > 1.0 else math.inf
-    raise ParameterError("stepper", stepper, "no stability rule is known for it")
+    """The largest dt at which ``stepper`` is safe for eq1 at forcing ``gamma`` (inf: no limit):
+    its scheme's ``max_dt`` (``split``: inf; ``etdrk4``: 0.6 / (γ − 1) for γ > 1, inf for
+    γ ≤ 1). :class:`ParameterError` naming ``stepper`` where no rule is known for it."""
+    scheme = SCHEMES.get(stepper)
+    limit = scheme.cls.max_dt(gamma) if scheme is not None else None
+    if limit is None:
+        raise ParameterError("stepper", stepper, "no stability rule is known for it")
+    return limit
 
 
 def check_dt(stepper: str, dt: float, gamma_max: float, field: str = "dt") -> None:
@@ -47,7 +44,7 @@ def check_dt(stepper: str, dt: float, gamma_max: float, field: str = "dt") -> No
             field,
             dt,
             f"too large for stepper {stepper!r} at gamma={gamma_max:g}: it is stable for "
-            f"dt <= {limit:.3g} = {ETDRK4_EDGE_SAFE:g}/(gamma - 1) (docs/numerics.md); "
+            f"dt <= {limit:.3g} = {SCHEMES[stepper].cls.dt_rule} (docs/numerics.md); "
             "take a smaller dt or the split stepper",
         )
 

@@ -18,6 +18,7 @@ numpy passes below (the reference) or the compiled single passes of
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,10 +139,22 @@ class BlockOperator:
 
 
 class Stepper:
-    """Shared set-up: the transform of the state, distinct k² values, operator builder."""
+    """Shared set-up: the transform of the state, distinct k² values, operator builder.
+
+    A scheme states its own stability fact for eq1 (:meth:`max_dt`, :attr:`dt_rule`), which
+    :mod:`pglsolver.numerics.stability` asks; a scheme that states none is refused by a study.
+    """
 
     name = ""
     order = 0
+    #: :meth:`max_dt` in words, for messages (``0.6/(gamma - 1)``)
+    dt_rule = ""
+
+    @classmethod
+    def max_dt(cls, gamma: float) -> float | None:
+        """The largest dt at which the scheme is safe for eq1 (the PGLE) at forcing ``gamma``
+        (inf: no limit; None: none known)."""
+        return None
 
     def __init__(
         self,
@@ -218,6 +231,13 @@ class SplitStep(Stepper):
 
     name = "split"
     order = 2
+    dt_rule = "no limit"
+
+    @classmethod
+    def max_dt(cls, gamma: float) -> float:
+        """inf: the linear part and the cubic term of eq1 are both advanced exactly, so no dt
+        makes it unstable (its error grows smoothly with dt)."""
+        return math.inf
 
     def __init__(self, model: Model, dt: float, **kw) -> None:
         super().__init__(model, dt, **kw)
@@ -263,6 +283,11 @@ def _etd_f3(z):
     return (-4 - 3 * z - z**2 + np.exp(z) * (4 - z)) / z**3
 
 
+#: dt·(γ − 1) that ETDRK4 keeps below for eq1 (75 % of the lowest measured edge, 0.78:
+#: :mod:`pglsolver.numerics.stability`).
+ETDRK4_EDGE_SAFE = 0.6
+
+
 class ETDRK4(Stepper):
     """ETDRK4 (Cox & Matthews 2002) with matrix φ-functions by contour integrals (4th order).
 
@@ -274,6 +299,13 @@ class ETDRK4(Stepper):
 
     name = "etdrk4"
     order = 4
+    dt_rule = f"{ETDRK4_EDGE_SAFE:g}/(gamma - 1)"
+
+    @classmethod
+    def max_dt(cls, gamma: float) -> float:
+        """:data:`ETDRK4_EDGE_SAFE` / (γ − 1) for γ > 1 (the cubic term of eq1 is explicit: its
+        stiffness ~|ψ|² ≤ γ − 1 sets the edge); inf for γ ≤ 1 (patterns there are weak)."""
+        return ETDRK4_EDGE_SAFE / (gamma - 1.0) if gamma > 1.0 else math.inf
 
     def __init__(self, model: Model, dt: float, **kw) -> None:
         super().__init__(model, dt, **kw)
