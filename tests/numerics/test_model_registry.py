@@ -1,0 +1,166 @@
+"""Every registered model's declared facts against what the solver does with it.
+
+The tests iterate :data:`pglsolver.numerics.models.MODELS`: a model's file fields are those of
+its run file, its flat state is a steady uniform solution of its own right-hand side, its
+onset is where its trivial state's growth rate crosses zero, its config keys and grid axes
+are its parameters, and the study's views (MODEL_KEYS, MODEL_AXES, ...) are what the classes
+declare.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from pglsolver.numerics.grid import Grid
+from pglsolver.numerics.initial import make_initial
+from pglsolver.numerics.models import MODELS, build_model, is_eq1
+from pglsolver.numerics.params import RunSpec
+from pglsolver.numerics.solver import run
+from pglsolver.study.points import DERIVED_AXES, MODEL_AXES, ONSET_MODELS
+from pglsolver.study.schema import EQ1_LINE_MODELS, MODEL_KEYS, schema
+
+#: parameters of each model where it has flat states (s = √(γ² − ω²) > 1 for eq1's)
+EXAMPLES = {
+    "pgle": {"omega": 1.0, "gamma": 2.5, "b": 4.0},
+    "sh": {"delta": 1.0},
+    "density": {"omega": 1.0, "gamma": 2.5, "b": 4.0, "zeta": 1.0, "beta": 1.0},
+}
+NAMES = list(MODELS)
+
+
+def spec_of(name: str, **kw) -> RunSpec:
+    return RunSpec.from_dict({"model": name, **EXAMPLES[name], "L": 20.0, "N": 16, "dt": 0.05,
+                              "t_end": 0.5, "seed": 3, **kw})  # fmt: skip
+
+
+def test_every_model_has_an_example():
+    """A new model gets its example parameters here, so the tests below run it too."""
+    assert set(EXAMPLES) == set(MODELS)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_declared_keys_and_axes_are_parameters(name):
+    """Config keys and grid axes are fields of the model's coefficients (derived axes set one);
+    the file fields start with ψ and hold every component."""
+    cls = MODELS[name]
+    own = {f.name for f in dataclasses.fields(cls.params_class)}
+    assert set(cls.config_schema or {}) <= own
+    assert set(cls.grid_axes) <= own | set(cls.derived_axes)
+    assert set(cls.derived_axes.values()) <= own
+    assert set(cls.axis_descriptions) == set(cls.derived_axes)
+    assert cls.file_fields[:2] == ("psi_re", "psi_im")
+    assert set(cls.components) <= set(cls.file_fields)
+    assert cls.components[: cls.psi_components()] == ("psi_re", "psi_im")[: cls.psi_components()]
+
+
+def test_study_views_are_the_classes_facts():
+    """MODEL_KEYS, MODEL_AXES, EQ1_LINE_MODELS, ONSET_MODELS, DERIVED_AXES and the schema's
+    model names and keys are what the registered classes declare, nothing more."""
+    keys = {n: tuple(c.config_schema) for n, c in MODELS.items() if c.config_schema is not None}
+    assert keys == MODEL_KEYS
+    assert {n: c.grid_axes for n, c in MODELS.items() if c.grid_axes} == MODEL_AXES
+    assert tuple(n for n in MODELS if is_eq1(n)) == EQ1_LINE_MODELS
+    assert tuple(n for n, c in MODELS.items() if c.has_onset) == ONSET_MODELS
+    assert {a for c in MODELS.values() for a in c.derived_axes} < set(DERIVED_AXES)
+    props = schema()["properties"]["model"]["properties"]
+    assert props["name"]["enum"] == list(MODEL_KEYS)
+    for cls in MODELS.values():
+        for key, key_schema in (cls.config_schema or {}).items():
+            assert props[key] == key_schema
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_run_file_holds_the_declared_fields(name):
+    """A run's fields are the model's file fields, in order; a field that is no component is
+    zero; reading them back gives the final state (file_form then from_file)."""
+    spec = spec_of(name)
+    ds = run(spec, progress=False)
+    cls = MODELS[name]
+    assert [v for v in ds.data_vars if ds[v].dims == ("y", "x")] == list(cls.file_fields)
+    for f in set(cls.file_fields) - set(cls.components):
+        assert not np.any(ds[f].values)
+    psi = ds.psi_re.values + 1j * ds.psi_im.values
+    others = {n: ds[n].values for n in cls.components if n not in ("psi_re", "psi_im")}
+    X = cls.from_file(psi, others, spec.params)
+    assert X.shape == (len(cls.components), 16, 16)
+    for n, f in cls.file_form(X).items():
+        np.testing.assert_array_equal(f, ds[n].values)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_flat_frame_is_a_steady_uniform_state(name):
+    """ψ = ±R e^{iθ} (the others uniform) makes the model's right-hand side L(0) X + N(X) + F
+    vanish: the declared flat state solves the model's own equation."""
+    spec = spec_of(name)
+    cls = MODELS[name]
+    R, theta = cls.flat_frame(spec.params)
+    grid = Grid(spec.domain)
+    model = build_model(name, spec.params, grid, kernels="numpy")
+    for sign in (1, -1):
+        X = cls.compose(spec.params, np.full(grid.shape, sign * R), theta)
+        rhs = model.nonlinear(X, np.empty_like(X)) + model.forcing()[:, None, None]
+        for comps, symbol in model.linear_blocks(np.zeros(1)):
+            rhs[list(comps)] += np.einsum("ij,jyx->iyx", symbol[0], X[list(comps)])
+        assert np.max(np.abs(rhs)) < 1e-12
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_noise_goes_to_psi_only(name):
+    """A noise start: the ψ components carry the seeded noise (RMS ``noise``), the others are
+    their uniform values."""
+    spec = spec_of(name, init="noise", noise=0.01)
+    cls = MODELS[name]
+    X = make_initial(spec, Grid(spec.domain))
+    n = cls.psi_components()
+    for c in range(n):
+        assert np.sqrt(np.mean(X[c] ** 2)) == pytest.approx(0.01)
+    uniform = cls.uniform_values(spec.params)
+    for c, comp in enumerate(cls.components[n:], start=n):
+        assert np.all(X[c] == uniform[comp])
+
+
+def _trivial_growth(model, k2: np.ndarray, X0: np.ndarray) -> float:
+    """The largest growth rate over k² of small ψ perturbations of the uniform state X0, from
+    the linear blocks and a finite-difference Jacobian of N at X0 (N pointwise in ψ there)."""
+    h = 1e-7
+    n0 = model.nonlinear(X0.copy(), np.empty_like(X0))[:2, 0, 0]
+    J = np.empty((2, 2))
+    for j in range(2):
+        Xp = X0.copy()
+        Xp[j] += h
+        J[:, j] = (model.nonlinear(Xp, np.empty_like(Xp))[:2, 0, 0] - n0) / h
+    (comps, M), *_ = model.linear_blocks(k2)
+    assert comps == (0, 1)
+    return float(np.max(np.linalg.eigvals(M + J).real))
+
+
+@pytest.mark.parametrize("name", [n for n, c in MODELS.items() if c.has_onset])
+def test_onset_is_where_the_trivial_state_turns_unstable(name):
+    """γ = onset_gamma(ε) puts the trivial state ψ = 0 at its instability threshold: the
+    largest growth rate over k is 0 at ε = 0, negative below and positive above."""
+    cls = MODELS[name]
+    par = {**EXAMPLES[name], "rho0": 0.5}
+    k2 = np.linspace(0.0, 4.0, 20001)
+    rates = []
+    for eps in (-0.05, 0.0, 0.05):
+        gamma = cls.onset_gamma(eps, par["omega"], par["b"], par)
+        spec = RunSpec.from_dict({"model": name, **par, "gamma": gamma, "L": 20.0, "N": 16,
+                                  "dt": 0.1, "t_end": 1.0})  # fmt: skip
+        grid = Grid(spec.domain)
+        model = build_model(name, spec.params, grid, kernels="numpy")
+        X0 = cls.compose(spec.params, np.zeros(grid.shape), 0.0)
+        rates.append(_trivial_growth(model, k2, X0))
+    assert rates[0] < 0 < rates[2]
+    assert abs(rates[1]) < 1e-4
+
+
+@pytest.mark.parametrize("name", [n for n, c in MODELS.items() if c.derived_axes])
+def test_derived_axes_invert_their_definition(name):
+    """The density model's K = ζρ0/β: derived_value('K') gives the ζ with that K."""
+    cls = MODELS[name]
+    par = {"beta": 0.5, "rho0": 2.0}
+    zeta = cls.derived_value("K", 3.0, par)
+    assert zeta * par["rho0"] / par["beta"] == pytest.approx(3.0, rel=1e-14)
