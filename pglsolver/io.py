@@ -35,6 +35,13 @@ from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver._lazy import lazy_import
 from pglsolver.errors import OutputPathError, RunFileError
 
+# The solve statuses (Status: its CF flag, whether it solved, whether its state file is a
+# failure record) and their tables: re-exported from the light pglsolver.status (no numpy).
+from pglsolver.status import RECORD_STATUSES as RECORD_STATUSES
+from pglsolver.status import SOLVED_STATUSES as SOLVED_STATUSES
+from pglsolver.status import STATUS_FLAGS as STATUS_FLAGS
+from pglsolver.status import Status as Status
+
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 CONVENTIONS = "CF-1.10"
@@ -43,25 +50,6 @@ CONVENTIONS = "CF-1.10"
 STATE_FILE = "state.nc"
 LABEL_FILE = "label.nc"
 DRIFT_FILE = "drift.nc"
-
-#: Solve status -> int8 CF flag value (run files, label files, cubes); ``not_run``: no state
-#: file (yet). The solved states are :data:`SOLVED_STATUSES`.
-#: ``provisional``: the run hit its t_end cap while its label was still changing (the
-#: label-stability stop of a study); ``not_converged``: a steady-state tolerance was set and
-#: not reached by t_end. ``not_applicable``: the point's initial state does not exist there
-#: (:class:`~pglsolver.errors.InapplicableStart`: a start built from the flat states where
-#: s ≤ 1); nothing failed and nothing is retried.
-STATUS_FLAGS: dict[str, int] = {
-    "not_run": -1,
-    "ok": 0,
-    "not_converged": 1,
-    "failed": 2,
-    "provisional": 3,
-    "not_applicable": 4,
-}
-SOLVED_STATUSES: tuple[str, ...] = ("ok", "not_converged", "provisional")
-#: The statuses of a state file without fields (a :func:`failure_record`).
-RECORD_STATUSES: tuple[str, ...] = ("failed", "not_applicable")
 
 FIELD_ATTRS: dict[str, dict[str, str]] = {
     "psi_re": {"long_name": "real part of the order parameter psi", "units": "1"},
@@ -477,7 +465,7 @@ def run_status(attrs: Mapping[str, Any]) -> dict[str, Any]:
     """``status``, ``t_reached``, ``wall_time``, ``failure_reason`` of a run file's attributes
     (a run file without ``status`` is ``ok``)."""
     return {
-        "status": str(attrs.get("status", "ok")),
+        "status": str(attrs.get("status", Status.OK.value)),
         "t_reached": float(attrs.get("t_reached", np.nan)),
         "wall_time": float(attrs.get("wall_time", np.nan)),
         "failure_reason": str(attrs.get("failure_reason", "")),
@@ -491,7 +479,7 @@ def read_status(path: str | os.PathLike) -> dict[str, Any]:
 
 
 def failure_record(
-    params: Mapping[str, Any], exc: BaseException, wall_time: float, status: str = "failed"
+    params: Mapping[str, Any], exc: BaseException, wall_time: float, status: str = Status.FAILED
 ) -> xr.Dataset:
     """The small file a solve that made no state leaves in its place: no fields, the reason.
 
@@ -500,9 +488,10 @@ def failure_record(
     """
     if status not in RECORD_STATUSES:
         raise ValueError(f"status={status!r}: a failure record is one of {RECORD_STATUSES}")
+    status = Status(status).value
     title = (
         "pglsolver failure record (the solve of this point failed)"
-        if status == "failed"
+        if status == Status.FAILED
         else "pglsolver record of a point not solved: its initial state does not exist there"
     )
     ds = xr.Dataset()
@@ -529,7 +518,7 @@ LABEL_ENCODING: dict[str, dict[str, Any]] = {"pattern": {"_FillValue": None}}
 
 
 def not_run_label(
-    reason: str, code: int, pattern_attrs: Mapping[str, Any], status: str = "failed"
+    reason: str, code: int, pattern_attrs: Mapping[str, Any], status: str = Status.FAILED
 ) -> xr.Dataset:
     """Label file of a point without a successful solve: pattern flag ``code`` (``not_run``,
     attributes ``pattern_attrs`` of :mod:`pglsolver.analysis.patterns`), NaN confidence."""
@@ -545,7 +534,7 @@ def not_run_label(
         {
             "Conventions": CONVENTIONS,
             "title": "pglsolver pattern label (not classified: no successful solve)",
-            "status": status,
+            "status": Status(status).value,
             "failure_reason": reason,
             "pglsolver_version": __version__,
             "history": history_line("pglsolver.study.jobs.classify_point"),

@@ -22,7 +22,7 @@ from pglsolver.analysis.patterns import PATTERNS, flag_attrs, pattern_code
 from pglsolver.analysis.rules import ClassifierSettings, Label, decide
 from pglsolver.io import (
     CONVENTIONS,
-    STATUS_FLAGS,
+    Status,
     clean_attrs,
     history_line,
     read_psi,
@@ -50,16 +50,12 @@ __all__ = [
 #: amplitude, localised states on psi = 0, converged only for status ok.
 CLASSIFIER_VERSION = "2"
 
-#: The run-file status (a name of :data:`pglsolver.io.STATUS_FLAGS`) of a converged run.
-_OK = "ok"
-if _OK not in STATUS_FLAGS:  # pragma: no cover
-    raise RuntimeError(f"{_OK!r} is not in STATUS_FLAGS")
 
 
 def converged(attrs: dict[str, Any]) -> bool:
     """Whether a run reached its stop criterion: its ``status`` attribute is "ok" (a file without
     a status, or provisional / not_converged, is not known to be converged)."""
-    return str(attrs.get("status", "")) == _OK
+    return str(attrs.get("status", "")) == Status.OK
 
 
 def theory_point(attrs: dict[str, Any]) -> tuple[float, float, float | None] | None:

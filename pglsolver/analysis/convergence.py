@@ -78,6 +78,7 @@ from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
 from pglsolver.numerics.trackers import OnDiagnostics, RunState, Tracker
+from pglsolver.status import Status
 from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
 
 log = logging.getLogger(__name__)
@@ -230,7 +231,7 @@ class LabelStability(OnDiagnostics):
 
     settings_key = "label_every"
     stop_reason = "label_settled"
-    unmet_status = "provisional"
+    unmet_status = Status.PROVISIONAL.value
 
     def __init__(self, spec: RunSpec, settings: ClassifierSettings | None = None) -> None:
         num = spec.numerics

@@ -6,9 +6,14 @@ from typing import Any
 
 import numpy as np
 
-#: Class name -> int8 flag value. ``not_run`` marks points without a (successful) solve.
+from pglsolver.status import Status
+
+#: The class of a point without a (successful) solve: the status's name (and flag).
+NOT_RUN = Status.NOT_RUN.value
+
+#: Class name -> int8 flag value. :data:`NOT_RUN` marks points without a (successful) solve.
 PATTERN_FLAGS: dict[str, int] = {
-    "not_run": -1,
+    NOT_RUN: Status.NOT_RUN.flag,
     "none": 0,
     "flat": 1,
     "stripes": 2,

@@ -35,7 +35,7 @@ from typing import Any
 
 import pglsolver
 from pglsolver.errors import ParameterError, PglError
-from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_status
+from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, Status, read_status
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -151,7 +151,7 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
     bad_states = {p.path for p in problems if p.role == "state"}
     points = grid(cfg)
     runs = study / "runs"
-    counts = {"finished": 0, "failed": 0, "not_applicable": 0, "missing": 0,
+    counts = {"finished": 0, Status.FAILED: 0, Status.NOT_APPLICABLE: 0, "missing": 0,
               "quarantined": len(problems)}  # fmt: skip
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         state = runs / path / STATE_FILE
@@ -159,13 +159,13 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
             counts["missing"] += 1
             continue
         status = read_status(state)["status"]
-        if status == "failed":
-            counts["failed"] += 1
+        if status == Status.FAILED:
+            counts[Status.FAILED] += 1
             if retry_failed and not dry_run:
                 for name in (STATE_FILE, LABEL_FILE, DRIFT_FILE):
                     (state.parent / name).unlink(missing_ok=True)
             continue
-        counts["not_applicable" if status == "not_applicable" else "finished"] += 1
+        counts[Status.NOT_APPLICABLE if status == Status.NOT_APPLICABLE else "finished"] += 1
         if not dry_run:  # not_applicable is final too
             resume.keep(state, solve_params(cfg, point))
     return counts
@@ -212,11 +212,12 @@ def run(args: argparse.Namespace) -> int:
     _refuse_if_held(cfg)
     _refuse_if_read_only(cfg)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
-    holes = counts["missing"] + (0 if args.keep_failed else counts["failed"])
+    holes = counts["missing"] + (0 if args.keep_failed else counts[Status.FAILED])
+    failed, na = counts[Status.FAILED], counts[Status.NOT_APPLICABLE]
     print(
-        f"{cfg['study']}: {counts['finished']} finished points kept, {counts['failed']} failed "
+        f"{cfg['study']}: {counts['finished']} finished points kept, {failed} failed "
         f"({'kept' if args.keep_failed else 'retried'}), {counts['missing']} without a state "
-        f"file, {counts['not_applicable']} not applicable (kept: their start does not exist), "
+        f"file, {na} not applicable (kept: their start does not exist), "
         f"{counts['quarantined']} files quarantined (made again)"
     )
     # -P: Snakemake plans with this pglsolver, not a source tree in the working directory

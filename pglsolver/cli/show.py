@@ -6,6 +6,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from pglsolver.io import SOLVED_STATUSES
+
 #: accepted --dpi range (as pgl plot)
 DPI_RANGE = (10, 1200)
 
@@ -164,9 +166,9 @@ def show_cube_point(
         out = output_file(output or f"show_{name}.png", "--output", (".png", ".pdf", ".svg"))
         state = Path(cube).parent / "runs" / point_path(point) / "state.nc"
         where = f"{cube}: {', '.join(f'{k}={v}' for k, v in point.items())}"
-        if state.is_file() and str(row["status"]) not in ("failed", "not_applicable", "not_run"):
+        if state.is_file() and str(row["status"]) in SOLVED_STATUSES:
             return show_run_file(state, out, where=f"{where}; its run file {state}", dpi=dpi), out
-        if row["status"] in ("failed", "not_applicable", "not_run") or "psi_re" not in ds:
+        if str(row["status"]) not in SOLVED_STATUSES or "psi_re" not in ds:
             raise QueryError(
                 f"{where}: status {row['status']} and no run file at {state}; nothing to draw"
             )

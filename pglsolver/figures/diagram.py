@@ -58,7 +58,7 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.figures.sweep import sweep_figure
-from pglsolver.io import STATUS_FLAGS
+from pglsolver.io import STATUS_FLAGS, Status
 from pglsolver.numerics.models import model_class
 from pglsolver.study.cube import point_form
 from pglsolver.study.points import ONSET_AXIS
@@ -72,9 +72,9 @@ _THEORY_SAMPLES = 301
 _NUMBER_GAP = 0.045
 #: Pixels per side of the Voronoi raster of a point-form panel.
 _RASTER = 400
-_NOT_RUN = STATUS_FLAGS["not_run"]
-_FAILED = STATUS_FLAGS["failed"]
-_NOT_APPLICABLE = STATUS_FLAGS["not_applicable"]
+_NOT_RUN = Status.NOT_RUN.flag
+_FAILED = Status.FAILED.flag
+_NOT_APPLICABLE = Status.NOT_APPLICABLE.flag
 #: Axis labels of the plane.
 AXIS_LABELS = {
     "omega": r"detuning $\omega$",
@@ -277,8 +277,8 @@ def _draw_points(
         if "confidence" in sub else np.ones(om.size)  # fmt: skip
     na = st == _NOT_APPLICABLE  # plain light-grey cells, no marker
     classed = (st != _FAILED) & ~na
-    marks: set[str] = {"failed"} if (~classed & ~na).any() else set()
-    marks |= {"not_applicable"} if na.any() else set()
+    marks: set[str] = {Status.FAILED} if (~classed & ~na).any() else set()
+    marks |= {Status.NOT_APPLICABLE} if na.any() else set()
     scale = np.array([max(xlim[1] - xlim[0], 1e-12), max(ylim[1] - ylim[0], 1e-12)])
     cells = classed | na
     if cells.any():
@@ -302,7 +302,7 @@ def _draw_points(
                 ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none",
                             hatches=[hatch])  # fmt: skip
                 marks.add(name)
-    ok = classed & (st == STATUS_FLAGS["ok"])
+    ok = classed & (st == Status.OK.flag)
     ax.scatter(om[ok], ga[ok], s=12, c=MARK_COLOR, zorder=3)
     other = classed & ~ok
     ax.scatter(om[other], ga[other], s=16, facecolors="w", edgecolors=MARK_COLOR, zorder=3)

@@ -31,7 +31,7 @@ import numpy as np
 import xarray as xr
 import yaml
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_name
+from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS, pattern_name
 from pglsolver.figures.style import (
     FADE,
     LINE_COLORS,
@@ -49,7 +49,7 @@ from pglsolver.figures.style import (
     select,
     status_names,
 )
-from pglsolver.io import STATUS_FLAGS, write_text_atomic
+from pglsolver.io import STATUS_FLAGS, Status, write_text_atomic
 from pglsolver.study.cube import point_form
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
@@ -259,11 +259,11 @@ def explorer_data(
             feats = {f[8:]: float(p[f]) for f in features}
             rec["features"] = {k: _number(v) for k, v in feats.items() if np.isfinite(v)}
             feats = feats if any(np.isfinite(v) for v in feats.values()) else {}
-            if pat not in ("not_run",) and feats:
+            if pat != NOT_RUN and feats:
                 got = decide(feats)
                 if got is not None:
                     rec["rule_class"], rec["rule"] = got
-            if command is not None and st != STATUS_FLAGS["not_run"]:
+            if command is not None and st != Status.NOT_RUN.flag:
                 try:
                     rec["cmd"] = command(point)
                 except Exception as exc:  # a page with a note beats no page

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
 from pglsolver.figures.style import (
     NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
@@ -49,7 +49,7 @@ from pglsolver.figures.style import (
     status_names,
     study_suffix,
 )
-from pglsolver.io import STATUS_FLAGS
+from pglsolver.io import Status
 from pglsolver.study.cube import point_form
 
 #: Most tiles in one row.
@@ -76,7 +76,7 @@ _NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
             "rho0": "ρ0"}  # fmt: skip
 #: Statuses without a final state to draw (the tile is grey).
-_NO_STATE = (STATUS_FLAGS["not_run"], STATUS_FLAGS["failed"], STATUS_FLAGS["not_applicable"])
+_NO_STATE = (Status.NOT_RUN.flag, Status.FAILED.flag, Status.NOT_APPLICABLE.flag)
 
 
 def _tile_title(p: xr.Dataset, coords: str) -> str:
@@ -161,7 +161,7 @@ def _count(ds: xr.Dataset, sels: list) -> str:
     """`` of every point (N)`` of a gallery that shows every point."""
     if "point" in ds.dims:
         return f" of every point ({ds.sizes['point']})"
-    n = int((ds["status"].values != STATUS_FLAGS["not_run"]).sum()) if is_point_form(ds) \
+    n = int((ds["status"].values != Status.NOT_RUN.flag).sum()) if is_point_form(ds) \
         else int(ds["status"].size)  # fmt: skip
     return f" of every point ({n})"
 
@@ -216,10 +216,10 @@ def _draw_tile(
                 side.set(color=OWN_SCALE_COLOR, lw=1.6, ls=(0, (3, 1.5)))
         else:
             shared = im
-    elif int(p["status"]) == STATUS_FLAGS["not_applicable"]:
+    elif int(p["status"]) == Status.NOT_APPLICABLE.flag:
         ax.set_facecolor(NOT_APPLICABLE_COLOR)  # its start does not exist here (s <= 1)
     else:
-        ax.set_facecolor(PATTERN_COLORS["not_run"])
+        ax.set_facecolor(PATTERN_COLORS[NOT_RUN])
     ax.set_title(title, fontsize=TILE_FONT, pad=1.5, linespacing=1.05)
     return shared
 
@@ -254,7 +254,7 @@ def _list_tiles(ds: xr.Dataset) -> list[tuple[str, list]]:
     """
     pts = ds if "point" in ds.dims else point_form(ds, solved_only=True)
     grid = not is_point_form(ds)  # a sweep or drift cube, not refined points
-    pts = pts.isel(point=np.flatnonzero(pts["status"].values != STATUS_FLAGS["not_run"]))
+    pts = pts.isel(point=np.flatnonzero(pts["status"].values != Status.NOT_RUN.flag))
     axes = [a for a in figure_axes(pts) if len(pd.unique(pts[a].values)) > 1]
     fixed = [a for a in ("omega", *plane_axes(pts), "b") if a in pts.coords and a not in axes]
     fixed = list(dict.fromkeys(fixed))

@@ -19,15 +19,15 @@ import yaml
 from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS
-from pglsolver.io import STATUS_FLAGS
+from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.io import STATUS_FLAGS, Status
 from pglsolver.study.points import ALL_AXES, DERIVED_AXES, MODEL_AXES, ONSET_AXIS, SWEEP
 
 #: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
 #: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
-#: tab10's red, brown and purple; "none" white and "not_run" light grey stand apart.
+#: tab10's red, brown and purple; "none" white and not_run light grey stand apart.
 PATTERN_COLORS: dict[str, str] = {
-    "not_run": "#d9d9d9",  # light grey
+    NOT_RUN: "#d9d9d9",  # light grey
     "none": "#ffffff",  # white
     "flat": "#56b4e9",  # sky blue
     "stripes": "#e69f00",  # orange
@@ -75,10 +75,10 @@ FADE = 0.6
 #: Hatch of the cells of a solved status other than ok (failed cells are crossed). A single
 #: "/" keeps most of a cell's colour: the denser "///" made hatched orange stripes cells read
 #: as brown labyrinth ones at the docs' size.
-STATUS_HATCH: dict[str, str] = {"provisional": "/", "not_converged": ".."}
+STATUS_HATCH: dict[str, str] = {Status.PROVISIONAL: "/", Status.NOT_CONVERGED: ".."}
 STATUS_LABELS: dict[str, str] = {
-    "provisional": "provisional: class still changing at t_end",
-    "not_converged": "not converged: steady_tol not reached",
+    Status.PROVISIONAL: "provisional: class still changing at t_end",
+    Status.NOT_CONVERGED: "not converged: steady_tol not reached",
 }
 #: Colour of hatches and open markers.
 MARK_COLOR = "0.15"
@@ -166,7 +166,7 @@ def is_point_form(ds: xr.Dataset) -> bool:
         cfg = yaml.safe_load(ds.attrs["study_config"]) or {}
         return bool(cfg.get("points") or cfg.get("point_files"))
     st = ds["status"].values  # no provenance: not_run cells beside solved ones = filler
-    return bool((st == STATUS_FLAGS["not_run"]).any() and (st != STATUS_FLAGS["not_run"]).any())
+    return bool((st == Status.NOT_RUN.flag).any() and (st != Status.NOT_RUN.flag).any())
 
 
 def is_sweep(ds: xr.Dataset) -> bool:
@@ -191,24 +191,24 @@ def mark_cells(
     conf = np.nan_to_num(np.asarray(confidence, float), nan=1.0)
     for (i, j), st in np.ndenumerate(np.asarray(status)):
         xy, w, h = (xe[j], ye[i]), xe[j + 1] - xe[j], ye[i + 1] - ye[i]
-        if st == STATUS_FLAGS["not_applicable"]:
+        if st == Status.NOT_APPLICABLE.flag:
             ax.add_patch(Rectangle(xy, w, h, fc=NOT_APPLICABLE_COLOR, ec="0.6", lw=0.3,
                                    zorder=1.5))  # fmt: skip
-            marks.add("not_applicable")
+            marks.add(Status.NOT_APPLICABLE)
             continue
-        if conf[i, j] < LOW_CONFIDENCE and st != STATUS_FLAGS["failed"]:
+        if conf[i, j] < LOW_CONFIDENCE and st != Status.FAILED.flag:
             ax.add_patch(Rectangle(xy, w, h, fc=(1, 1, 1, FADE), ec="none", zorder=1.5))
             marks.add("low_confidence")
         for name, hatch in STATUS_HATCH.items():
-            if st == STATUS_FLAGS[name]:
+            if st == Status(name).flag:
                 ax.add_patch(Rectangle(xy, w, h, fill=False, hatch=hatch, ec=MARK_COLOR, lw=0,
                                        zorder=1.6))  # fmt: skip
                 marks.add(name)
-        if st == STATUS_FLAGS["failed"]:
+        if st == Status.FAILED.flag:
             cx, cy = (xy[0] + w / 2, xy[1] + h / 2) if centres is None else \
                 (centres[0][j], centres[1][i])  # fmt: skip
             ax.plot(cx, cy, "kx", ms=8, mew=1.5, zorder=3)
-            marks.add("failed")
+            marks.add(Status.FAILED)
     return marks
 
 
@@ -222,9 +222,9 @@ def mark_handles(marks: set[str]) -> list[Any]:
     for name, hatch in STATUS_HATCH.items():
         if name in marks:
             out.append(Patch(fc="w", ec=MARK_COLOR, hatch=hatch, label=STATUS_LABELS[name]))
-    if "failed" in marks:
+    if Status.FAILED in marks:
         out.append(plt.Line2D([], [], color="k", marker="x", ls="", label="failed solve"))
-    if "not_applicable" in marks:
+    if Status.NOT_APPLICABLE in marks:
         out.append(Patch(fc=NOT_APPLICABLE_COLOR, ec="0.5", label=NOT_APPLICABLE_LABEL))
     return out
 
@@ -232,7 +232,7 @@ def mark_handles(marks: set[str]) -> list[Any]:
 def legend_patterns(pattern: np.ndarray, status: np.ndarray) -> set[int]:
     """The pattern codes of the legend: those of the cells, less the ``not_run`` of
     not_applicable cells (they have their own entry, :func:`mark_handles`)."""
-    shown = np.asarray(status) != STATUS_FLAGS["not_applicable"]
+    shown = np.asarray(status) != Status.NOT_APPLICABLE.flag
     return set(np.unique(np.asarray(pattern)[shown]).tolist())
 
 

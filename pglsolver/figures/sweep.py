@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
 from pglsolver.figures.style import (
     LINE_COLORS,
     LINE_NAMES,
@@ -39,7 +39,7 @@ from pglsolver.figures.style import (
     save,
     study_suffix,
 )
-from pglsolver.io import STATUS_FLAGS
+from pglsolver.io import Status
 from pglsolver.study.boundaries import lines_at
 from pglsolver.study.points import AXES, SWEEP
 from pglsolver.theory.sampling import sampled_phase_lines
@@ -57,7 +57,7 @@ def grid_form(ds: xr.Dataset) -> xr.Dataset:
     if "point" not in ds.dims:
         return ds
     axes = [a for a in (*AXES, SWEEP) if a in ds.coords]
-    fill = {"pattern": PATTERN_FLAGS["not_run"], "status": STATUS_FLAGS["not_run"]}
+    fill = {"pattern": PATTERN_FLAGS[NOT_RUN], "status": Status.NOT_RUN.flag}
     return ds.set_index(point=axes).unstack("point", fill_value=fill)
 
 

@@ -39,6 +39,7 @@ from pglsolver.numerics.trackers import (
     SteadyState,
     Tracker,
 )
+from pglsolver.status import Status
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
@@ -198,7 +199,7 @@ def run(
     stopper = next((t for t in observers if t.stop), None)
     unmet = [t.unmet_status for t in observers if t.unmet_status is not None]
     attrs: dict[str, object] = {
-        "status": "ok" if stopper is not None or not unmet else unmet[-1],
+        "status": Status.OK.value if stopper is not None or not unmet else unmet[-1],
         "stop_reason": stopper.stop_reason if stopper is not None else "t_end",
         "steady": int(steady.reached),
         "t_start": t0,

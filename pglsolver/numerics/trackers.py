@@ -29,6 +29,7 @@ from pglsolver.numerics.diagnostics import diagnostics, sample_frame
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import History, fields, make_dataset
 from pglsolver.numerics.steppers import Stepper
+from pglsolver.status import Status
 
 log = logging.getLogger(__name__)
 
@@ -139,7 +140,7 @@ class SteadyState(OnDiagnostics):
         self.tol, self.window = num.steady_tol, num.steady_window
         self.since: float | None = None
         self.reached = False
-        self.unmet_status = None if self.tol is None else "not_converged"
+        self.unmet_status = None if self.tol is None else Status.NOT_CONVERGED.value
 
     def next_step(self, step: int) -> int | None:
         return None if self.tol is None else super().next_step(step)

@@ -38,7 +38,7 @@ import xarray as xr
 from xarray.backends.locks import HDF5_LOCK, NETCDFC_LOCK, combine_locks
 
 from pglsolver import NUMERICS_VERSION, __version__
-from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
+from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code, pattern_name
 from pglsolver.errors import ParameterError, QueryError, RunFileError
 from pglsolver.io import (
     DRIFT_ATTRS,
@@ -47,6 +47,7 @@ from pglsolver.io import (
     RECORD_STATUSES,
     STATE_FILE,
     STATUS_FLAGS,
+    Status,
     clean_attrs,
     expect_kind,
     flag_variable_attrs,
@@ -199,8 +200,8 @@ def _read_point(
     of the features ``seen`` has not met yet (the cube takes the first ones)."""
     seen = _Seen() if seen is None else seen
     rec: dict[str, Any] = {
-        **run_status({"status": "not_run"}),
-        "pattern": "not_run",
+        **run_status({"status": Status.NOT_RUN.value}),
+        "pattern": NOT_RUN,
         "confidence": np.nan,
         "features": {},
         "feature_attrs": {},
@@ -232,7 +233,7 @@ def _read_point(
                 rec["psi"] = state
     if rec["status"] not in STATUS_FLAGS:
         rec["failure_reason"] = f"unknown status {rec['status']!r} in {state}"
-        rec["status"] = "failed"
+        rec["status"] = Status.FAILED.value
     if rec["status"] not in RECORD_STATUSES and label.is_file():  # a record's label: not_run
         with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
             rec["pattern"] = pattern_name(int(nc_read(lab["pattern"], attrs=False)[0]))
@@ -430,7 +431,7 @@ def _unstack(flat: xr.Dataset, points: pd.DataFrame) -> xr.Dataset:
     """The grid form: ``point`` unstacked into the axes (cells not among the points not_run),
     the up-sweep first, the initial conditions in the config's order."""
     axes = cube_axes(points)
-    fill = {"pattern": pattern_code("not_run"), "status": STATUS_FLAGS["not_run"], _RECORD: -1}
+    fill = {"pattern": pattern_code(NOT_RUN), "status": Status.NOT_RUN.flag, _RECORD: -1}
     ds = flat.set_index(point=axes).unstack("point", fill_value=fill)
     if SWEEP in axes:  # unstack sorts: put the up-sweep first
         ds = ds.reindex({SWEEP: [v for v in SWEEPS if v in set(ds[SWEEP].values)]})
@@ -548,7 +549,7 @@ def point_form(cube: xr.Dataset, *, solved_only: bool = False) -> xr.Dataset:
     flat = cube.stack(point=axes).reset_index("point")
     flat = flat.assign_coords(point=np.arange(flat.sizes["point"], dtype=np.int32))
     if solved_only:
-        flat = flat.isel(point=np.flatnonzero(flat["status"].values != STATUS_FLAGS["not_run"]))
+        flat = flat.isel(point=np.flatnonzero(flat["status"].values != Status.NOT_RUN.flag))
     return flat
 
 

@@ -24,12 +24,13 @@ import numpy as np
 
 from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver._lazy import lazy_import
-from pglsolver.analysis.patterns import flag_attrs, pattern_code
+from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code
 from pglsolver.errors import InapplicableStart, PglError
 from pglsolver.io import (
     CONVENTIONS,
     LABEL_ENCODING,
     RECORD_STATUSES,
+    Status,
     clean_attrs,
     drift_record,
     failure_record,
@@ -110,10 +111,10 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
             trackers = trackers_for(spec)
         ds = run(spec, out=out, trackers=trackers)
     except InapplicableStart as exc:  # nothing failed: the start does not exist here
-        err, status, wall = exc, "not_applicable", time.perf_counter() - t0
+        err, status, wall = exc, Status.NOT_APPLICABLE.value, time.perf_counter() - t0
         log.info("not solved: the start does not exist here: %s", exc)
     except (PglError, ArithmeticError) as exc:
-        err, status, wall = exc, "failed", time.perf_counter() - t0
+        err, status, wall = exc, Status.FAILED.value, time.perf_counter() - t0
         log.warning("solve failed after %.2f s: %s: %s", wall, type(exc).__name__, exc)
     else:
         info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
@@ -136,7 +137,7 @@ def _check_chained_start(params: Mapping[str, Any]) -> None:
         st = read_status(init)
     except (OSError, ValueError):
         return  # the solve says what is wrong with it
-    if st["status"] == "not_applicable":
+    if st["status"] == Status.NOT_APPLICABLE:
         raise InapplicableStart(
             "init", init, f"continues a point whose start does not exist ({st['failure_reason']})"
         )
@@ -187,10 +188,10 @@ def classify_point(
     st = read_status(state)
     if st["status"] in RECORD_STATUSES:
         label = not_run_label(
-            st["failure_reason"], pattern_code("not_run"), flag_attrs(), status=st["status"]
+            st["failure_reason"], pattern_code(NOT_RUN), flag_attrs(), status=st["status"]
         )
         write_atomic(label, out, encoding=LABEL_ENCODING)
-        return "not_run"
+        return NOT_RUN
     from pglsolver.analysis.classify import ClassifierSettings, classify_file
 
     label = classify_file(state, out=out, settings=ClassifierSettings(**dict(settings or {})))

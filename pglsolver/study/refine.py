@@ -32,7 +32,7 @@ import pandas as pd
 import xarray as xr
 
 from pglsolver.errors import ParameterError, PglError
-from pglsolver.io import SOLVED_STATUSES, STATUS_FLAGS
+from pglsolver.io import SOLVED_STATUSES, STATUS_FLAGS, Status
 from pglsolver.study.points import AXES, FLOAT_AXES, round_like, typed
 
 __all__ = [
@@ -47,7 +47,7 @@ __all__ = [
 REFINE_AXES: tuple[str, ...] = ("omega", "gamma")
 
 _STATUS_OK = tuple(STATUS_FLAGS[s] for s in SOLVED_STATUSES)
-_STATUS_NOT_RUN = STATUS_FLAGS["not_run"]
+_STATUS_NOT_RUN = Status.NOT_RUN.flag
 
 
 class RefineError(PglError, ValueError):

@@ -23,6 +23,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from pglsolver.io import Status
+
 log = logging.getLogger(__name__)
 
 _PREFIX = ".solved."
@@ -51,7 +53,7 @@ def _complete_solve(path: Path, params: Mapping[str, Any]) -> bool:
         return True
     from pglsolver.io import read_status
 
-    return read_status(path)["status"] == "not_applicable"
+    return read_status(path)["status"] == Status.NOT_APPLICABLE
 
 
 def reuse(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
