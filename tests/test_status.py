@@ -29,8 +29,11 @@ NAMES = {s.value for s in Status}
 def _quoted_names(path: Path) -> list[tuple[int, str]]:
     """(line, name) of every string literal (f-string parts included) that is a status name."""
     tree = ast.parse(path.read_text(), str(path))
-    return [(n.lineno, n.value) for n in ast.walk(tree)
-            if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value in NAMES]  # fmt: skip
+    return [
+        (n.lineno, n.value)
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value in NAMES
+    ]
 
 
 def test_no_status_name_is_spelled_outside_its_home():
@@ -46,7 +49,7 @@ def test_no_status_name_is_spelled_outside_its_home():
 
 def test_no_status_name_is_spelled_in_the_workflow():
     """The rules and the Snakefile (code, not comments) spell no status either."""
-    quoted = re.compile(r"""["'](%s)["']""" % "|".join(sorted(NAMES)))
+    quoted = re.compile(r"""["']({})["']""".format("|".join(sorted(NAMES))))
     files = [ROOT / "Snakefile", *sorted((ROOT / "workflow").rglob("*.smk")),
              *sorted((ROOT / "workflow").rglob("*.py"))]  # fmt: skip
     found = []

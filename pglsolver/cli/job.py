@@ -148,7 +148,9 @@ def write_explorer_file(
         cfg = load_config(yaml.safe_load(text))
         command = functools.partial(run_command, cfg)
     if theory is None:
-        theory = sorted((Path(cube).parent / "theory").glob("b~*.nc"))
+        from pglsolver.study.layout import StudyLayout
+
+        theory = StudyLayout.of_cube(cube).theory_files()
     write_explorer(cube, out, command=command, thumb=thumb or THUMB,
                    theory=_theory_lines(theory))  # fmt: skip
 

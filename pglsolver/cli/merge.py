@@ -42,12 +42,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 def run(args: argparse.Namespace) -> int:
     """Validate the config and the outputs, merge, print the status counts."""
     from pglsolver.cli.checks import output_file
-    from pglsolver.study.config import load_config, study_dir
+    from pglsolver.study.config import load_config
     from pglsolver.study.jobs import merge_study
+    from pglsolver.study.layout import POINTS_FILE, StudyLayout
 
     cfg = load_config(args.config)
-    out = Path(args.output) if args.output else study_dir(cfg) / "cube.nc"
-    pts = None if args.points == "none" else Path(args.points or out.with_name("points.nc"))
+    out = Path(args.output) if args.output else StudyLayout.of(cfg).cube
+    pts = None if args.points == "none" else Path(args.points or out.with_name(POINTS_FILE))
     if args.output or out.parent.is_dir():
         output_file(out, "output", (".nc",))
     if pts is not None and (args.points or pts.parent.is_dir()):

@@ -107,9 +107,11 @@ def snakefile(given: Path | None) -> Path:
 def quarantine(problems: list, study: Path, *, dry_run: bool = False) -> Path | None:
     """Move each problem's file (and a bad state's label and drift files) to
     ``<study>/quarantine/<time>/`` (same relative paths) with ``reasons.txt``; its folder."""
+    from pglsolver.study.layout import StudyLayout
+
     if not problems:
         return None
-    dest = study / "quarantine" / time.strftime("%Y%m%dT%H%M%S")
+    dest = StudyLayout(study).quarantine / time.strftime("%Y%m%dT%H%M%S")
     lines = []
     for p in problems:
         rel = p.path.relative_to(study)
@@ -137,11 +139,12 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
     afterwards; not_applicable records stay: their start does not exist, a rerun changes
     nothing)."""
     from pglsolver.study import resume
-    from pglsolver.study.config import grid, solve_params, study_dir
-    from pglsolver.study.points import point_paths
+    from pglsolver.study.config import grid, solve_params
+    from pglsolver.study.layout import StudyLayout
     from pglsolver.study.provenance import audit_study
 
-    study = study_dir(cfg)
+    layout = StudyLayout.of(cfg)
+    study = layout.root
     problems = audit_study(cfg)
     where = quarantine(problems, study, dry_run=dry_run)
     for p in problems:
@@ -150,11 +153,10 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
         print(f"(moved to {where}, reasons in {where / 'reasons.txt'})")
     bad_states = {p.path for p in problems if p.role == "state"}
     points = grid(cfg)
-    runs = study / "runs"
     counts = {"finished": 0, Status.FAILED: 0, Status.NOT_APPLICABLE: 0, "missing": 0,
               "quarantined": len(problems)}  # fmt: skip
-    for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
-        state = runs / path / STATE_FILE
+    for state, point in zip(layout.point_files(points, STATE_FILE), points.to_dict("records"),
+                            strict=True):  # fmt: skip
         if not state.is_file() or (dry_run and state in bad_states):
             counts["missing"] += 1
             continue
@@ -173,10 +175,10 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
 
 def _refuse_if_held(cfg: dict) -> None:
     """:class:`PglError` when a live Snakemake holds the study (who, and what to do)."""
-    from pglsolver.study.config import study_dir
+    from pglsolver.study.layout import StudyLayout
     from pglsolver.study.owner import CLAIM, holder
 
-    study = study_dir(cfg)
+    study = StudyLayout.of(cfg).root
     who = holder(study)
     if who is not None:
         raise PglError(
@@ -191,10 +193,10 @@ def _refuse_if_read_only(cfg: dict) -> None:
     import os
 
     from pglsolver.errors import OutputPathError
-    from pglsolver.study.config import study_dir
+    from pglsolver.study.layout import StudyLayout
 
-    study = study_dir(cfg)
-    for d in (study, study / "runs"):
+    layout = StudyLayout.of(cfg)
+    for d in (layout.root, layout.runs):
         if d.is_dir() and not os.access(d, os.W_OK | os.X_OK):
             raise OutputPathError(
                 "results", str(d), "is not writable: pgl retry rewrites the study there "

@@ -6,8 +6,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pglsolver.io import SOLVED_STATUSES
-
 #: accepted --dpi range (as pgl plot)
 DPI_RANGE = (10, 1200)
 
@@ -150,7 +148,8 @@ def show_cube_point(
     from pglsolver.errors import QueryError
     from pglsolver.figures.runview import run_figure
     from pglsolver.figures.style import figure_axes
-    from pglsolver.io import run_dataset
+    from pglsolver.io import SOLVED_STATUSES, run_dataset
+    from pglsolver.study.layout import StudyLayout
     from pglsolver.study.points import point_path
     from pglsolver.study.query import query
 
@@ -164,7 +163,7 @@ def show_cube_point(
         point = {a: row[a] for a in figure_axes(ds) if a in df.columns}
         name = point_path(point).replace("/", "_").replace("~", "")
         out = output_file(output or f"show_{name}.png", "--output", (".png", ".pdf", ".svg"))
-        state = Path(cube).parent / "runs" / point_path(point) / "state.nc"
+        state = StudyLayout.of_cube(cube).state(point)
         where = f"{cube}: {', '.join(f'{k}={v}' for k, v in point.items())}"
         if state.is_file() and str(row["status"]) in SOLVED_STATUSES:
             return show_run_file(state, out, where=f"{where}; its run file {state}", dpi=dpi), out

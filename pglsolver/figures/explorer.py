@@ -51,6 +51,7 @@ from pglsolver.figures.style import (
 )
 from pglsolver.io import STATUS_FLAGS, Status, write_text_atomic
 from pglsolver.study.cube import point_form
+from pglsolver.study.layout import StudyLayout
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
 
@@ -106,7 +107,7 @@ def _reasons(cube_dir: Path | None, points: list[dict[str, Any]]) -> list[dict[s
     """Each point's ``stop_reason`` (its state.nc) and ``label_reason`` (its label.nc), read from
     the study's run directory beside the cube where it exists (empty dicts otherwise)."""
     out: list[dict[str, Any]] = [{} for _ in points]
-    runs = cube_dir / "runs" if cube_dir is not None else None
+    runs = StudyLayout(cube_dir).runs if cube_dir is not None else None
     if runs is None or not runs.is_dir() or not points:
         return out
     import netCDF4

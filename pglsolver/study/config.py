@@ -26,6 +26,7 @@ from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.models import MODELS, is_eq1
 from pglsolver.numerics.params import RunSpec
+from pglsolver.study.layout import StudyLayout
 from pglsolver.study.limits import (
     MAX_GRID_POINTS,
     MAX_LINE7_POINTS,
@@ -43,8 +44,6 @@ from pglsolver.study.points import (
     check_grid_axes,
     extra_points,
     grid_axes,
-    point_path,
-    point_paths,
     round_like,
     run_values,
     typed,
@@ -334,7 +333,7 @@ def previous_state(config: Mapping[str, Any], point: Mapping[str, Any]) -> str |
     from pglsolver.io import STATE_FILE
 
     prev = chain_previous(config, point) if config["hysteresis"]["enabled"] else None
-    return None if prev is None else f"{study_dir(config)}/runs/{point_path(prev)}/{STATE_FILE}"
+    return None if prev is None else str(StudyLayout.of(config).point_file(prev, STATE_FILE))
 
 
 def solve_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
@@ -349,14 +348,14 @@ def solve_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[st
 
 
 def study_dir(config: Mapping[str, Any]) -> Path:
-    """``<results>/<study>``: where a study's runs, cube and figures go."""
-    return Path(config["results"]) / config["study"]
+    """``<results>/<study>``: where a study's runs, cube and figures go (the root of its
+    :class:`~pglsolver.study.layout.StudyLayout`)."""
+    return StudyLayout.of(config).root
 
 
 def point_files(config: Mapping[str, Any], name: str) -> list[Path]:
     """``<study>/runs/<point>/<name>`` for every grid point, in :func:`grid` order."""
-    base = study_dir(config) / "runs"
-    return [base / p / name for p in point_paths(grid(config))]
+    return StudyLayout.of(config).point_files(grid(config), name)
 
 
 def theory_omega(config: Mapping[str, Any]) -> np.ndarray:

@@ -277,22 +277,20 @@ def merge_study(
     """
     import yaml
 
-    from pglsolver.study.config import MODEL_KEYS, grid, study_dir
+    from pglsolver.study.config import MODEL_KEYS, grid
     from pglsolver.study.cube import merge
-    from pglsolver.study.provenance import check_states, unlisted_states
+    from pglsolver.study.layout import StudyLayout, UnlistedPointsError
+    from pglsolver.study.provenance import check_states
 
     points = grid(config)
-    runs = study_dir(config) / "runs"
+    layout = StudyLayout.of(config)
+    runs = layout.runs
     if drop_points is None:
         drop_points = bool(config["cube"].get("drop_points", False))
-    unlisted = unlisted_states(points, runs)
-    if unlisted and not drop_points:
-        raise PglError(
-            f"merge: {len(unlisted)} solved points in {runs} are not points of this config "
-            f"(e.g. {unlisted[0].parent.relative_to(runs)}); a refinement round's fragment "
-            "missing from point_files? Add it back, or drop them on purpose with "
-            "`cube: {drop_points: true}` (pgl merge --drop-points)"
-        )
+    try:
+        unlisted = layout.check_unlisted(points, drop_points)
+    except UnlistedPointsError as exc:
+        raise UnlistedPointsError(f"merge: {exc}") from None
     if unlisted:
         log.warning("merge: leaving out %d solved points not in the config", len(unlisted))
     settings = check_states(config, points, runs)

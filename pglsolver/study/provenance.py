@@ -48,6 +48,8 @@ from pglsolver.io import (
     STATE_FILE,
     read_header,
 )
+from pglsolver.study.layout import StudyLayout
+from pglsolver.study.layout import unlisted_states as unlisted_states
 from pglsolver.study.points import AXES, point_paths
 
 log = logging.getLogger(__name__)
@@ -307,19 +309,19 @@ def audit_study(
     config: Mapping[str, Any], *, data: bool = True, states: bool = True
 ) -> list[Problem]:
     """:func:`audit_points` of a study, and its cube, points file and theory files."""
-    from pglsolver.study.config import grid, study_dir
+    from pglsolver.study.config import grid
     from pglsolver.study.schema import has_eq1_lines
 
-    base = study_dir(config)
-    cache = AuditCache(base)
-    out = audit_points(config, grid(config), base / "runs", data=data, states=states,
+    layout = StudyLayout.of(config)
+    cache = AuditCache(layout.root)
+    out = audit_points(config, grid(config), layout.runs, data=data, states=states,
                        cache=cache)  # fmt: skip
     cache.save()
-    for name, kind in (("cube.nc", "cube"), ("points.nc", "points")):
-        if (base / name).is_file() and (why := audit_file(base / name, kind)):
-            out.append(Problem(base / name, kind, why))
+    for path, kind in ((layout.cube, "cube"), (layout.points, "points")):
+        if path.is_file() and (why := audit_file(path, kind)):
+            out.append(Problem(path, kind, why))
     if has_eq1_lines(config["model"]["name"]):
-        for f in sorted((base / "theory").glob("b~*.nc")):
+        for f in layout.theory_files():
             why = audit_file(f, "theory")
             if why is None:
                 why = _theory_mismatch(f, config)
@@ -463,26 +465,6 @@ def check_states(
             f"gives {a.want!r}: those solves are stale; {retry} before merging",
         )  # fmt: skip
     raise PglError(f"{example}: {a.reason} ({n} such files); {retry} before merging")
-
-
-def unlisted_states(points: pd.DataFrame, runs_dir: str | os.PathLike) -> list[Path]:
-    """State files of solved points under ``runs_dir`` that ``points`` does not list."""
-    runs_dir = Path(runs_dir)
-    if not runs_dir.is_dir():
-        return []
-    listed = set(point_paths(points))
-    out = []
-    for state in sorted(runs_dir.rglob(STATE_FILE)):
-        rel = state.parent.relative_to(runs_dir).as_posix()
-        if rel in listed or "quarantine" in state.relative_to(runs_dir).parts:
-            continue
-        try:
-            kind, attrs, _ = read_header(state)
-        except PglError:
-            continue  # unreadable: nothing to keep
-        if kind == "run" and str(attrs.get("status")) not in RECORD_STATUSES:
-            out.append(state)
-    return out
 
 
 __all__ = [

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -109,12 +108,12 @@ def run_files(df: pd.DataFrame, cube: str | os.PathLike, axes: list[str]) -> lis
     table, whose point is its values of ``axes`` (the cube's :func:`cube_axes`, not derived
     columns such as a density cube's gamma); an empty string where the point has none
     (not_run, or the run files were removed)."""
-    from pglsolver.study.points import point_path
+    from pglsolver.study.layout import StudyLayout
 
-    runs = Path(cube).parent / "runs"
+    layout = StudyLayout.of_cube(cube)
     out = []
     for _, row in df.iterrows():
-        f = runs / point_path({a: row[a] for a in axes}) / "state.nc"
+        f = layout.state({a: row[a] for a in axes})
         out.append(str(f) if f.is_file() else "")
     return out
 

@@ -37,17 +37,11 @@ envvars:
     PLAN_ENV,
 
 from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, read_yaml_mapping
-from pglsolver.study.config import (
-    axis_values,
-    grid,
-    load_config,
-    solve_params,
-    study_dir,
-    theory_omega,
-)
+from pglsolver.study.config import axis_values, grid, load_config, solve_params, theory_omega
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
-from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks, unlisted_states
+from pglsolver.study.layout import StudyLayout, UnlistedPointsError
+from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 
@@ -66,19 +60,19 @@ for _f in workflow.config_settings.configfiles:  # as pgl reads them: a key give
 config.clear()
 config.update(load_config(_raw))
 
-STUDY = str(study_dir(config))
+# Every path of the study (runs/, cube.nc, points.nc, theory/, logs/, the figures) comes from
+# its layout (pglsolver.study.layout), as in the CLI and the jobs.
+LAYOUT = StudyLayout.of(config)
+STUDY = str(LAYOUT.root)
 GRID = grid(config)
 
 # Before any job: a refined study must not shrink silently. Solved points in runs/ that the
 # config no longer lists (a refinement fragment left out of point_files) stop the workflow
-# here, unless cube.drop_points says to leave them out (pglsolver.study.provenance).
-_unlisted = unlisted_states(GRID, f"{STUDY}/runs")
-if _unlisted and not config["cube"]["drop_points"]:
-    raise WorkflowError(
-        f"{len(_unlisted)} solved points in {STUDY}/runs are not points of this config (e.g. "
-        f"{_unlisted[0]}): a refinement round's fragment missing from point_files? Add it back, "
-        "or set cube: {drop_points: true} to leave them out of the cube"
-    )
+# here, unless cube.drop_points says to leave them out (the check pgl merge makes too).
+try:
+    LAYOUT.check_unlisted(GRID, config["cube"]["drop_points"])
+except UnlistedPointsError as _exc:
+    raise WorkflowError(str(_exc)) from None
 # Before any job (pglsolver.study.provenance, reading only): a point whose state file does not
 # match what the config asks (a truncated or foreign file, a point's file swapped with
 # another's, a label or cube copied there, NaN fields, another numerics_version) or whose label
@@ -88,7 +82,7 @@ if _unlisted and not config["cube"]["drop_points"]:
 # here; `pgl retry` moves every bad file to quarantine/ with its reason and makes it again.
 RECHECK = {}
 if workflow.is_main_process:
-    RECHECK, _stale = plan_rechecks(config, GRID, f"{STUDY}/runs")
+    RECHECK, _stale = plan_rechecks(config, GRID, LAYOUT.runs)
     if _stale:
         print(
             f"pglsolver: {len(_stale)} points of {STUDY} have a state or label file that does "
@@ -104,27 +98,24 @@ if workflow.is_main_process:
         )
 PARAMSPACE = paramspace(GRID)
 POINT = PARAMSPACE.wildcard_pattern
-RUN = f"{STUDY}/runs/{POINT}"
-LOGS = f"{STUDY}/logs"
+RUN = str(LAYOUT.run_dir(POINT))
+LOGS = str(LAYOUT.logs)
 B_VALUES = axis_values(config, "b")
-CUBE = f"{STUDY}/cube.nc"
-POINTS = f"{STUDY}/points.nc"
+CUBE = str(LAYOUT.cube)
+POINTS = str(LAYOUT.points)
 HYSTERESIS = config["hysteresis"]["enabled"]
 DRIFT = config["analysis"]["drift"]
-FIGURES = [
-    f"{STUDY}/phase_diagram.png",
-    f"{STUDY}/phase_diagram.svg",
-    f"{STUDY}/gallery.png",
-]
-EXTRA_FIGURES = [f"{STUDY}/hysteresis.png"] * HYSTERESIS + [f"{STUDY}/drift.png"] * DRIFT
-THEORY = expand(f"{STUDY}/theory/b~{{b}}.nc", b=B_VALUES)
+FIGURES = [str(LAYOUT.phase_diagram_png), str(LAYOUT.phase_diagram_svg), str(LAYOUT.gallery)]
+EXTRA_FIGURES = [str(LAYOUT.hysteresis_figure)] * HYSTERESIS + [str(LAYOUT.drift_figure)] * DRIFT
+THEORY_PATTERN = str(LAYOUT.theory_file("{b}"))
+THEORY = expand(THEORY_PATTERN, b=B_VALUES)
 
 # The points in grid order with their run directories, cut into batches of resources.batch_size
 # (a hysteresis sweep chains its points one after the other: batches of 1). Each batch is one
 # solve and one classify job (workflow/rules/solve.smk, classify.smk); a batch of 1 is one job
 # per point and stage.
 RECORDS = GRID.to_dict("records")
-RUN_DIRS = [f"{STUDY}/runs/{p}" for p in point_paths(GRID)]
+RUN_DIRS = [str(LAYOUT.run_dir(p)) for p in point_paths(GRID)]
 BATCH_SIZE = 1 if HYSTERESIS else config["resources"]["batch_size"]
 BATCHES = [range(i, min(i + BATCH_SIZE, len(RECORDS))) for i in range(0, len(RECORDS), BATCH_SIZE)]
 # solve and classify jobs of a batch form a group: on a cluster `--group-components

@@ -13,9 +13,9 @@ rule phase_diagram:
         png=report(FIGURES[0], caption="../report/phase_diagram.rst", category="Phase diagram"),
         svg=FIGURES[1],
         gallery=report(FIGURES[2], caption="../report/gallery.rst", category="Gallery"),
-        boundaries_csv=f"{STUDY}/boundaries.csv",
-        boundaries_md=f"{STUDY}/boundaries.md",
-        explorer=f"{STUDY}/explorer.html",
+        boundaries_csv=str(LAYOUT.boundaries_csv),
+        boundaries_md=str(LAYOUT.boundaries_md),
+        explorer=str(LAYOUT.explorer),
     log:
         f"{LOGS}/phase_diagram.log",
     params:

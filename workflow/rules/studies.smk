@@ -9,7 +9,8 @@ rule hysteresis_plot:
         cube=CUBE,
         theory=THEORY_FILES,
     output:
-        report(f"{STUDY}/hysteresis.png", caption="../report/hysteresis.rst", category="Hysteresis"),
+        report(str(LAYOUT.hysteresis_figure), caption="../report/hysteresis.rst",
+               category="Hysteresis"),
     log:
         f"{LOGS}/hysteresis_plot.log",
     params:
@@ -29,7 +30,7 @@ rule drift_plot:
     input:
         CUBE,
     output:
-        report(f"{STUDY}/drift.png", caption="../report/drift.rst", category="Drift"),
+        report(str(LAYOUT.drift_figure), caption="../report/drift.rst", category="Drift"),
     log:
         f"{LOGS}/drift_plot.log",
     params:

@@ -8,7 +8,7 @@ THEORY_FILES = THEORY if has_eq1_lines(config["model"]["name"]) else []
 
 rule theory:
     output:
-        f"{STUDY}/theory/b~{{b}}.nc",
+        THEORY_PATTERN,
     log:
         f"{LOGS}/theory/b~{{b}}.log",
     params:
