@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from pglsolver.analysis.settings import ClassifierSettings
 from pglsolver.analysis.spectrum import gradient_periodic, smooth_periodic
 from pglsolver.theory.linear import flat_state, trivial_growth_rate
 
@@ -55,17 +56,18 @@ def amplitude_features(
     gamma: float | None,
     b: float | None = None,
     *,
-    plateau_band: float = 0.3,
-    still_gradient: float = 0.25,
-    smooth_length: float = 0.5,
+    settings: ClassifierSettings | None = None,
 ) -> dict[str, float]:
     """The features of :data:`AMPLITUDE_INFO` of the field ψ (Ny, Nx).
 
     Swing and plateaus are measured on ψ itself; the gradient of the still plateaus on A
     smoothed with a Gaussian of ``smooth_length`` (so that noise on the plateaus does not
-    count as slope). ``swing_a``, ``plateau_a``, ``still_plateau_a`` are NaN when ω, γ are
-    unknown (None) or there is no flat state (a = 0); ``still_plateau_a`` also when b is unknown.
+    count as slope); ``plateau_band``, ``still_gradient`` and ``smooth_length`` are fields of
+    ``settings`` (default ``ClassifierSettings()``). ``swing_a``, ``plateau_a``,
+    ``still_plateau_a`` are NaN when ω, γ are unknown (None) or there is no flat state (a = 0);
+    ``still_plateau_a`` also when b is unknown.
     """
+    st = settings or ClassifierSettings()
     nan = float("nan")
     out = dict.fromkeys(AMPLITUDE_INFO, nan)
     if omega is None or gamma is None:
@@ -77,10 +79,10 @@ def amplitude_features(
     A = (np.asarray(psi, complex) * np.exp(-1j * theta)).real
     q_lo, q_hi = np.quantile(A, SWING_QUANTILES)
     out["swing_a"] = float((q_hi - q_lo) / (2.0 * a))
-    plateau = np.abs(np.abs(A) / a - 1.0) < plateau_band
+    plateau = np.abs(np.abs(A) / a - 1.0) < st.plateau_band
     out["plateau_a"] = float(plateau.mean())
     if b is not None:
         k_ref = max(k_fastest(float(omega), float(gamma), float(b)), 2 * np.pi / max(box))
-        g = np.hypot(*gradient_periodic(smooth_periodic(A, box, smooth_length), box))
-        out["still_plateau_a"] = float((plateau & (g < still_gradient * a * k_ref)).mean())
+        g = np.hypot(*gradient_periodic(smooth_periodic(A, box, st.smooth_length), box))
+        out["still_plateau_a"] = float((plateau & (g < st.still_gradient * a * k_ref)).mean())
     return out

@@ -20,6 +20,7 @@ from pglsolver.analysis.amplitude import amplitude_features
 from pglsolver.analysis.features import FEATURE_INFO, extract_features
 from pglsolver.analysis.patterns import PATTERNS, flag_attrs, pattern_code
 from pglsolver.analysis.rules import ClassifierSettings, Label, decide
+from pglsolver.analysis.settings import CLASSIFIER_VERSION
 from pglsolver.io import (
     CONVENTIONS,
     Status,
@@ -45,10 +46,6 @@ __all__ = [
     "theta_from_attrs",
 ]
 
-#: Version of the features and rules; stamped in every label file (``classifier_version``) so
-#: that a workflow reruns classify when it changes. "2": roll vs domain by the flat-state
-#: amplitude, localised states on psi = 0, converged only for status ok.
-CLASSIFIER_VERSION = "2"
 
 
 
@@ -124,8 +121,8 @@ def classify(
     if theta is None and omega is not None:
         theta = theta_from_attrs({"omega": omega, "gamma": gamma})
     with np.errstate(all="ignore"):
-        feats = extract_features(psi, box, theta=theta, **st.extraction())
-        feats.update(amplitude_features(psi, box, omega, gamma, b, **st.amplitude()))
+        feats = extract_features(psi, box, theta=theta, settings=st)
+        feats.update(amplitude_features(psi, box, omega, gamma, b, settings=st))
     return decide(feats, box, st)
 
 

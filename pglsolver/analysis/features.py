@@ -14,6 +14,7 @@ import numpy as np
 import scipy.fft as sfft
 
 from pglsolver.analysis.amplitude import AMPLITUDE_INFO
+from pglsolver.analysis.settings import ClassifierSettings
 from pglsolver.analysis.spectrum import (
     Peaks,
     gradient_periodic,
@@ -227,14 +228,7 @@ def extract_features(
     box: tuple[float, float],
     *,
     theta: float | None = None,
-    smooth_length: float = 0.5,
-    coarse_length: float = 6.0,
-    spot_threshold: float = 0.5,
-    spot_max_radius: float = 8.0,
-    ring_width: float = 0.25,
-    peak_rel: float = 0.25,
-    active_level: float = 0.35,
-    quiet_level: float = 0.1,
+    settings: ClassifierSettings | None = None,
 ) -> dict[str, float]:
     """All classifier features of one field (see :data:`FEATURE_INFO` for names and units).
 
@@ -245,6 +239,10 @@ def extract_features(
     theta
         Phase of the flat states if known; it fixes only the sign convention of A (which phase
         is "+"); the axis itself is always estimated from the field.
+    settings
+        The classifier's settings (default ``ClassifierSettings()``, the one set of defaults);
+        the extraction reads these of its fields:
+
     smooth_length
         Gaussian smoothing (physical length) applied before thresholding (noise, mesh).
     coarse_length
@@ -260,6 +258,8 @@ def extract_features(
     quiet_level
         Quiet (ψ ≈ 0) where the smoothed |ψ| is below this fraction of its maximum.
     """
+    st = settings or ClassifierSettings()
+    smooth_length, coarse_length = st.smooth_length, st.coarse_length
     psi = np.asarray(psi, dtype=complex)
     abs2 = np.abs(psi) ** 2
     th, coh = _axis(psi, theta)
@@ -276,8 +276,8 @@ def extract_features(
     scale = a_sat if a_sat > 0 else 1.0
     feats.update(a_sat=a_sat, modulation=float(a.std() / scale))
     mod_s = np.abs(psi_s)
-    feats["quiet_fraction"] = float((mod_s < quiet_level * float(mod_s.max())).mean())
-    pk, spectral = _spectral_features(psi_s, fpsi_s, box, ring_width, peak_rel)
+    feats["quiet_fraction"] = float((mod_s < st.quiet_level * float(mod_s.max())).mean())
+    pk, spectral = _spectral_features(psi_s, fpsi_s, box, st.ring_width, st.peak_rel)
     feats.update(spectral)
     minor, phases = _phase_features(a)
     feats.update(phases)
@@ -286,10 +286,10 @@ def extract_features(
     grad = gradient_periodic(an, box, spectrum=fan)
     feats.update(_interface_features(an, fan, grad, box, coarse_length, phases["frac_plus"]))
     feats.update(
-        _spot_features(a, minor, scale, box, smooth_length, spot_threshold, spot_max_radius)
+        _spot_features(a, minor, scale, box, smooth_length, st.spot_threshold, st.spot_max_radius)
     )
     feats["stripe_coherence"] = _stripe_coherence(grad, box, pk.k_dom)
-    main, other = local_fold(fpsi_s, box, pk.kvec, pk.k_dom, active_level)
+    main, other = local_fold(fpsi_s, box, pk.kvec, pk.k_dom, st.active_level)
     feats["local_fold_main"] = main
     feats["local_fold_other"] = other
     return feats

@@ -3,6 +3,10 @@ feature-extraction parameters, as named fields of one frozen :class:`ClassifierS
 
 Each ``*_width`` is the distance from its threshold at which a rule's margin reaches 0 or 1
 (:mod:`pglsolver.analysis.rules`). ``docs/classify.md`` lists where each value comes from.
+The features (:func:`pglsolver.analysis.features.extract_features`,
+:func:`pglsolver.analysis.amplitude.amplitude_features`) and the rules take the settings whole:
+this class holds the one set of defaults. Light (numpy only), as :data:`CLASSIFIER_VERSION`,
+which the workflow reads while it builds its DAG.
 """
 
 from __future__ import annotations
@@ -12,6 +16,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
+#: Version of the features and rules; stamped in every label file (``classifier_version``) so
+#: that a workflow reruns classify when it changes. "2": roll vs domain by the flat-state
+#: amplitude, localised states on psi = 0, converged only for status ok.
+CLASSIFIER_VERSION = "2"
 
 
 @dataclass(frozen=True)
@@ -97,7 +106,7 @@ class ClassifierSettings:
     #: localised states on a quiet psi = 0 background: quiet area fraction at least this
     quiet_min: float = 0.5
     quiet_width: float = 0.15
-    # feature extraction (keywords of extract_features and amplitude_features)
+    # feature extraction (read by extract_features and amplitude_features)
     smooth_length: float = 0.5
     coarse_length: float = 6.0
     spot_threshold: float = 0.5
@@ -130,14 +139,3 @@ class ClassifierSettings:
             if value <= 0:
                 raise ValueError(f"ClassifierSettings: {name}={value!r} must be > 0")
             object.__setattr__(self, name, value)
-
-    def extraction(self) -> dict[str, float]:
-        """Keyword arguments of :func:`pglsolver.analysis.features.extract_features`."""
-        keys = ("smooth_length", "coarse_length", "spot_threshold", "spot_max_radius", "ring_width",
-                "peak_rel", "active_level", "quiet_level")  # fmt: skip
-        return {k: getattr(self, k) for k in keys}
-
-    def amplitude(self) -> dict[str, float]:
-        """Keyword arguments of :func:`pglsolver.analysis.amplitude.amplitude_features`."""
-        return {"plateau_band": self.plateau_band, "still_gradient": self.still_gradient,
-                "smooth_length": self.smooth_length}  # fmt: skip

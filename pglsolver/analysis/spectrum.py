@@ -115,8 +115,8 @@ def spectral_peaks(
     s: np.ndarray,
     box: tuple[float, float],
     *,
-    ring_width: float = 0.25,
-    peak_rel: float = 0.25,
+    ring_width: float,
+    peak_rel: float,
     max_peaks: int = 12,
 ) -> Peaks:
     """Dominant wavenumber and the peaks of ``s`` on the ring ``|k| ∈ k_dom (1 ± ring_width)``.

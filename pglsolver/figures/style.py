@@ -304,7 +304,7 @@ def provenance(ds: xr.Dataset | None = None) -> dict[str, str]:
     ``numerics_version`` of the data (the cube's; this package's without data), the
     classifier version, the study and the :func:`config_hash` of its config."""
     from pglsolver import NUMERICS_VERSION, __version__
-    from pglsolver.analysis.classify import CLASSIFIER_VERSION
+    from pglsolver.analysis.settings import CLASSIFIER_VERSION
 
     attrs = ds.attrs if ds is not None else {}
     cfg = yaml.safe_load(attrs["study_config"]) if "study_config" in attrs else None

@@ -123,7 +123,8 @@ def test_still_plateau_of_two_tanh_interfaces_against_closed_form():
     x = np.arange(n) * (L / n)
     X, _ = np.meshgrid(x, x)
     A = a * np.tanh((L / 4 - np.abs(X - L / 2)) / w)  # interfaces at x = L/4, 3L/4
-    f = amplitude_features(A * np.exp(1j * theta), (L, L), OMEGA, GAMMA, B, smooth_length=0.0)
+    unsmoothed = ClassifierSettings(smooth_length=1e-9)  # (settings take lengths > 0)
+    f = amplitude_features(A * np.exp(1j * theta), (L, L), OMEGA, GAMMA, B, settings=unsmoothed)
     # plateau: |tanh| > 0.7; still: also (a/w) sech² < 0.25 a k_ref  <=>  tanh² > 1 - 0.25 k_ref w
     k_ref = k_fastest(OMEGA, GAMMA, B)
     t_still = max(0.7, np.sqrt(1 - 0.25 * k_ref * w))

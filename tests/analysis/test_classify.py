@@ -202,3 +202,41 @@ def test_label_dataset_roundtrip_fields():
 def test_read_errors_are_runfile_errors(tmp_path):
     with pytest.raises(RunFileError):
         classify_file(tmp_path / "nothing.nc")
+
+
+def test_classifier_version_is_light():
+    """CLASSIFIER_VERSION lives in the light settings module (the classify rule reads it while
+    Snakemake builds the DAG): importing it and the study's planning modules loads no scipy."""
+    import subprocess
+    import sys
+
+    code = ("import sys, pglsolver.study.config, pglsolver.study.layout; "
+            "from pglsolver.analysis.settings import CLASSIFIER_VERSION; "
+            "print(CLASSIFIER_VERSION, 'scipy' in sys.modules)")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()  # fmt: skip
+    assert out == [CLASSIFIER_VERSION, "False"]
+
+
+def test_features_take_the_settings_whole():
+    """extract_features and amplitude_features read their parameters from one
+    ClassifierSettings (its defaults are the only ones): a changed field changes the features
+    it governs, and no other default exists (no keyword parameters besides settings)."""
+    import inspect
+
+    from pglsolver.analysis.amplitude import amplitude_features
+    from pglsolver.analysis.features import extract_features
+
+    for f in (extract_features, amplitude_features):
+        params = inspect.signature(f).parameters.values()
+        kw = {p.name: p.default for p in params if p.kind == p.KEYWORD_ONLY}
+        assert kw.pop("settings") is None
+        assert set(kw) <= {"theta"}
+    n, L = 64, 40.0
+    x = np.arange(n) * L / n
+    X, _ = np.meshgrid(x, x)
+    psi = (0.05 + np.cos(2 * np.pi * 5 * X / L)).astype(complex)
+    base = extract_features(psi, (L, L))
+    assert base == extract_features(psi, (L, L), settings=ClassifierSettings())
+    quiet = extract_features(psi, (L, L), settings=ClassifierSettings(quiet_level=0.9))
+    assert quiet["quiet_fraction"] > base["quiet_fraction"]

@@ -6,6 +6,10 @@ import pytest
 from pglsolver.analysis import features as D
 from pglsolver.analysis import spectrum as S
 from pglsolver.analysis import topology as T
+from pglsolver.analysis.settings import ClassifierSettings
+
+#: the peak search of the classifier's default settings
+PEAKS = {"ring_width": ClassifierSettings().ring_width, "peak_rel": ClassifierSettings().peak_rel}
 
 
 def test_periodic_label_merges_across_both_borders():
@@ -65,7 +69,7 @@ def test_structure_factor_peaks_of_stripes_and_hexagons():
     X, Y = np.meshgrid(x, x)
     k = 2 * np.pi * 10 / L
     stripes = np.cos(k * X).astype(complex)
-    pk = S.spectral_peaks(S.structure_factor(stripes), (L, L))
+    pk = S.spectral_peaks(S.structure_factor(stripes), (L, L), **PEAKS)
     assert pk.k_dom == pytest.approx(k)
     assert len(pk.kvec) == 2
     # Parseval with norm="ortho": sum S = sum |psi - mean|^2
@@ -74,7 +78,7 @@ def test_structure_factor_peaks_of_stripes_and_hexagons():
         np.cos(k * (np.cos(a) * X + np.sin(a) * Y)) for a in (0, 2 * np.pi / 3, 4 * np.pi / 3)
     )
     s = S.structure_factor(hexa.astype(complex))
-    pk = S.spectral_peaks(s, (L, L))
+    pk = S.spectral_peaks(s, (L, L), **PEAKS)
     order = S.orientational_order(s, (L, L), pk.ring)
     assert len(pk.kvec) == 6
     assert order[6] > 0.8

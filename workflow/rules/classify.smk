@@ -1,11 +1,9 @@
 # Classify the solved points (pglsolver.study.jobs.classify_batch, pglsolver.analysis.classify),
 # one job per batch of common.smk, like the solves; a failure record gets the not_run label.
-# Changing classifier settings or pglsolver.analysis.classify.CLASSIFIER_VERSION (a param: a
-# classifier change reruns classify) reruns only this, the merge and the plots.
-try:
-    from pglsolver.analysis.classify import CLASSIFIER_VERSION
-except ImportError:  # a classifier without a version
-    CLASSIFIER_VERSION = "1"
+# Changing classifier settings or pglsolver.analysis.settings.CLASSIFIER_VERSION (a param: a
+# classifier change reruns classify) reruns only this, the merge and the plots. The settings
+# module is light: building the DAG does not import the classifier (scipy).
+from pglsolver.analysis.settings import CLASSIFIER_VERSION
 
 
 for _i, _batch in enumerate(BATCHES):
