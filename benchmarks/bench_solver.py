@@ -41,7 +41,7 @@ from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
 from pglsolver.numerics.matfuncs import expm_direct
-from pglsolver.numerics.models import build_model
+from pglsolver.numerics.models import FieldSetup, build_model
 from pglsolver.numerics.models.pgle import pgle_symbol
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.steppers import build_stepper
@@ -98,7 +98,7 @@ def solve(
     """Final field of the stepper alone (no diagnostics), from the fixed initial state."""
     s = spec(N, dt, t_end)
     grid = Grid(s.domain)
-    model = build_model("pgle", s.params, grid, precision=precision, kernels=kernels)
+    model = build_model("pgle", s.params, grid, FieldSetup(precision=precision, kernels=kernels))
     st = build_stepper(stepper, model, dt)
     X = initial_state(N)
     st.advance(X, round(t_end / dt))
@@ -195,9 +195,8 @@ def ms_per_step(N: int, repeats: int, steps: int = 40) -> dict[str, float]:
         out[f"fft_floor{suffix}"] = median_time(floor, repeats) / steps * 1e3
     for name, dt in (("split", 0.05), ("etdrk4", 0.25)):
         for suffix, kernels, precision in VARIANTS:
-            model = build_model(
-                "pgle", spec(N).params, grid, precision=precision, kernels=kernels
-            )
+            setup = FieldSetup(precision=precision, kernels=kernels)
+            model = build_model("pgle", spec(N).params, grid, setup)
             st = build_stepper(name, model, dt)
             X = X0.copy()
             st.advance(X, 2)

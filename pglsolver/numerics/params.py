@@ -21,7 +21,7 @@ from pglsolver.errors import ParameterError
 from pglsolver.numerics._fft import PLANNERS, PRECISIONS
 from pglsolver.numerics.grid import Domain
 from pglsolver.numerics.kernels import KERNELS
-from pglsolver.numerics.models import DEFAULT_MODEL, MODELS, ModelParams
+from pglsolver.numerics.models import DEFAULT_MODEL, MODELS, FieldSetup, ModelParams
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 from pglsolver.numerics.validate import choice, integer, nonneg, positive, set_field
 
@@ -89,6 +89,12 @@ class Numerics:
         set_field(self, "contour_points", integer("contour_points", self.contour_points, minimum=8))
         if self.dt > self.t_end:
             raise ParameterError("dt", self.dt, f"must not exceed t_end={self.t_end}")
+
+    @property
+    def field_setup(self) -> FieldSetup:
+        """How the run's model and stepper hold their fields (threads, planner, precision,
+        kernels: :class:`~pglsolver.numerics.models.base.FieldSetup`)."""
+        return FieldSetup(self.threads, self.planner, self.precision, self.kernels)
 
     def steps(self, interval: float) -> int:
         """Number of steps ``dt`` in a time interval (at least 1)."""

@@ -165,17 +165,8 @@ def run(
         X, t0 = load_field(spec.init.kind, spec, grid)
     else:
         X = make_initial(spec, grid)
-    model = build_model(
-        spec.model, spec.params, grid, num.threads, num.planner, num.precision, num.kernels
-    )
-    stepper = build_stepper(
-        num.stepper,
-        model,
-        num.dt,
-        threads=num.threads,
-        planner=num.planner,
-        contour_points=num.contour_points,
-    )
+    model = build_model(spec.model, spec.params, grid, num.field_setup)
+    stepper = build_stepper(num.stepper, model, num.dt, contour_points=num.contour_points)
     state = RunState(spec, X, stepper, hist, t0=t0, wall_before=wall_before, wall_start=wall0)
 
     total = num.steps(num.t_end)

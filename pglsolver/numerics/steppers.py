@@ -160,8 +160,6 @@ class Stepper:
         self,
         model: Model,
         dt: float,
-        threads: int = 1,
-        planner: str = "estimate",
         contour_points: int = 32,
     ) -> None:
         self.model = model
@@ -170,7 +168,7 @@ class Stepper:
         grid = model.grid
         #: the fields' real dtype and the kernels (None: numpy), both the model's
         self.dtype, self.kern = model.dtype, model.kern
-        self.fft = RealFFT2(grid.shape, model.ncomp, threads, planner, self.dtype)
+        self.fft = RealFFT2(grid.shape, model.ncomp, model.threads, model.planner, self.dtype)
         self.k2u, inverse = np.unique(grid.k2, return_inverse=True)
         self._inverse = inverse.reshape(grid.k2.shape)
         self.symbol = model.linear_blocks(self.k2u)

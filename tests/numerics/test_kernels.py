@@ -24,7 +24,7 @@ from pglsolver.errors import ParameterError
 from pglsolver.numerics import kernels, steppers
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
-from pglsolver.numerics.models import build_model
+from pglsolver.numerics.models import FieldSetup, build_model
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.solver import run
 from pglsolver.numerics.steppers import SCHEMES, build_stepper
@@ -53,7 +53,8 @@ def _spec(name: str, **kw) -> RunSpec:
 def _step(spec: RunSpec, stepper: str, precision: str, kern: str) -> tuple[np.ndarray, object]:
     grid = Grid(spec.domain)
     X = make_initial(spec, grid)
-    model = build_model(spec.model, spec.params, grid, precision=precision, kernels=kern)
+    setup = FieldSetup(precision=precision, kernels=kern)
+    model = build_model(spec.model, spec.params, grid, setup)
     st = build_stepper(stepper, model, DT)
     st.advance(X, STEPS)
     return X, st
@@ -126,7 +127,7 @@ def test_without_numba_runs_numpy(monkeypatch, tmp_path):
     ref = run(_spec("pgle_forced", t_end=0.5, kernels="numpy"))
     assert np.array_equal(ds["psi_re"].values, ref["psi_re"].values)
     with pytest.raises(ParameterError, match="kernels"):
-        build_model("sh", _spec("sh").params, Grid(_spec("sh").domain), kernels="numba")
+        build_model("sh", _spec("sh").params, Grid(_spec("sh").domain), FieldSetup(kernels="numba"))
 
 
 def test_broken_numba_falls_back(monkeypatch):

@@ -16,7 +16,7 @@ import pytest
 
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
-from pglsolver.numerics.models import MODELS, build_model, is_eq1
+from pglsolver.numerics.models import MODELS, FieldSetup, build_model, is_eq1
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.solver import run
 from pglsolver.study.points import DERIVED_AXES, MODEL_AXES, ONSET_MODELS
@@ -29,6 +29,7 @@ EXAMPLES = {
     "density": {"omega": 1.0, "gamma": 2.5, "b": 4.0, "zeta": 1.0, "beta": 1.0},
 }
 NAMES = list(MODELS)
+NUMPY = FieldSetup(kernels="numpy")
 
 
 def spec_of(name: str, **kw) -> RunSpec:
@@ -98,7 +99,7 @@ def test_flat_frame_is_a_steady_uniform_state(name):
     cls = MODELS[name]
     R, theta = cls.flat_frame(spec.params)
     grid = Grid(spec.domain)
-    model = build_model(name, spec.params, grid, kernels="numpy")
+    model = build_model(name, spec.params, grid, NUMPY)
     for sign in (1, -1):
         X = cls.compose(spec.params, np.full(grid.shape, sign * R), theta)
         rhs = model.nonlinear(X, np.empty_like(X)) + model.forcing()[:, None, None]
@@ -150,7 +151,7 @@ def test_onset_is_where_the_trivial_state_turns_unstable(name):
         spec = RunSpec.from_dict({"model": name, **par, "gamma": gamma, "L": 20.0, "N": 16,
                                   "dt": 0.1, "t_end": 1.0})  # fmt: skip
         grid = Grid(spec.domain)
-        model = build_model(name, spec.params, grid, kernels="numpy")
+        model = build_model(name, spec.params, grid, NUMPY)
         X0 = cls.compose(spec.params, np.zeros(grid.shape), 0.0)
         rates.append(_trivial_growth(model, k2, X0))
     assert rates[0] < 0 < rates[2]

@@ -10,7 +10,7 @@ model is one module and one entry of :data:`MODELS`.
 from __future__ import annotations
 
 from pglsolver.numerics.grid import Grid
-from pglsolver.numerics.models.base import Model
+from pglsolver.numerics.models.base import DEFAULT_SETUP, FieldSetup, Model
 from pglsolver.numerics.models.density import DensityModel, DensityParams
 from pglsolver.numerics.models.pgle import PGLE, W_NORMS, PGLEParams
 from pglsolver.numerics.models.swift_hohenberg import SHParams, SwiftHohenberg
@@ -38,29 +38,21 @@ def is_eq1(name: str | None) -> bool:
     return bool(cls is not None and cls.eq1)
 
 
-def build_model(
-    name: str,
-    params: object,
-    grid: Grid,
-    threads: int = 1,
-    planner: str = "estimate",
-    precision: str = "float64",
-    kernels: str = "auto",
-) -> Model:
-    """Instantiate the model registered under ``name`` (``precision``: dtype of its fields;
-    ``kernels``: :data:`pglsolver.numerics.kernels.KERNELS`)."""
-    return MODELS[name](
-        params, grid, threads=threads, planner=planner, precision=precision, kernels=kernels
-    )
+def build_model(name: str, params: object, grid: Grid, setup: FieldSetup = DEFAULT_SETUP) -> Model:
+    """Instantiate the model registered under ``name`` with its fields held as ``setup`` says
+    (threads, planner, precision, kernels: :class:`FieldSetup`)."""
+    return MODELS[name](params, grid, setup)
 
 
 __all__ = [
     "DEFAULT_MODEL",
+    "DEFAULT_SETUP",
     "MODELS",
     "PGLE",
     "W_NORMS",
     "DensityModel",
     "DensityParams",
+    "FieldSetup",
     "Model",
     "ModelParams",
     "PGLEParams",

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import numpy as np
@@ -32,6 +33,23 @@ from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.kernels import load as load_kernels
 
 Block = tuple[tuple[int, ...], np.ndarray]
+
+
+@dataclass(frozen=True)
+class FieldSetup:
+    """How a model holds and transforms its fields, for the model and its stepper alike: FFTW
+    ``threads`` and ``planner``, the fields' ``precision`` (float64 or float32) and the
+    ``kernels`` of the pointwise work (:data:`pglsolver.numerics.kernels.KERNELS`). A run's
+    is :attr:`pglsolver.numerics.params.Numerics.field_setup`."""
+
+    threads: int = 1
+    planner: str = "estimate"
+    precision: str = "float64"
+    kernels: str = "auto"
+
+
+#: the setup of a model built without one: one thread, FFTW_ESTIMATE, float64, auto kernels
+DEFAULT_SETUP = FieldSetup()
 
 
 class Model:
@@ -67,23 +85,17 @@ class Model:
     #: grid axis of a study, γ = (1 + ε) γ_c)
     has_onset: bool = False
 
-    def __init__(
-        self,
-        params: object,
-        grid: Grid,
-        threads: int = 1,
-        planner: str = "estimate",
-        precision: str = "float64",
-        kernels: str = "auto",
-    ):
+    def __init__(self, params: object, grid: Grid, setup: FieldSetup = DEFAULT_SETUP):
         self.params = params
         self.grid = grid
-        self.threads = threads
-        self.planner = planner
+        #: threads, planner, precision and kernels (its stepper's transforms use the same)
+        self.setup = setup
+        self.threads = setup.threads
+        self.planner = setup.planner
         #: real dtype of the fields (float64 or float32); spectra are the matching complex
-        self.dtype = np.dtype(precision)
+        self.dtype = np.dtype(setup.precision)
         #: the compiled kernels, or None: the numpy reference (:func:`kernels.load`)
-        self.kern = load_kernels(kernels)
+        self.kern = load_kernels(setup.kernels)
         self._ffts: dict[int, RealFFT2] = {}
 
     @classmethod

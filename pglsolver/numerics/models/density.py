@@ -8,7 +8,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from pglsolver.numerics.models.base import Block, Model
+from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
 from pglsolver.numerics.models.pgle import (
     _fview,
     eq1_flat_frame,
@@ -98,9 +98,8 @@ class DensityModel(Model):
 
         return float(forcing_at(eps, omega, b, float(params["rho0"])))
 
-    def __init__(self, params: DensityParams, grid, threads: int = 1, planner: str = "estimate",
-                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
-        super().__init__(params, grid, threads, planner, precision, kernels)
+    def __init__(self, params: DensityParams, grid, setup: FieldSetup = DEFAULT_SETUP):
+        super().__init__(params, grid, setup)
         self._dkx, self._dky = self.derivative_wavenumbers()
         if self.kern is not None:  # full planes for the compiled derivatives
             self._kxy = [np.ascontiguousarray(np.broadcast_to(k, grid.spectral_shape))

@@ -10,7 +10,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from pglsolver.errors import InapplicableStart
-from pglsolver.numerics.models.base import Block, Model
+from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
 from pglsolver.numerics.validate import choice, finite, positive, set_field
 
 
@@ -147,9 +147,8 @@ class PGLE(Model):
         """eq1's (:func:`eq1_most_unstable_k`)."""
         return eq1_most_unstable_k(params, kmax)
 
-    def __init__(self, params: PGLEParams, grid, threads: int = 1, planner: str = "estimate",
-                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
-        super().__init__(params, grid, threads, planner, precision, kernels)
+    def __init__(self, params: PGLEParams, grid, setup: FieldSetup = DEFAULT_SETUP):
+        super().__init__(params, grid, setup)
         p = params
         self._kernel = None
         self._buf = np.empty(grid.shape, self.dtype)
