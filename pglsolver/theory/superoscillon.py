@@ -32,6 +32,7 @@ from pglsolver.theory._common import (
 )
 
 __all__ = [
+    "RadialGrid",
     "RadialMode",
     "RadialSolution",
     "leading_mode",
@@ -55,7 +56,12 @@ class RadialSolution:
     method: str
 
 
-class _Radial:
+class RadialGrid:
+    """The cell-centred radial grid r = (j + 1/2) h, j < n, h = radius/n, with the FD Laplacian
+    d_r^2 + (1/r) d_r (a mirror ghost at r = -h/2, A = sqrt(s - 1) beyond the edge), and the
+    residual and Jacobian of the radial problem of eq1 on it (the super-oscillon's and its
+    branch's)."""
+
     def __init__(self, omega, gamma, b, s, radius, n):
         self.omega, self.gamma, self.b, self.s = omega, gamma, b, s
         h = radius / n
@@ -70,9 +76,15 @@ class _Radial:
         self.bcA[-1] = self.edge * np.sqrt(s - 1.0)
         self.r, self.n, self.h = r, n, h
 
-    def at(self, gamma: float, s: float) -> _Radial:
+    @classmethod
+    def of(cls, sol: RadialSolution) -> RadialGrid:
+        """The grid an FD solution lives on (its r, its parameters)."""
+        h = sol.r[1] - sol.r[0]
+        return cls(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+
+    def at(self, gamma: float, s: float) -> RadialGrid:
         """The same grid at another gamma (s = sqrt(gamma^2 - omega^2) > 1): D is shared."""
-        new = object.__new__(_Radial)
+        new = object.__new__(RadialGrid)
         new.__dict__.update(self.__dict__)
         new.gamma, new.s = gamma, s
         new.bcA = np.zeros(self.n)
@@ -126,7 +138,7 @@ def superoscillon(
     b = finite_scalar("b", b)
     s = require_s_above_one(omega, gamma)
     a = np.sqrt(s - 1.0)
-    grid = _Radial(omega, gamma, b, s, finite_scalar("radius", radius), int(n))
+    grid = RadialGrid(omega, gamma, b, s, finite_scalar("radius", radius), int(n))
     tries = [(depth, width)] if depth is not None and width is not None else _GUESSES
     for dep, wid in tries:
         A0 = a * (1.0 - dep * np.exp(-(grid.r**2) / wid**2))
@@ -185,8 +197,7 @@ def radial_spectrum(sol: RadialSolution, m: int = 0, n_eig: int = 6) -> np.ndarr
     """
     if sol.method != "finite differences":
         raise TheoryError(f"sol.method={sol.method!r}: radial_spectrum needs the FD solution")
-    h = sol.r[1] - sol.r[0]
-    grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+    grid = RadialGrid.of(sol)
     w = eigs(grid.operator(sol.A, sol.B, int(m)), k=n_eig, sigma=0.02, return_eigenvectors=False)
     return w[np.argsort(-w.real)]
 
@@ -212,8 +223,7 @@ def leading_mode(sol: RadialSolution, m: int = 0) -> RadialMode:
     """
     if sol.method != "finite differences":
         raise TheoryError(f"sol.method={sol.method!r}: leading_mode needs the FD solution")
-    h = sol.r[1] - sol.r[0]
-    grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+    grid = RadialGrid.of(sol)
     w, v = eigs(grid.operator(sol.A, sol.B, int(m)), k=6, sigma=0.05)
     order = list(np.argsort(-w.real))
     if m == 1:

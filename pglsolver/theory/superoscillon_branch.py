@@ -26,7 +26,7 @@ from scipy.sparse.linalg import eigs
 
 from pglsolver.theory._common import TheoryError, finite_scalar, s_of
 from pglsolver.theory.continuation import continue_branch, point_at
-from pglsolver.theory.superoscillon import RadialSolution, _Radial, superoscillon
+from pglsolver.theory.superoscillon import RadialGrid, RadialSolution, superoscillon
 
 __all__ = [
     "MODES",
@@ -139,11 +139,11 @@ class _Family:
 
     def __init__(self, omega: float, b: float, radius: float, n: int, gamma: float):
         self.omega = omega
-        self.grid = _Radial(omega, gamma, b, s_of(omega, gamma), radius, n)
+        self.grid = RadialGrid(omega, gamma, b, s_of(omega, gamma), radius, n)
         self.n = n
-        self._at: dict[float, _Radial] = {}
+        self._at: dict[float, RadialGrid] = {}
 
-    def at(self, gamma: float) -> _Radial:
+    def at(self, gamma: float) -> RadialGrid:
         s = s_of(self.omega, gamma)
         if not s > 1.0:
             raise TheoryError(f"gamma={gamma!r}: s = {s:.6g} <= 1 reached (no flat state)")
@@ -157,7 +157,7 @@ class _Family:
         return self.at(gamma).residual(u[: self.n], u[self.n :])
 
     def J(self, u, gamma):
-        """The operator of :meth:`_Radial.operator` (m = 0), assembled on a fixed pattern."""
+        """The operator of :meth:`RadialGrid.operator` (m = 0), assembled on a fixed pattern."""
         if not hasattr(self, "_pattern"):
             n, b = self.n, self.grid.b
             D = self.grid.D.tocoo()
@@ -261,8 +261,7 @@ def leading_eigenvalues(sol: RadialSolution, modes=MODES, n_eig: int = 4) -> np.
     -0.79 at omega = 1, gamma = 1.8, b = 4); for m = 1 the eigenvalue nearest 0, the
     translation mode, is left out.
     """
-    h = sol.r[1] - sol.r[0]
-    grid = _Radial(sol.omega, sol.gamma, sol.b, sol.s, sol.r[-1] + h / 2, sol.r.size)
+    grid = RadialGrid.of(sol)
     out = np.empty(len(modes))
     for j, m in enumerate(modes):
         w = eigs(grid.operator(sol.A, sol.B, int(m)), k=n_eig, sigma=0.05,

@@ -94,10 +94,10 @@ def test_leading_mode_is_localised(at18):
     amp = np.hypot(mode.vA, mode.vB)
     assert np.max(amp[mode.r > 30]) < 1e-3
     # it is an eigenvector: L v = lam v
-    from pglsolver.theory.superoscillon import _Radial
+    from pglsolver.theory.superoscillon import RadialGrid
 
     s = at18[1]
-    L = _Radial(1.0, 1.8, 4.0, s.s, 60.0, 1200).operator(s.A, s.B)
+    L = RadialGrid(1.0, 1.8, 4.0, s.s, 60.0, 1200).operator(s.A, s.B)
     v = np.concatenate([mode.vA, mode.vB])
     assert np.max(abs(L @ v - mode.lam.real * v)) < 1e-6
 
