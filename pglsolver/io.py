@@ -12,31 +12,49 @@ Every write goes through :func:`write_atomic` / :func:`write_text_atomic` (tempo
 by host and PID, :func:`remove_stale_temporaries`); :func:`file_kind` tells the kinds of files
 apart from their headers (the CLI's input checks).
 
-(Over 350 lines: every file format pglsolver writes, and how it is written and recognised, has
-its one home here, and nothing here is long; splitting it would scatter the conventions again.)
+This module is the entry point of the file conventions; its parts are modules of their own,
+whose names it re-exports: :mod:`pglsolver.cf` (CF basics: ``Conventions``, attributes,
+``history``, flag variables, exact fast reads), :mod:`pglsolver.atomic` (atomic writes and
+stale temporaries), :mod:`pglsolver.records` (the per-point status, failure, label and drift
+files) and :mod:`pglsolver.status` (the solve statuses). Here: the names of a point's files,
+the run-file format (:func:`run_dataset`, :func:`read_psi`), YAML input and file-kind sniffing.
 """
 
 from __future__ import annotations
 
-import contextlib
 import os
-import shutil
-import socket
-import tempfile
-import time
-from collections.abc import Iterator, Mapping
-from datetime import UTC, datetime
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver._lazy import lazy_import
-from pglsolver.errors import OutputPathError, RunFileError
 
-# The solve statuses (Status: its CF flag, whether it solved, whether its state file is a
-# failure record) and their tables: re-exported from the light pglsolver.status (no numpy).
+# Re-exported, so that pglsolver.io stays the one entry point of the file conventions: the CF
+# basics (pglsolver.cf), atomic writes (pglsolver.atomic), the per-point records
+# (pglsolver.records) and the solve statuses (the light pglsolver.status: Status, its CF flag,
+# whether it solved, whether its state file is a failure record, and their tables).
+from pglsolver.atomic import FOREIGN_TMP_AGE as FOREIGN_TMP_AGE
+from pglsolver.atomic import _host as _host
+from pglsolver.atomic import remove_stale_temporaries as remove_stale_temporaries
+from pglsolver.atomic import savefig_atomic as savefig_atomic
+from pglsolver.atomic import write_atomic as write_atomic
+from pglsolver.atomic import write_text_atomic as write_text_atomic
+from pglsolver.cf import CONVENTIONS as CONVENTIONS
+from pglsolver.cf import clean_attrs as clean_attrs
+from pglsolver.cf import flag_variable_attrs as flag_variable_attrs
+from pglsolver.cf import history_line as history_line
+from pglsolver.cf import nc_read as nc_read
+from pglsolver.errors import RunFileError
+from pglsolver.records import DRIFT_ATTRS as DRIFT_ATTRS
+from pglsolver.records import LABEL_ENCODING as LABEL_ENCODING
+from pglsolver.records import drift_record as drift_record
+from pglsolver.records import failure_record as failure_record
+from pglsolver.records import not_run_label as not_run_label
+from pglsolver.records import read_drift as read_drift
+from pglsolver.records import read_status as read_status
+from pglsolver.records import run_status as run_status
 from pglsolver.status import RECORD_STATUSES as RECORD_STATUSES
 from pglsolver.status import SOLVED_STATUSES as SOLVED_STATUSES
 from pglsolver.status import STATUS_FLAGS as STATUS_FLAGS
@@ -44,7 +62,6 @@ from pglsolver.status import Status as Status
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
-CONVENTIONS = "CF-1.10"
 
 #: Names of the per-point files of a study, inside ``runs/<point>/``.
 STATE_FILE = "state.nc"
@@ -72,27 +89,6 @@ DIAG_ATTRS: dict[str, dict[str, str]] = {
         "units": "1",
     },
 }
-
-
-def _attr_value(v: Any) -> Any:
-    """netCDF attributes take numbers and strings only."""
-    if v is None:
-        return "none"
-    if isinstance(v, bool):
-        return int(v)
-    if isinstance(v, (int, float, str, np.integer, np.floating)):
-        return v
-    return str(v)
-
-
-def clean_attrs(attrs: Mapping[str, Any]) -> dict[str, Any]:
-    """Attributes with None/bool/other values converted into netCDF-storable ones."""
-    return {k: _attr_value(v) for k, v in attrs.items()}
-
-
-def history_line(what: str) -> str:
-    """One CF ``history`` entry: ISO timestamp and what made the file."""
-    return f"{datetime.now(UTC).isoformat(timespec='seconds')} {what}"
 
 
 def _yaml_loader() -> type:
@@ -146,137 +142,6 @@ def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
     if not isinstance(data, dict):
         raise ParameterError(field, str(path), "must hold a mapping of key: value")
     return data
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-#: Temporaries of :func:`_replacing`: ``.<name>.<host>.<pid>.<random>.tmp`` next to the target,
-#: so :func:`remove_stale_temporaries` can tell whether their writer is still alive.
-_TMP_SUFFIX = ".tmp"
-
-
-def _host() -> str:
-    return socket.gethostname().split(".")[0].replace(".", "_") or "localhost"
-
-
-@contextlib.contextmanager
-def _replacing(path: Path) -> Iterator[str]:
-    """A temporary file ``.<name>.<host>.<pid>.*.tmp`` next to ``path``, moved onto ``path``
-    (after fsync) when the block succeeds and deleted when it raises. What killed writers of
-    ``path`` left behind is removed first (:func:`remove_stale_temporaries`)."""
-    path.parent.mkdir(parents=True, exist_ok=True)  # the CLI refuses missing ones beforehand
-    if path.is_dir():
-        raise OutputPathError("output", str(path), "is a directory")
-    remove_stale_temporaries(path)
-    prefix = f".{path.name}.{_host()}.{os.getpid()}."
-    fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_TMP_SUFFIX, dir=path.parent)
-    os.close(fd)
-    try:
-        yield tmp
-        with open(tmp, "rb") as f:
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; results are shared files
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-
-
-def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | None = None) -> Path:
-    """Write ``ds`` to netCDF4 at ``path`` through a temporary file and ``os.replace``.
-
-    A crash at any moment leaves either the previous file or the complete new one, never a
-    half-written file under ``path``. Float variables are zlib-compressed unless ``encoding``
-    says otherwise.
-    """
-    path = Path(path)
-    enc: dict[str, dict] = {}
-    for name, var in ds.variables.items():
-        if var.dtype.kind == "f" and var.ndim > 0:
-            enc[name] = {"zlib": True, "complevel": 4}
-    for name, e in (encoding or {}).items():
-        enc[name] = {**enc.get(name, {}), **e}
-    with _replacing(path) as tmp:
-        try:
-            ds.to_netcdf(tmp, format="NETCDF4", engine="netcdf4", encoding=enc)
-        except RuntimeError as exc:  # the HDF5 library says "HDF error" when the disk is full
-            if "HDF error" not in str(exc):
-                raise
-            free = shutil.disk_usage(path.parent).free
-            raise OutputPathError(
-                "output", str(path), f"could not be written ({exc}; {free / 1e6:.3g} MB free "
-                "on its disk): free space there (or choose another folder) and run it again",
-            ) from None  # fmt: skip
-    return path
-
-
-def write_text_atomic(text: str, path: str | os.PathLike) -> Path:
-    """Write a text file atomically (as :func:`write_atomic`)."""
-    path = Path(path)
-    with _replacing(path) as tmp:
-        Path(tmp).write_text(text)
-    return path
-
-
-def savefig_atomic(fig: Any, path: str | os.PathLike, **kwargs: Any) -> Path:
-    """``fig.savefig(path, **kwargs)`` atomically (as :func:`write_atomic`): a kill while a
-    large figure is written leaves the previous picture or none, never a truncated one. The
-    format comes from the suffix of ``path`` (unless ``format`` is given)."""
-    path = Path(path)
-    kwargs.setdefault("format", path.suffix.lstrip(".") or None)
-    with _replacing(path) as tmp:
-        fig.savefig(tmp, **kwargs)
-    return path
-
-
-#: A temporary of another host (a cluster node) counts as abandoned after this many seconds.
-FOREIGN_TMP_AGE = 24 * 3600.0
-
-
-def _writer_gone(host: str, pid: str, path: Path) -> bool:
-    """Whether the process ``pid`` of ``host`` that named the temporary ``path`` no longer runs
-    (a writer on another host cannot be checked from here: it counts as alive for
-    :data:`FOREIGN_TMP_AGE` after its last write)."""
-    if host != _host():
-        try:
-            return time.time() - path.stat().st_mtime > FOREIGN_TMP_AGE
-        except FileNotFoundError:
-            return False
-    if not pid.isdigit():
-        return False
-    try:
-        os.kill(int(pid), 0)
-    except ProcessLookupError:
-        return True
-    except PermissionError:  # alive, another user's
-        return False
-    return False
-
-
-def remove_stale_temporaries(out: str | os.PathLike) -> list[Path]:
-    """Delete the temporaries ``.<name>.<host>.<pid>.*.tmp`` of ``out`` whose writer is gone.
-
-    :func:`write_atomic` writes through such a file; SIGKILL in mid-write leaves it behind
-    (never a partial ``out``). A temporary of a writer that still runs (another process
-    writing the same file), of another host (unless older than :data:`FOREIGN_TMP_AGE`) or
-    without a writer in its name is left alone.
-    """
-    out = Path(out)
-    if not out.parent.is_dir():
-        return []
-    stale = []
-    for p in out.parent.glob(f".{out.name}.*{_TMP_SUFFIX}"):
-        parts = p.name[len(out.name) + 2 : -len(_TMP_SUFFIX)].split(".")
-        if len(parts) >= 3 and _writer_gone(parts[0], parts[1], p):
-            with contextlib.suppress(FileNotFoundError):
-                p.unlink()
-            stale.append(p)
-    return stale
 
 
 def grid_coords(Lx: float, Ly: float, Nx: int, Ny: int) -> dict[str, xr.DataArray]:
@@ -449,185 +314,3 @@ def read_psi(path: str | os.PathLike) -> tuple[xr.Dataset, np.ndarray, tuple[flo
     return ds, psi, box
 
 
-# --- the per-point files of a study besides the run file: status, failure, label, drift -------
-
-
-def flag_variable_attrs(flags: Mapping[str, int], long_name: str) -> dict[str, Any]:
-    """CF flag attributes of an int8 variable with the vocabulary ``flags`` (name -> value)."""
-    return {
-        "long_name": long_name,
-        "flag_values": np.array(list(flags.values()), dtype=np.int8),
-        "flag_meanings": " ".join(flags),
-    }
-
-
-def run_status(attrs: Mapping[str, Any]) -> dict[str, Any]:
-    """``status``, ``t_reached``, ``wall_time``, ``failure_reason`` of a run file's attributes
-    (a run file without ``status`` is ``ok``)."""
-    return {
-        "status": str(attrs.get("status", Status.OK.value)),
-        "t_reached": float(attrs.get("t_reached", np.nan)),
-        "wall_time": float(attrs.get("wall_time", np.nan)),
-        "failure_reason": str(attrs.get("failure_reason", "")),
-    }
-
-
-def read_status(path: str | os.PathLike) -> dict[str, Any]:
-    """:func:`run_status` of a state file (or failure record) without loading its fields."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return run_status(ds.attrs)
-
-
-def failure_record(
-    params: Mapping[str, Any], exc: BaseException, wall_time: float, status: str = Status.FAILED
-) -> xr.Dataset:
-    """The small file a solve that made no state leaves in its place: no fields, the reason.
-
-    ``status``: ``failed``, or ``not_applicable`` (:class:`~pglsolver.errors.InapplicableStart`:
-    the point's initial state does not exist there).
-    """
-    if status not in RECORD_STATUSES:
-        raise ValueError(f"status={status!r}: a failure record is one of {RECORD_STATUSES}")
-    status = Status(status).value
-    title = (
-        "pglsolver failure record (the solve of this point failed)"
-        if status == Status.FAILED
-        else "pglsolver record of a point not solved: its initial state does not exist there"
-    )
-    ds = xr.Dataset()
-    ds.attrs = clean_attrs(
-        {
-            "Conventions": CONVENTIONS,
-            "title": title,
-            **dict(params),
-            "status": status,
-            "failure_type": type(exc).__name__,
-            "failure_reason": str(exc),
-            "t_reached": float("nan"),
-            "wall_time": wall_time,
-            "numerics_version": NUMERICS_VERSION,
-            "pglsolver_version": __version__,
-            "history": history_line(f"pglsolver.study.jobs.solve_point ({status})"),
-        }
-    )
-    return ds
-
-
-#: Encoding of a label file: the int8 flag has no _FillValue (not_run is explicit).
-LABEL_ENCODING: dict[str, dict[str, Any]] = {"pattern": {"_FillValue": None}}
-
-
-def not_run_label(
-    reason: str, code: int, pattern_attrs: Mapping[str, Any], status: str = Status.FAILED
-) -> xr.Dataset:
-    """Label file of a point without a successful solve: pattern flag ``code`` (``not_run``,
-    attributes ``pattern_attrs`` of :mod:`pglsolver.analysis.patterns`), NaN confidence."""
-    ds = xr.Dataset(
-        {
-            "pattern": xr.DataArray(np.int8(code), attrs=dict(pattern_attrs)),
-            "confidence": xr.DataArray(
-                np.float64(np.nan), attrs={"long_name": "classifier confidence", "units": "1"}
-            ),
-        }
-    )
-    ds.attrs = clean_attrs(
-        {
-            "Conventions": CONVENTIONS,
-            "title": "pglsolver pattern label (not classified: no successful solve)",
-            "status": Status(status).value,
-            "failure_reason": reason,
-            "pglsolver_version": __version__,
-            "history": history_line("pglsolver.study.jobs.classify_point"),
-        }
-    )
-    return ds
-
-
-DRIFT_ATTRS: dict[str, dict[str, str]] = {
-    "v": {
-        "long_name": "velocity along +x of the interface rising from -sqrt(s-1) to +sqrt(s-1)",
-        "units": "1",
-    },
-    "v_stderr": {
-        "long_name": "least-squares standard error of the interface velocity v",
-        "units": "1",
-    },
-}
-
-
-def drift_record(v: float, v_stderr: float, reason: str) -> xr.Dataset:
-    """The drift file of a run: scalars ``v``, ``v_stderr`` (NaN and ``drift_reason`` when
-    the run gives no velocity)."""
-    ds = xr.Dataset(
-        {name: xr.DataArray(np.float64(x), attrs=DRIFT_ATTRS[name])
-         for name, x in (("v", v), ("v_stderr", v_stderr))}
-    )  # fmt: skip
-    ds.attrs = clean_attrs(
-        {
-            "Conventions": CONVENTIONS,
-            "title": "pglsolver interface drift velocity of one run",
-            "drift_reason": reason,
-            "pglsolver_version": __version__,
-            "history": history_line("pglsolver.study.jobs.drift_point"),
-        }
-    )
-    return ds
-
-
-def read_drift(path: str | os.PathLike) -> tuple[float, float, str]:
-    """``(v, v_stderr, drift_reason)`` of a drift file; NaN and the reason when it is absent."""
-    path = Path(path)
-    if not path.is_file():
-        return np.nan, np.nan, "not measured (no drift file)"
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return (
-            float(ds["v"].values),
-            float(ds["v_stderr"].values),
-            str(ds.attrs.get("drift_reason", "")),
-        )
-
-
-# --- fast reads of the few values a merge needs (netCDF4 directly, no xarray Dataset) ---------
-
-#: Attributes xarray's decoding moves out of ``attrs`` of a variable :func:`nc_read` decodes
-#: itself (the others go through xarray).
-_CF_ENCODING_ATTRS = frozenset({"_FillValue", "coordinates"})
-_TIMEDELTA_UNITS = frozenset(
-    {"days", "hours", "minutes", "seconds", "milliseconds", "microseconds", "nanoseconds"}
-)
-
-
-def nc_read(
-    var: Any, index: Any = Ellipsis, *, attrs: bool = True
-) -> tuple[np.ndarray, dict[str, Any] | None]:
-    """Values (``var[index]``) and (``attrs``) attributes of a ``netCDF4.Variable`` exactly as
-    :func:`xarray.open_dataset` decodes them, without building a Dataset (several times faster
-    for the few values of a small file).
-
-    Numbers without scaling or time units take the fast path (a float equal to ``_FillValue``
-    becomes NaN, the encoding attributes are dropped); anything else goes through xarray's own
-    ``decode_cf_variable``.
-    """
-    names = var.ncattrs()
-    var.set_auto_maskandscale(False)
-    raw = np.asarray(var[index])
-    units = str(var.getncattr("units")) if "units" in names else ""
-    plain = (
-        raw.dtype.kind in "fiu"
-        and not {"missing_value", "scale_factor", "add_offset", "_Unsigned"} & set(names)
-        and (raw.dtype.kind == "f" or "_FillValue" not in names)
-        and " since " not in units
-        and units not in _TIMEDELTA_UNITS
-    )
-    if not plain:
-        raw_attrs = {k: var.getncattr(k) for k in names}
-        dims = [f"dim_{i}" for i in range(raw.ndim)]  # decoding is elementwise
-        v = xr.conventions.decode_cf_variable(var.name, xr.Variable(dims, raw, raw_attrs))
-        return np.asarray(v.values), (dict(v.attrs) if attrs else None)
-    if "_FillValue" in names:
-        fill = var.getncattr("_FillValue")
-        if not np.isnan(fill):
-            raw = np.where(raw == fill, np.nan, raw)
-    if not attrs:
-        return raw, None
-    return raw, {k: var.getncattr(k) for k in names if k not in _CF_ENCODING_ATTRS}
