@@ -13,59 +13,48 @@ Queries: :mod:`.query`.
 The merge reads each point's few attributes and scalars with netCDF4 directly
 (:func:`~pglsolver.io.nc_read`, decoded as xarray decodes them: a few ms a point where two
 xarray opens took ~20). ``psi_re``, ``psi_im`` are dask arrays written a block at a time: the
-first :data:`FIELD_MEMORY_BYTES` of fields are kept from that read, the others are read again
-from their state files while the cube is written (``points.nc`` then takes them from the cube),
-so the merge's memory stays bounded on a study of any size.
+first ``FIELD_MEMORY_BYTES`` of fields are kept from that read, the others are read again from
+their state files while the cube is written (``points.nc`` then takes them from the cube), so
+the merge's memory stays bounded on a study of any size.
 
-(About 600 lines: the merge's named steps, its block-wise field writing, the cube's CF encoding
-and its point form are one file format; the provenance checks and the queries live apart.)
+Its parts: the point reader (:mod:`pglsolver.study.point_reader`), the fields' block-wise
+dask streaming (:mod:`pglsolver.study.field_stream`); here the cube's format (its variables,
+CF encoding, point form) and opening. The provenance checks and the queries live apart.
 """
 
 from __future__ import annotations
 
 import json
 import os
-import uuid
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import netCDF4
 import numpy as np
 import pandas as pd
 import xarray as xr
-from xarray.backends.locks import HDF5_LOCK, NETCDFC_LOCK, combine_locks
 
 from pglsolver import NUMERICS_VERSION, __version__
-from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code, pattern_name
-from pglsolver.errors import ParameterError, QueryError, RunFileError
+from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code
+from pglsolver.errors import QueryError
 from pglsolver.io import (
     DRIFT_ATTRS,
-    DRIFT_FILE,
-    LABEL_FILE,
-    RECORD_STATUSES,
-    STATE_FILE,
     STATUS_FLAGS,
     Status,
     clean_attrs,
     expect_kind,
     flag_variable_attrs,
     history_line,
-    nc_read,
-    read_drift,
-    run_status,
     write_atomic,
 )
-from pglsolver.numerics.params import INIT_KINDS
+from pglsolver.study.field_stream import field_sources, field_vars, first_fields
+from pglsolver.study.point_reader import FIELDS, read_points
+from pglsolver.study.point_reader import start_of as start_of
 from pglsolver.study.points import (
     ALL_AXES,
     DERIVED_AXES,
     SWEEP,
     SWEEPS,
-    parse_point_path,
-    point_path,
-    point_paths,
 )
 
 #: Conventions of the cube (compliance-checked against CF-1.8 in the tests).
@@ -123,8 +112,6 @@ def cube_axes(ds: xr.Dataset | pd.DataFrame) -> list[str]:
     return [a for a in (*ALL_AXES, SWEEP) if a in names]
 
 
-# label-file variables that are not features (status covers "converged")
-_NOT_FEATURES = ("pattern", "confidence", "converged")
 
 
 def _cf_units(units: str) -> str:
@@ -137,130 +124,8 @@ def status_attrs() -> dict[str, Any]:
     return flag_variable_attrs(STATUS_FLAGS, "status of the solve")
 
 
-def start_of(init: object) -> str:
-    """The start a state file's ``init`` attribute records: an init kind as it is, a run
-    file of a study point as ``continued:<point path>`` (:func:`~.points.point_path`), another
-    file as ``continued:<path>``; empty when there is none."""
-    if init is None:
-        return ""
-    init = str(init)
-    if init in INIT_KINDS:
-        return init
-    try:
-        return f"continued:{point_path(parse_point_path(Path(init).parent))}"
-    except ParameterError:  # not a study point's file
-        return f"continued:{init}"
-
-
-#: The state-file attributes a cube takes (run_status, DERIVED_AXES values, init).
-_STATE_ATTRS = ("status", "t_reached", "wall_time", "failure_reason", "init",
-                *DERIVED_AXES.values())  # fmt: skip
-#: The final fields a cube holds, in this order.
-_FIELDS = ("psi_re", "psi_im")
-#: netCDF4 (the C library) is not thread-safe: a field block reads under xarray's own lock.
-_NC_LOCK = combine_locks([NETCDFC_LOCK, HDF5_LOCK])
 #: A temporary variable of the merge: the record (point) each grid cell holds, -1 for none.
 _RECORD = "_record"
-#: Bytes of fields the merge keeps from its first read of the state files; the others it reads
-#: again, a block at a time, while it writes (its memory stays bounded on any study).
-FIELD_MEMORY_BYTES = 64 * 2**20
-
-
-@dataclass
-class _Seen:
-    """What the merge takes from the first point that has it: each feature's attributes,
-    the fields' grid (x, y values) and shape; and the bytes of fields it holds."""
-
-    features: set[str] = field(default_factory=set)
-    xy: tuple[np.ndarray, np.ndarray] | None = None
-    shape: tuple[int, ...] | None = None
-    field_bytes: int = 0
-
-
-def _read_fields(nc: netCDF4.Dataset, index: tuple, shape: tuple[int, ...]) -> np.ndarray:
-    """``psi_re``, ``psi_im`` at ``index`` of an open file as a float32 (2, Ny, Nx) array."""
-    psi = np.empty((2, *shape), dtype=np.float32)
-    for i, name in enumerate(_FIELDS):
-        value = nc_read(nc[name], index, attrs=False)[0]
-        if value.shape != shape:
-            raise RunFileError(
-                f"{nc.filepath()}: {name} has shape {value.shape}, the study's fields {shape}"
-            )
-        psi[i] = value  # float32, as the cube stores them
-    return psi
-
-
-def _read_point(
-    state: Path, label: Path, fields: bool, seen: _Seen | None = None
-) -> dict[str, Any]:
-    """One point's record: status and times of its state file, class and features of its
-    label file, and (``fields``) its final psi as float32 (``psi``: the array while ``seen``
-    holds under :data:`FIELD_MEMORY_BYTES`, else the state file to read it from; the first
-    point with fields also gives ``xy`` and ``shape``). ``feature_attrs`` holds the attributes
-    of the features ``seen`` has not met yet (the cube takes the first ones)."""
-    seen = _Seen() if seen is None else seen
-    rec: dict[str, Any] = {
-        **run_status({"status": Status.NOT_RUN.value}),
-        "pattern": NOT_RUN,
-        "confidence": np.nan,
-        "features": {},
-        "feature_attrs": {},
-        "psi": None,
-        "xy": None,
-        "start": "",
-    }
-    if not state.is_file():
-        rec["failure_reason"] = (
-            f"no {STATE_FILE}: not solved yet, or lost (a killed job); `pgl retry` solves it"
-        )
-        return rec
-    with netCDF4.Dataset(state, "r") as nc:
-        names = set(nc.ncattrs())
-        attrs = {k: nc.getncattr(k) for k in _STATE_ATTRS if k in names}
-        rec.update(run_status(attrs))
-        rec["run"] = {n: float(attrs[n]) for n in DERIVED_AXES.values() if n in attrs}
-        rec["start"] = start_of(attrs.get("init"))
-        if fields and "psi_re" in nc.variables and rec["status"] not in RECORD_STATUSES:
-            if seen.shape is None:
-                seen.xy = tuple(nc_read(nc[n], attrs=False)[0] for n in ("x", "y"))
-                seen.shape = nc["psi_re"].shape
-                rec["xy"], rec["shape"] = seen.xy, seen.shape
-            size = 2 * 4 * int(np.prod(seen.shape))
-            if seen.field_bytes + size <= FIELD_MEMORY_BYTES:
-                rec["psi"] = _read_fields(nc, (), seen.shape)
-                seen.field_bytes += size
-            else:
-                rec["psi"] = state
-    if rec["status"] not in STATUS_FLAGS:
-        rec["failure_reason"] = f"unknown status {rec['status']!r} in {state}"
-        rec["status"] = Status.FAILED.value
-    if rec["status"] not in RECORD_STATUSES and label.is_file():  # a record's label: not_run
-        with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
-            rec["pattern"] = pattern_name(int(nc_read(lab["pattern"], attrs=False)[0]))
-            rec["confidence"] = float(nc_read(lab["confidence"], attrs=False)[0])
-            for name, var in lab.variables.items():
-                if name not in _NOT_FEATURES and var.ndim == 0:
-                    new = name not in seen.features
-                    value, var_attrs = nc_read(var, attrs=new)
-                    rec["features"][name] = float(value)
-                    if new:
-                        rec["feature_attrs"][name] = var_attrs
-                        seen.features.add(name)
-    return rec
-
-
-def read_points(
-    points: pd.DataFrame, runs_dir: str | os.PathLike, *, fields: bool, drift: bool
-) -> list[dict[str, Any]]:
-    """The record of every point of ``points`` from its files in ``runs_dir/<point>/``."""
-    recs = []
-    seen = _Seen()
-    for path in point_paths(points):
-        d = Path(runs_dir) / path
-        recs.append(_read_point(d / STATE_FILE, d / LABEL_FILE, fields, seen))
-        if drift:
-            recs[-1]["drift"] = read_drift(d / DRIFT_FILE)
-    return recs
 
 
 def _scalar_vars(recs: list[dict[str, Any]], drift: bool) -> dict[str, Any]:
@@ -304,108 +169,11 @@ def _feature_vars(recs: list[dict[str, Any]]) -> dict[str, Any]:
     return data
 
 
-def _field_block(
-    sources: np.ndarray, shape: tuple[int, ...], block_info: dict | None = None
-) -> np.ndarray:
-    """One block of the fields: ``psi_re``, ``psi_im`` (float32, first axis) of the cells of
-    ``sources`` the block covers, NaN where a cell's source is None. A source is the (2, Ny,
-    Nx) array, or a file and the index of the cell's fields in it (``()`` in a state file).
-    One file is open at a time (an open HDF5 file holds a megabyte or so of caches), once for
-    a run of cells it holds (the cube)."""
-    loc = block_info[None]["array-location"][1:-2]  # type: ignore[index]
-    cells = sources[tuple(slice(a, b) for a, b in loc)]
-    block = np.full((2, *cells.shape, *shape), np.nan, dtype=np.float32)
-    path, nc = None, None
-    try:
-        for idx in np.ndindex(cells.shape):
-            source = cells[idx]
-            if isinstance(source, np.ndarray):
-                block[(slice(None), *idx)] = source
-            elif source is not None:
-                with _NC_LOCK:
-                    if source[0] != path:
-                        if nc is not None:
-                            nc.close()
-                        nc = None  # (if the next open fails)
-                        nc, path = netCDF4.Dataset(source[0], "r"), source[0]
-                    block[(slice(None), *idx)] = _read_fields(nc, source[1], shape)
-    finally:
-        if nc is not None:
-            with _NC_LOCK:
-                nc.close()
-    return block
-
-
-def _block_chunks(shape: tuple[int, ...], cells: int) -> tuple[tuple[int, ...], ...]:
-    """Dask chunks of a grid ``shape`` with at most ``cells`` cells a block (the last axes
-    whole first)."""
-    chunks: list[tuple[int, ...]] = []
-    for n in reversed(shape):
-        k = max(1, min(n, cells))
-        chunks.append((k,) * (n // k) + ((n % k,) if n % k else ()))
-        cells = cells // n if k == n else 1
-    return tuple(reversed(chunks))
-
-
-#: Bytes of fields a dask block holds (psi_re and psi_im of its cells).
-FIELD_BLOCK_BYTES = 4 * 2**20
-
-
-def _field_vars(
-    sources: np.ndarray, dims: tuple[str, ...], xy: tuple[np.ndarray, np.ndarray], shape: tuple
-) -> tuple[dict[str, Any], dict[str, Any]]:
-    """``psi_re``, ``psi_im`` on ``dims`` + (y, x) and the x, y coords: dask arrays read from
-    ``sources`` (:func:`_field_block`) when computed, :data:`FIELD_BLOCK_BYTES` a block, so
-    the fields are never all in memory."""
-    import dask.array as da
-
-    cells = max(1, FIELD_BLOCK_BYTES // (2 * 4 * int(np.prod(shape))))
-    chunks = ((2,), *_block_chunks(sources.shape, cells), *((n,) for n in shape))
-    both = da.map_blocks(
-        _field_block,
-        sources=sources,
-        shape=tuple(shape),
-        name=f"cube-fields-{uuid.uuid4().hex}",
-        chunks=chunks,
-        dtype=np.float32,
-        meta=np.empty((0,) * len(chunks), dtype=np.float32),
-    )
-    data: dict[str, Any] = {}
-    for i, name in enumerate(_FIELDS):
-        part = "real" if i == 0 else "imaginary"
-        data[name] = (
-            (*dims, "y", "x"),
-            both[i],
-            {"long_name": f"{part} part of the final order parameter psi", "units": "1"},
-        )
-    x, y = xy
-    coords = {
-        "x": ("x", x, {"long_name": "x position (cell centres, periodic)", "units": "1"}),
-        "y": ("y", y, {"long_name": "y position (cell centres, periodic)", "units": "1"}),
-    }
-    return data, coords
-
-
-def _sources(shape: tuple[int, ...], psi: dict[tuple[int, ...], Any]) -> np.ndarray:
-    """The block sources (:func:`_field_block`) of a grid of ``shape``: of each cell in
-    ``psi`` its record's ``psi`` (an array, or the state file: ``(file, ())``), or a
-    ``(file, index)`` given for it; None elsewhere."""
-    out = np.full(shape, None, dtype=object)
-    for cell, source in psi.items():
-        out[cell] = (source, ()) if isinstance(source, Path) else source
-    return out
-
-
-def _first_fields(recs: list[dict[str, Any]]) -> dict[str, Any] | None:
-    """The record of the first point with fields (its ``xy``, ``shape``), None if none has."""
-    return next((r for r in recs if r["psi"] is not None), None)
-
-
 def point_dataset(
     points: pd.DataFrame, recs: list[dict[str, Any]], *, fields: bool, drift: bool
 ) -> xr.Dataset:
     """The records stacked along dim ``point``, the axes as coordinates (seed int32); the
-    fields (lazy, :func:`_field_vars`) last."""
+    fields (lazy, :func:`field_vars`) last."""
     data = {**_scalar_vars(recs, drift), **_feature_vars(recs)}
     if SWEEP in points:
         start = np.array([r["start"] for r in recs], dtype=object)
@@ -416,11 +184,11 @@ def point_dataset(
         if axis in points and name not in points:
             run = np.array([r.get("run", {}).get(name, np.nan) for r in recs], dtype=float)
             coords[name] = ("point", run, RUN_COORD_ATTRS[name])
-    first = _first_fields(recs) if fields else None
+    first = first_fields(recs) if fields else None
     if first is not None:
         states = {(j,): r["psi"] for j, r in enumerate(recs) if r["psi"] is not None}
-        field_data, field_coords = _field_vars(
-            _sources((len(recs),), states), ("point",), first["xy"], first["shape"]
+        field_data, field_coords = field_vars(
+            field_sources((len(recs),), states), ("point",), first["xy"], first["shape"]
         )
         data.update(field_data)
         coords.update(field_coords)
@@ -504,16 +272,17 @@ def merge(
     recs = read_points(points, runs_dir, fields=fields, drift=drift)
     flat = point_dataset(points, recs, fields=fields, drift=drift)
     # the grid form of everything but the fields; their grid form reads each cell's state file
-    scalars = flat.drop_vars([*_FIELDS, "x", "y"], errors="ignore")
+    scalars = flat.drop_vars([*FIELDS, "x", "y"], errors="ignore")
     ds = _unstack(scalars.assign({_RECORD: ("point", np.arange(len(recs)))}), points)
     where = ds[_RECORD].values
     ds = ds.drop_vars(_RECORD)
     cell = {int(where[c]): c for c in zip(*np.nonzero(where >= 0), strict=True)}  # of a record
-    first = _first_fields(recs) if fields else None
+    first = first_fields(recs) if fields else None
     if first is not None:
         states = {cell[j]: r["psi"] for j, r in enumerate(recs) if r["psi"] is not None}
-        field_data, field_coords = _field_vars(
-            _sources(where.shape, states), tuple(cube_axes(points)), first["xy"], first["shape"]
+        sources = field_sources(where.shape, states)
+        field_data, field_coords = field_vars(
+            sources, tuple(cube_axes(points)), first["xy"], first["shape"]
         )
         ds = ds.assign(field_data).assign_coords(field_coords)
     ds.attrs = _cube_attrs(flat, attrs)
@@ -528,11 +297,8 @@ def merge(
                     for j, r in enumerate(recs)
                     if r["psi"] is not None
                 }
-                flat = flat.assign(
-                    _field_vars(
-                        _sources((len(recs),), in_cube), ("point",), first["xy"], first["shape"]
-                    )[0]
-                )
+                sources = field_sources((len(recs),), in_cube)
+                flat = flat.assign(field_vars(sources, ("point",), first["xy"], first["shape"])[0])
             pts = _points_file(flat, cube_axes(points), ds.attrs)
             write_atomic(pts, points_out, encoding=cube_encoding(pts, chunked=False))
     return ds

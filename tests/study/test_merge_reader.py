@@ -20,7 +20,7 @@ from pglsolver.io import (
     nc_read,
     write_atomic,
 )
-from pglsolver.study import cube as cube_mod
+from pglsolver.study import field_stream, point_reader
 from pglsolver.study.config import grid, load_config, run_params, study_dir
 from pglsolver.study.cube import open_cube, open_points
 from pglsolver.study.jobs import classify_point, merge_study, solve_point
@@ -72,9 +72,9 @@ def _merged(solved, tmp_path, monkeypatch, memory=None, block=None):
     shutil.copytree(work / "results", tmp_path / "results")
     monkeypatch.chdir(tmp_path)
     if memory is not None:
-        monkeypatch.setattr(cube_mod, "FIELD_MEMORY_BYTES", memory)
+        monkeypatch.setattr(point_reader, "FIELD_MEMORY_BYTES", memory)
     if block is not None:
-        monkeypatch.setattr(cube_mod, "FIELD_BLOCK_BYTES", block)
+        monkeypatch.setattr(field_stream, "FIELD_BLOCK_BYTES", block)
     base = study_dir(cfg)
     ds = merge_study(cfg, base / "cube.nc", points_out=base / "points.nc")
     return cfg, ds
@@ -163,9 +163,9 @@ def test_field_budgets_change_nothing_in_the_files(solved, tmp_path, monkeypatch
 
 def test_only_the_memory_budget_of_fields_is_held(solved, tmp_path, monkeypatch):
     work, cfg = solved
-    monkeypatch.setattr(cube_mod, "FIELD_MEMORY_BYTES", ONE_FIELD)
-    recs = cube_mod.read_points(grid(cfg), work / study_dir(cfg) / "runs", fields=True,
-                                drift=False)  # fmt: skip
+    monkeypatch.setattr(point_reader, "FIELD_MEMORY_BYTES", ONE_FIELD)
+    recs = point_reader.read_points(grid(cfg), work / study_dir(cfg) / "runs", fields=True,
+                                    drift=False)  # fmt: skip
     held = [r["psi"] for r in recs if isinstance(r["psi"], np.ndarray)]
     assert len(held) == 1
     assert held[0].shape == (2, 16, 16)
