@@ -9,8 +9,8 @@ are exercised.
 import numpy as np
 import pytest
 
-from pglsolver.numerics import steppers
-from pglsolver.numerics.steppers import BlockOperator, row_chunks
+from pglsolver.numerics import operators
+from pglsolver.numerics.operators import BlockOperator, row_chunks
 
 NY, NKX = 10, 7  # a spectrum (ncomp, 10, 7) complex, (ncomp, 10, 14) as floats
 
@@ -18,7 +18,7 @@ NY, NKX = 10, 7  # a spectrum (ncomp, 10, 7) complex, (ncomp, 10, 14) as floats
 @pytest.fixture
 def parts(rng, monkeypatch):
     """A 2×2 block on components (0, 1) and a 1×1 block on 2, in chunks of 4, 4 and 2 rows."""
-    monkeypatch.setattr(steppers, "CHUNK_DOUBLES", 47)  # 10 · 14 / 47 ≈ 3 chunks
+    monkeypatch.setattr(operators, "CHUNK_DOUBLES", 47)  # 10 · 14 / 47 ≈ 3 chunks
     K = 9  # distinct k² values, scattered over the half spectrum
     inverse = rng.integers(0, K, size=(NY, NKX))
     M2, M1 = rng.standard_normal((K, 2, 2)), rng.standard_normal((K, 1, 1))

@@ -4,7 +4,7 @@ The pointwise work of a step (the nonlinear flows and N(X) of the models, the 2Ã
 products and ETDRK4's stage combinations) has two implementations with the same arithmetic:
 
 - ``numpy``: the reference, a few numpy passes per product in cache-sized row chunks
-  (:class:`pglsolver.numerics.steppers.BlockOperator` and the models' methods). Its float64
+  (:class:`pglsolver.numerics.operators.BlockOperator` and the models' methods). Its float64
   results are those of every release before the compiled kernels, bit for bit.
 - ``numba``: the same operations, in the same order, as single compiled passes
   (:mod:`pglsolver.numerics.kernels._compiled`, ``numba.njit(cache=True)``), which read each

@@ -9,7 +9,7 @@ multiplies the re and im parts of its mode. Scalars come in the fields' dtype, s
 are computed in float32 (as numpy does with a Python scalar).
 
 Names: ``op1``/``op2`` apply a 1×1 / 2×2 block (of a
-:class:`~pglsolver.numerics.steppers.BlockOperator`); ``etd_*`` are the stage combinations of
+:class:`~pglsolver.numerics.operators.BlockOperator`); ``etd_*`` are the stage combinations of
 ETDRK4 (Cox & Matthews 2002); the rest are the models' real-space pointwise work (eq1's cubic
 flow and N, sh1's, eq0a/eq0b's local part).
 """
