@@ -25,8 +25,10 @@ import functools
 import json
 import logging
 import os
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from pglsolver._lazy import lazy_import
 from pglsolver.study import jobs
@@ -155,38 +157,66 @@ def write_explorer_file(
                    theory=_theory_lines(theory))  # fmt: skip
 
 
+@dataclass(frozen=True)
+class Stage:
+    """A job stage: its help, its arguments (besides ``--log``: ``(names, keywords)`` of
+    ``add_argument``) and what it runs on the parsed arguments."""
+
+    help: str
+    args: tuple[tuple[tuple[str, ...], dict[str, Any]], ...]
+    run: Callable[[argparse.Namespace], object]
+
+
+_STATE_OUT = ((("state",), {}), (("out",), {}))
+_SETTINGS = (("--settings",), {"default": "{}", "help": "classifier overrides"})
+_PLOT = ((("cube",), {}), (("out",), {}), (("--dpi",), {"type": int, "default": 150}))
+
+#: The stages of ``python -m pglsolver.cli.job``: name -> :class:`Stage`. The rules run these.
+STAGES: dict[str, Stage] = {
+    "solve": Stage(
+        "solve one grid point",
+        ((("--params",), {"required": True, "help": "the RunSpec mapping as JSON"}),
+         (("--out",), {"required": True})),
+        lambda a: jobs.solve_point(json.loads(a.params), a.out),
+    ),
+    "solve-batch": Stage(
+        "solve several points (a JSON list of RunSpec mappings on stdin)",
+        ((("--out",), {"nargs": "+", "required": True, "help": "one state file per point"}),),
+        lambda a: jobs.solve_batch(json.loads(sys.stdin.read()), a.out),
+    ),
+    "classify": Stage(
+        "classify one state file",
+        (*_STATE_OUT, _SETTINGS),
+        lambda a: jobs.classify_point(a.state, a.out, json.loads(a.settings)),
+    ),
+    "drift": Stage("drift of one run", _STATE_OUT, lambda a: jobs.drift_point(a.state, a.out)),
+    "classify-batch": Stage(
+        "classify several state files",
+        ((("--states",), {"nargs": "+", "required": True}),
+         (("--out",), {"nargs": "+", "required": True}), _SETTINGS),
+        lambda a: jobs.classify_batch(a.states, a.out, json.loads(a.settings)),
+    ),
+    "plot-hysteresis": Stage(
+        "hysteresis.png of a cube",
+        (*_PLOT, (("--axis",), {"default": "gamma"}),
+         (("--theory",), {"nargs": "*", "default": None, "help": "theory files (b~<b>.nc)"})),
+        lambda a: plot_hysteresis_file(a.cube, a.out, a.axis, a.dpi, a.theory),
+    ),
+    "plot-drift": Stage(
+        "drift.png of a cube", _PLOT, lambda a: plot_drift_file(a.cube, a.out, dpi=a.dpi)
+    ),
+}  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """The job parser: one subcommand per stage, each with ``--log``."""
+    """The job parser: one subcommand per stage of :data:`STAGES`, each with ``--log``."""
     ap = argparse.ArgumentParser(prog="python -m pglsolver.cli.job")
     sub = ap.add_subparsers(dest="stage", required=True)
-
-    def stage(name: str, help: str) -> argparse.ArgumentParser:
-        p = sub.add_parser(name, help=help)
+    for name, st in STAGES.items():
+        p = sub.add_parser(name, help=st.help)
         p.add_argument("--log", required=True, help="the job's log file")
-        return p
-
-    s = stage("solve", "solve one grid point")
-    s.add_argument("--params", required=True, help="the RunSpec mapping as JSON")
-    s.add_argument("--out", required=True)
-    sb = stage("solve-batch", "solve several points (a JSON list of RunSpec mappings on stdin)")
-    sb.add_argument("--out", nargs="+", required=True, help="one state file per point")
-    for name, help in (("classify", "classify one state file"), ("drift", "drift of one run")):
-        p = stage(name, help)
-        p.add_argument("state")
-        p.add_argument("out")
-    cb = stage("classify-batch", "classify several state files")
-    cb.add_argument("--states", nargs="+", required=True)
-    cb.add_argument("--out", nargs="+", required=True)
-    for name in ("classify", "classify-batch"):
-        sub.choices[name].add_argument("--settings", default="{}", help="classifier overrides")
-    for name in ("plot-hysteresis", "plot-drift"):
-        p = stage(name, f"{name[5:]}.png of a cube")
-        p.add_argument("cube")
-        p.add_argument("out")
-        p.add_argument("--dpi", type=int, default=150)
-    sub.choices["plot-hysteresis"].add_argument("--axis", default="gamma")
-    sub.choices["plot-hysteresis"].add_argument("--theory", nargs="*", default=None,
-                                                help="theory files (b~<b>.nc)")  # fmt: skip
+        for names, kw in st.args:
+            p.add_argument(*names, **kw)
     return ap
 
 
@@ -194,20 +224,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one job stage with its log in ``--log``; returns the exit code."""
     args = build_parser().parse_args(argv)
     with log_to(args.log):
-        if args.stage == "solve":
-            jobs.solve_point(json.loads(args.params), args.out)
-        elif args.stage == "solve-batch":
-            jobs.solve_batch(json.loads(sys.stdin.read()), args.out)
-        elif args.stage == "classify":
-            jobs.classify_point(args.state, args.out, json.loads(args.settings))
-        elif args.stage == "classify-batch":
-            jobs.classify_batch(args.states, args.out, json.loads(args.settings))
-        elif args.stage == "drift":
-            jobs.drift_point(args.state, args.out)
-        elif args.stage == "plot-hysteresis":
-            plot_hysteresis_file(args.cube, args.out, args.axis, args.dpi, args.theory)
-        else:
-            plot_drift_file(args.cube, args.out, dpi=args.dpi)
+        STAGES[args.stage].run(args)
     return 0
 
 
