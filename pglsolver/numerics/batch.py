@@ -30,9 +30,11 @@ from pglsolver.errors import ParameterError
 from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.matfuncs import block_functions
+from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.models.pgle import PGLE, PGLEParams
+from pglsolver.numerics.operators import BlockOperator
 from pglsolver.numerics.params import RunSpec
-from pglsolver.numerics.steppers import BlockOperator, _phi1
+from pglsolver.numerics.steppers import _phi1
 
 
 def _forcing_step(M0: np.ndarray, F: np.ndarray, h: float, npts: int) -> np.ndarray:
@@ -274,8 +276,9 @@ def advance_batch(
         raise ParameterError("specs", list(specs), "a batch needs at least one point")
     ref = specs[0]
     for s in specs:
-        if s.model != "pgle":
-            raise ParameterError("model", s.model, "the batched split step is for 'pgle' only")
+        if MODELS[s.model] is not PGLE:
+            reason = f"the batched split step is for {PGLE.name!r} only"
+            raise ParameterError("model", s.model, reason)
         if s.domain != ref.domain:
             raise ParameterError("domain", s.domain, f"differs from the batch's {ref.domain}")
         if s.numerics.dt != ref.numerics.dt:

@@ -165,3 +165,31 @@ def test_derived_axes_invert_their_definition(name):
     par = {"beta": 0.5, "rho0": 2.0}
     zeta = cls.derived_value("K", 3.0, par)
     assert zeta * par["rho0"] / par["beta"] == pytest.approx(3.0, rel=1e-14)
+
+
+def test_no_model_name_switch_outside_the_models():
+    """Outside pglsolver/numerics/models no code compares anything with a model's name (==,
+    !=, in, match): what differs between models is asked of the model's class."""
+    import ast
+    from pathlib import Path
+
+    pkg = Path(__file__).resolve().parents[2] / "pglsolver"
+    names = set(MODELS)
+
+    def named(node: ast.AST) -> bool:
+        if isinstance(node, ast.Constant):
+            return node.value in names
+        if isinstance(node, (ast.Tuple, ast.List, ast.Set)):
+            return any(named(e) for e in node.elts)
+        return False
+
+    found = []
+    for path in sorted(pkg.rglob("*.py")):
+        if (pkg / "numerics" / "models") in path.parents:
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Compare) and any(map(named, [node.left, *node.comparators])):
+                found.append(f"{path.relative_to(pkg)}:{node.lineno}")
+            elif isinstance(node, ast.match_case) and named(getattr(node.pattern, "value", None)):
+                found.append(f"{path.relative_to(pkg)}:{node.pattern.lineno}")
+    assert found == []
