@@ -9,12 +9,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
-from pglsolver.numerics.models.pgle import (
-    _fview,
-    eq1_flat_frame,
-    eq1_most_unstable_k,
-    pgle_symbol,
-)
+from pglsolver.numerics.models.pgle import Eq1States, _fview, pgle_symbol
 from pglsolver.numerics.validate import finite, positive, set_field
 
 
@@ -35,7 +30,7 @@ class DensityParams:
         set_field(self, "beta", positive("beta", self.beta))
 
 
-class DensityModel(Model):
+class DensityModel(Eq1States, Model):
     r"""PGLE coupled to the layer thickness ρ, state X = (Re ψ, Im ψ, ρ):
 
     .. math::
@@ -71,16 +66,6 @@ class DensityModel(Model):
     def uniform_values(cls, params: DensityParams) -> dict[str, float]:
         """ρ = ρ0."""
         return {"rho": params.rho0}
-
-    @classmethod
-    def flat_frame(cls, params: DensityParams) -> tuple[float, float]:
-        """The flat states of eq1's part (:func:`.pgle.eq1_flat_frame`)."""
-        return eq1_flat_frame(params)
-
-    @classmethod
-    def most_unstable_k(cls, params: DensityParams, kmax: float = 4.0) -> float:
-        """That of eq1's part (:func:`.pgle.eq1_most_unstable_k`)."""
-        return eq1_most_unstable_k(params, kmax)
 
     @classmethod
     def derived_value(cls, axis: str, value: float, params: Mapping[str, float]) -> float:

@@ -100,7 +100,23 @@ def eq1_most_unstable_k(p, kmax: float = 4.0) -> float:
     return float(k[np.argmax(rate)])
 
 
-class PGLE(Model):
+class Eq1States:
+    """The facts of a model whose ψ obeys eq1 about its flat states (PGLE, the density model at
+    ρ = 0): their frame (:func:`eq1_flat_frame`) and the fastest wavenumber
+    (:func:`eq1_most_unstable_k`). Listed before :class:`Model` in the bases."""
+
+    @classmethod
+    def flat_frame(cls, params) -> tuple[float, float]:
+        """The flat states of eq1 (:func:`eq1_flat_frame`)."""
+        return eq1_flat_frame(params)
+
+    @classmethod
+    def most_unstable_k(cls, params, kmax: float = 4.0) -> float:
+        """eq1's (:func:`eq1_most_unstable_k`)."""
+        return eq1_most_unstable_k(params, kmax)
+
+
+class PGLE(Eq1States, Model):
     r"""PGLE in the original ψ variables, state X = (Re ψ, Im ψ):
 
     .. math::
@@ -136,16 +152,6 @@ class PGLE(Model):
     }  # fmt: skip
     grid_axes = ("eps", "r0")
     eq1 = True
-
-    @classmethod
-    def flat_frame(cls, params: PGLEParams) -> tuple[float, float]:
-        """The flat states of eq1 (:func:`eq1_flat_frame`)."""
-        return eq1_flat_frame(params)
-
-    @classmethod
-    def most_unstable_k(cls, params: PGLEParams, kmax: float = 4.0) -> float:
-        """eq1's (:func:`eq1_most_unstable_k`)."""
-        return eq1_most_unstable_k(params, kmax)
 
     def __init__(self, params: PGLEParams, grid, setup: FieldSetup = DEFAULT_SETUP):
         super().__init__(params, grid, setup)
