@@ -4,9 +4,11 @@
 
     <results>/<study>/                StudyLayout.root
         runs/<point>/state.nc         run_dir(point), point_file(point, STATE_FILE), ...
+        runs/<point>/.recheck         recheck_mark(point)
         theory/b~<b>.nc               theory_file(b)
         cube.nc, points.nc            cube, points
         logs/                         logs
+        .audit_cache.json, .running.json   audit_cache, claim
         quarantine/<time>/            quarantine (pgl retry)
         phase_diagram.png|svg, gallery.png, boundaries.csv|md, explorer.html,
         hysteresis.png, drift.png     the figures (phase_diagram_png, gallery, ...)
@@ -28,6 +30,7 @@ import pandas as pd
 
 from pglsolver.errors import PglError
 from pglsolver.io import RECORD_STATUSES, STATE_FILE, read_header
+from pglsolver.study.owner import CLAIM
 from pglsolver.study.points import point_path, point_paths
 
 
@@ -62,6 +65,11 @@ LOGS = "logs"
 QUARANTINE = "quarantine"
 CUBE_FILE = "cube.nc"
 POINTS_FILE = "points.nc"
+#: The bookkeeping files: the audit of the files checked last (pglsolver.study.provenance), a
+#: point's recheck mark (``runs/<point>/.recheck``) and the claim of the Snakemake that holds
+#: the study (pglsolver.study.owner.CLAIM).
+AUDIT_CACHE = ".audit_cache.json"
+RECHECK_FILE = ".recheck"
 
 
 @dataclass(frozen=True)
@@ -128,6 +136,20 @@ class StudyLayout:
     def logs(self) -> Path:
         """``logs/``: the workflow's job logs."""
         return self.root / LOGS
+
+    @property
+    def audit_cache(self) -> Path:
+        """``.audit_cache.json``: the files audited last and what was found."""
+        return self.root / AUDIT_CACHE
+
+    @property
+    def claim(self) -> Path:
+        """``.running.json``: who holds the study while Snakemake runs it."""
+        return self.root / CLAIM
+
+    def recheck_mark(self, point: Mapping[str, Any] | str) -> Path:
+        """``runs/<point>/.recheck``: the recheck mark its solve keeps."""
+        return self.point_file(point, RECHECK_FILE)
 
     @property
     def quarantine(self) -> Path:

@@ -48,6 +48,8 @@ from pglsolver.io import (
     STATE_FILE,
     read_header,
 )
+from pglsolver.study.layout import AUDIT_CACHE as AUDIT_CACHE
+from pglsolver.study.layout import RECHECK_FILE as RECHECK_FILE
 from pglsolver.study.layout import StudyLayout
 from pglsolver.study.layout import unlisted_states as unlisted_states
 from pglsolver.study.points import AXES, point_paths
@@ -147,7 +149,6 @@ class Problem:
 #: Which files of a study were audited right, by their stat signature (inode, size, mtime,
 #: ctime: a rewrite, a truncation, a rename or an attribute edit changes it) and record: the
 #: plan reads only the files that changed since (``<study>/.audit_cache.json``).
-AUDIT_CACHE = ".audit_cache.json"
 
 
 class AuditCache:
@@ -270,7 +271,6 @@ def _theory_mismatch(path: Path, config: Mapping[str, Any]) -> str | None:
 #: A point's recheck mark: the key in its solve's parameters, and the file the solve keeps it
 #: in (``runs/<point>/.recheck``), so that the mark stays the same once the point is right.
 RECHECK_KEY = "_recheck"
-RECHECK_FILE = ".recheck"
 
 
 def plan_rechecks(

@@ -97,3 +97,15 @@ def test_the_workflow_spells_no_study_path():
             if "{LOGS}" not in code and spelled.search(code):
                 found.append(f"{f.name}:{i}: {code.strip()}")
     assert found == []
+
+
+def test_bookkeeping_files_are_the_layouts():
+    """The audit cache, the claim and a point's recheck mark are where provenance and owner
+    write them."""
+    from pglsolver.study import owner, provenance
+
+    lay = StudyLayout(Path("results/s"))
+    assert lay.audit_cache == Path("results/s") / provenance.AUDIT_CACHE
+    assert lay.claim == Path("results/s") / owner.CLAIM
+    assert lay.recheck_mark("omega~1.0").name == provenance.RECHECK_FILE
+    assert provenance.AuditCache(lay.root).path == lay.audit_cache
