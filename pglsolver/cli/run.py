@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 from pathlib import Path
 
 from pglsolver.cli.checks import add_allow_large, finite, input_file, output_file, size
@@ -156,6 +157,25 @@ FLAGS: list[tuple[str, str, type, str]] = [
     ("--radius", "radius", float, "spot radius for --init spot (default 10)"),
     ("--hex-k", "hex_k", float, "hexagon wavenumber for --init hexagons (default: fastest)"),
 ]
+
+
+def _model_flags() -> list[tuple[str, str, type, str]]:
+    """A flag for every coefficient of a registered model that :data:`FLAGS` does not name
+    (a model added with its registry line alone), typed by its dataclass field."""
+    have = {key for _, key, _, _ in FLAGS}
+    types = {"float": float, "int": int, "str": str}
+    out = []
+    for model in MODELS.values():
+        for f in dataclasses.fields(model.params_class):
+            if f.name not in have:
+                have.add(f.name)
+                typ = types.get(str(f.type), str)
+                what = f"coefficient {f.name} of model {model.name}"
+                out.append((f"--{f.name}", f.name, typ, what))
+    return out
+
+
+FLAGS += _model_flags()
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

@@ -63,6 +63,15 @@ out["a_runs"] = [RunSpec.from_dict(run_params(cfg, p)).params.a for p in pts.to_
 props = schema()["properties"]
 out["enums"] = [props["model"]["properties"]["name"]["enum"],
                 props["numerics"]["properties"]["stepper"]["enum"]]
+from pglsolver.cli import main
+import contextlib, io, os, tempfile
+with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+    os.chdir(tmp)
+    code = main(["run", "--model", "toy", "--a", "2.0", "--L", "20", "--N", "16", "--dt", "0.1",
+                 "--t-end", "0.5", "--stepper", "lie", "-o", "toy.nc"])
+    import xarray as xr
+    with xr.open_dataset("toy.nc") as f:
+        out["cli"] = [code, f.attrs["model"], float(f.attrs["a"]), f.attrs["stepper"]]
 big_dt = {"study": "p", "grid": {"omega": [1.0], "gamma": [4.0]},
           "numerics": {"stepper": "lie", "dt": 0.5}}
 out["lie_big_dt"] = load_config(big_dt)["numerics"]["dt"]
@@ -102,3 +111,8 @@ def test_toy_study_validates_and_runs_the_toy(toy):
     assert "toy" in models
     assert "lie" in steppers
     assert toy["lie_big_dt"] == 0.5
+
+
+def test_toy_runs_from_the_command_line(toy):
+    """pgl run gives the toy's coefficient a flag of its own (--a) and takes the toy scheme."""
+    assert toy["cli"] == [0, "toy", 2.0, "lie"]
