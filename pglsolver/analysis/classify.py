@@ -20,14 +20,16 @@ from pglsolver.analysis.amplitude import amplitude_features
 from pglsolver.analysis.features import FEATURE_INFO, extract_features
 from pglsolver.analysis.patterns import PATTERNS, flag_attrs, pattern_code
 from pglsolver.analysis.rules import ClassifierSettings, Label, decide
+from pglsolver.analysis.settings import CLASSIFIER_VERSION
 from pglsolver.io import (
     CONVENTIONS,
-    STATUS_FLAGS,
+    Status,
     clean_attrs,
     history_line,
     read_psi,
     write_atomic,
 )
+from pglsolver.numerics.models import DEFAULT_MODEL, is_eq1
 from pglsolver.theory.linear import flat_state
 
 __all__ = [
@@ -44,21 +46,13 @@ __all__ = [
     "theta_from_attrs",
 ]
 
-#: Version of the features and rules; stamped in every label file (``classifier_version``) so
-#: that a workflow reruns classify when it changes. "2": roll vs domain by the flat-state
-#: amplitude, localised states on psi = 0, converged only for status ok.
-CLASSIFIER_VERSION = "2"
 
-#: The run-file status (a name of :data:`pglsolver.io.STATUS_FLAGS`) of a converged run.
-_OK = "ok"
-if _OK not in STATUS_FLAGS:  # pragma: no cover
-    raise RuntimeError(f"{_OK!r} is not in STATUS_FLAGS")
 
 
 def converged(attrs: dict[str, Any]) -> bool:
     """Whether a run reached its stop criterion: its ``status`` attribute is "ok" (a file without
     a status, or provisional / not_converged, is not known to be converged)."""
-    return str(attrs.get("status", "")) == _OK
+    return str(attrs.get("status", "")) == Status.OK
 
 
 def theory_point(attrs: dict[str, Any]) -> tuple[float, float, float | None] | None:
@@ -69,7 +63,7 @@ def theory_point(attrs: dict[str, Any]) -> tuple[float, float, float | None] | N
     and when ω or γ is missing or not a finite number. A NaN eps or q counts as absent (0); b is
     None when unknown.
     """
-    if str(attrs.get("model", "pgle")) != "pgle":
+    if not is_eq1(str(attrs.get("model", DEFAULT_MODEL))):
         return None
     try:
         shifts = [float(attrs.get(k, 0.0)) for k in ("eps", "q")]
@@ -127,8 +121,8 @@ def classify(
     if theta is None and omega is not None:
         theta = theta_from_attrs({"omega": omega, "gamma": gamma})
     with np.errstate(all="ignore"):
-        feats = extract_features(psi, box, theta=theta, **st.extraction())
-        feats.update(amplitude_features(psi, box, omega, gamma, b, **st.amplitude()))
+        feats = extract_features(psi, box, theta=theta, settings=st)
+        feats.update(amplitude_features(psi, box, omega, gamma, b, settings=st))
     return decide(feats, box, st)
 
 

@@ -59,7 +59,8 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.figures.sweep import sweep_figure
-from pglsolver.io import STATUS_FLAGS
+from pglsolver.io import STATUS_FLAGS, Status
+from pglsolver.numerics.models import model_class
 from pglsolver.study.cube import point_form
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
@@ -72,9 +73,9 @@ _THEORY_SAMPLES = 301
 _NUMBER_GAP = 0.045
 #: Pixels per side of the Voronoi raster of a point-form panel.
 _RASTER = 400
-_NOT_RUN = STATUS_FLAGS["not_run"]
-_FAILED = STATUS_FLAGS["failed"]
-_NOT_APPLICABLE = STATUS_FLAGS["not_applicable"]
+_NOT_RUN = Status.NOT_RUN.flag
+_FAILED = Status.FAILED.flag
+_NOT_APPLICABLE = Status.NOT_APPLICABLE.flag
 #: Axis labels of the plane.
 AXIS_LABELS = {
     "omega": r"detuning $\omega$",
@@ -135,8 +136,9 @@ def phase_diagram(
         xlim = tuple(edges(xv[:1]))
     if ylim[0] == ylim[1]:
         ylim = tuple(edges(yv[:1]))
-    density = model == "density"
-    if density and y == ONSET_AXIS and ylim[0] > 0:  # show the onset ε = 0 below the grid
+    cls = model_class(model)
+    own_lines = _OWN_THEORY_LINES.get(cls.own_theory) if cls is not None else None
+    if y == ONSET_AXIS and ylim[0] > 0:  # show the onset ε = 0 below the grid
         ylim = (-0.08 * ylim[1], ylim[1])
     if not eq1:
         theory = None
@@ -160,11 +162,11 @@ def phase_diagram(
         t = theory.get(float(sel["b"])) if theory else None
         if t is not None:
             _draw_lines(ax, t, xlim, ylim)
-        if density:
-            drawn.update(density_lines(ax, ds, sel, (x, y), xlim))
-            if ylim[0] < yv.min():  # between the onset and the first ε: nothing was run
-                ax.axhspan(ylim[0], yv.min(), fc="none", ec=BELOW_GRID_COLOR, hatch="..", lw=0)
-                marks.add("below_grid")
+        if own_lines is not None:
+            drawn.update(own_lines(ax, ds, sel, (x, y), xlim))
+        if y == ONSET_AXIS and ylim[0] < yv.min():  # between the onset and the first ε
+            ax.axhspan(ylim[0], yv.min(), fc="none", ec=BELOW_GRID_COLOR, hatch="..", lw=0)
+            marks.add("below_grid")
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
         ax.set_xlabel(AXIS_LABELS.get(x, x))
@@ -238,6 +240,11 @@ def density_lines(
     return out
 
 
+#: A model's own theory (:attr:`~pglsolver.numerics.models.base.Model.own_theory`, a module of
+#: :mod:`pglsolver.theory`) -> what draws its lines on a panel.
+_OWN_THEORY_LINES = {"density": density_lines}
+
+
 def _draw_cells(
     ax: plt.Axes, sub: xr.Dataset, xlim: tuple, ylim: tuple, plane: tuple[str, str]
 ) -> tuple[set[int], set[str]]:
@@ -274,8 +281,8 @@ def _draw_points(
         if "confidence" in sub else np.ones(om.size)  # fmt: skip
     na = st == _NOT_APPLICABLE  # plain light-grey cells, no marker
     classed = (st != _FAILED) & ~na
-    marks: set[str] = {"failed"} if (~classed & ~na).any() else set()
-    marks |= {"not_applicable"} if na.any() else set()
+    marks: set[str] = {Status.FAILED} if (~classed & ~na).any() else set()
+    marks |= {Status.NOT_APPLICABLE} if na.any() else set()
     scale = np.array([max(xlim[1] - xlim[0], 1e-12), max(ylim[1] - ylim[0], 1e-12)])
     cells = classed | na
     if cells.any():
@@ -299,7 +306,7 @@ def _draw_points(
                 ax.contourf(X, Y, mask.astype(float), levels=[0.5, 1.5], colors="none",
                             hatches=[hatch])  # fmt: skip
                 marks.add(name)
-    ok = classed & (st == STATUS_FLAGS["ok"])
+    ok = classed & (st == Status.OK.flag)
     ax.scatter(om[ok], ga[ok], s=12, c=MARK_COLOR, zorder=3)
     other = classed & ~ok
     ax.scatter(om[other], ga[other], s=16, facecolors="w", edgecolors=MARK_COLOR, zorder=3)

@@ -39,6 +39,7 @@ from pglsolver.numerics.trackers import (
     SteadyState,
     Tracker,
 )
+from pglsolver.status import Status
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
@@ -164,17 +165,8 @@ def run(
         X, t0 = load_field(spec.init.kind, spec, grid)
     else:
         X = make_initial(spec, grid)
-    model = build_model(
-        spec.model, spec.params, grid, num.threads, num.planner, num.precision, num.kernels
-    )
-    stepper = build_stepper(
-        num.stepper,
-        model,
-        num.dt,
-        threads=num.threads,
-        planner=num.planner,
-        contour_points=num.contour_points,
-    )
+    model = build_model(spec.model, spec.params, grid, num.field_setup)
+    stepper = build_stepper(num.stepper, model, num.dt, contour_points=num.contour_points)
     state = RunState(spec, X, stepper, hist, t0=t0, wall_before=wall_before, wall_start=wall0)
 
     total = num.steps(num.t_end)
@@ -198,7 +190,7 @@ def run(
     stopper = next((t for t in observers if t.stop), None)
     unmet = [t.unmet_status for t in observers if t.unmet_status is not None]
     attrs: dict[str, object] = {
-        "status": "ok" if stopper is not None or not unmet else unmet[-1],
+        "status": Status.OK.value if stopper is not None or not unmet else unmet[-1],
         "stop_reason": stopper.stop_reason if stopper is not None else "t_end",
         "steady": int(steady.reached),
         "t_start": t0,

@@ -1,16 +1,22 @@
 """One module per equation, each with its coefficients class; :data:`MODELS` registers them.
 
 :data:`MODELS` is the one list of model names: :class:`~pglsolver.numerics.params.RunSpec`,
-the CLI and the initial states read names, coefficient classes and components from it.
+the CLI, the initial states, the run file, the study's schema and grid and the figures read a
+model's facts from its class (:class:`~pglsolver.numerics.models.base.Model`: components, file
+fields, flat states, config keys, grid axes, whether eq1's theory applies, its onset). A new
+model is one module and one entry of :data:`MODELS`.
 """
 
 from __future__ import annotations
 
 from pglsolver.numerics.grid import Grid
-from pglsolver.numerics.models.base import Model
+from pglsolver.numerics.models.base import DEFAULT_SETUP, FieldSetup, Model
 from pglsolver.numerics.models.density import DensityModel, DensityParams
 from pglsolver.numerics.models.pgle import PGLE, W_NORMS, PGLEParams
 from pglsolver.numerics.models.swift_hohenberg import SHParams, SwiftHohenberg
+
+#: the model of a run (and of a file) that names none
+DEFAULT_MODEL = "pgle"
 
 #: name -> model class (which carries ``params_class`` and ``components``)
 MODELS: dict[str, type[Model]] = {m.name: m for m in (PGLE, SwiftHohenberg, DensityModel)}
@@ -19,32 +25,40 @@ MODELS: dict[str, type[Model]] = {m.name: m for m in (PGLE, SwiftHohenberg, Dens
 ModelParams = PGLEParams | SHParams | DensityParams
 
 
-def build_model(
-    name: str,
-    params: object,
-    grid: Grid,
-    threads: int = 1,
-    planner: str = "estimate",
-    precision: str = "float64",
-    kernels: str = "auto",
-) -> Model:
-    """Instantiate the model registered under ``name`` (``precision``: dtype of its fields;
-    ``kernels``: :data:`pglsolver.numerics.kernels.KERNELS`)."""
-    return MODELS[name](
-        params, grid, threads=threads, planner=planner, precision=precision, kernels=kernels
-    )
+def model_class(name: str | None) -> type[Model] | None:
+    """The registered class of model ``name`` (None: ``pgle``, a file that names no model);
+    None for a name that is not registered."""
+    return MODELS.get(DEFAULT_MODEL if name is None else name)
+
+
+def is_eq1(name: str | None) -> bool:
+    """Whether eq1's theory applies to runs of model ``name`` (:attr:`Model.eq1`; None: pgle,
+    a file that names no model; an unknown name: False)."""
+    cls = model_class(name)
+    return bool(cls is not None and cls.eq1)
+
+
+def build_model(name: str, params: object, grid: Grid, setup: FieldSetup = DEFAULT_SETUP) -> Model:
+    """Instantiate the model registered under ``name`` with its fields held as ``setup`` says
+    (threads, planner, precision, kernels: :class:`FieldSetup`)."""
+    return MODELS[name](params, grid, setup)
 
 
 __all__ = [
+    "DEFAULT_MODEL",
+    "DEFAULT_SETUP",
     "MODELS",
     "PGLE",
     "W_NORMS",
     "DensityModel",
     "DensityParams",
+    "FieldSetup",
     "Model",
     "ModelParams",
     "PGLEParams",
     "SHParams",
     "SwiftHohenberg",
     "build_model",
+    "is_eq1",
+    "model_class",
 ]

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
-from pglsolver.numerics.models.base import Block, Model
-from pglsolver.numerics.models.pgle import _fview, pgle_symbol
+from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
+from pglsolver.numerics.models.pgle import Eq1States, _fview, pgle_symbol
 from pglsolver.numerics.validate import finite, positive, set_field
 
 
@@ -28,7 +30,7 @@ class DensityParams:
         set_field(self, "beta", positive("beta", self.beta))
 
 
-class DensityModel(Model):
+class DensityModel(Eq1States, Model):
     r"""PGLE coupled to the layer thickness ρ, state X = (Re ψ, Im ψ, ρ):
 
     .. math::
@@ -43,10 +45,46 @@ class DensityModel(Model):
     name = "density"
     params_class = DensityParams
     components = ("psi_re", "psi_im", "rho")
+    file_fields = components
+    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "zeta": {"type": "number", "default": 1.0,
+                 "description": "coupling zeta of psi and rho (density)"},
+        "beta": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
+                 "description": "diffusion beta of rho (density)"},
+        "rho0": {"type": "number", "default": 0.0, "description": "mean rho0 of rho (density)"},
+    }  # fmt: skip
+    grid_axes = ("zeta", "beta", "rho0", "K")
+    derived_axes: ClassVar[Mapping[str, str]] = {"K": "zeta"}
+    axis_descriptions: ClassVar[Mapping[str, str]] = {
+        "K": "coupling K = zeta rho0/beta of the density model (eq0b): sets zeta = K beta/rho0 "
+        "per point (rolls for K < 1, squares for K > 1: pglsolver.theory.density)",
+    }
+    has_onset = True
+    own_theory = "density"
 
-    def __init__(self, params: DensityParams, grid, threads: int = 1, planner: str = "estimate",
-                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
-        super().__init__(params, grid, threads, planner, precision, kernels)
+    @classmethod
+    def uniform_values(cls, params: DensityParams) -> dict[str, float]:
+        """ρ = ρ0."""
+        return {"rho": params.rho0}
+
+    @classmethod
+    def derived_value(cls, axis: str, value: float, params: Mapping[str, float]) -> float:
+        """``K``: ζ = Kβ/ρ0 (eq0b, :func:`pglsolver.theory.density.zeta_at`)."""
+        if axis != "K":
+            raise KeyError(axis)
+        from pglsolver.theory.density import zeta_at
+
+        return zeta_at(value, float(params["beta"]), float(params["rho0"]))
+
+    @classmethod
+    def onset_gamma(cls, eps: float, omega: float, b: float, params: Mapping[str, float]) -> float:
+        """γ = (1 + ε) γ_c(ω, b, ρ0) (eq0a, :func:`pglsolver.theory.density.forcing_at`)."""
+        from pglsolver.theory.density import forcing_at
+
+        return float(forcing_at(eps, omega, b, float(params["rho0"])))
+
+    def __init__(self, params: DensityParams, grid, setup: FieldSetup = DEFAULT_SETUP):
+        super().__init__(params, grid, setup)
         self._dkx, self._dky = self.derivative_wavenumbers()
         if self.kern is not None:  # full planes for the compiled derivatives
             self._kxy = [np.ascontiguousarray(np.broadcast_to(k, grid.spectral_shape))

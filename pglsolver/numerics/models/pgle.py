@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import numpy as np
 
-from pglsolver.numerics.models.base import Block, Model
+from pglsolver.errors import InapplicableStart
+from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
 from pglsolver.numerics.validate import choice, finite, positive, set_field
 
 
@@ -69,7 +72,51 @@ def pgle_symbol(p, k2: np.ndarray) -> np.ndarray:
     return M
 
 
-class PGLE(Model):
+def eq1_flat_frame(p) -> tuple[float, float]:
+    """(R, θ) of the flat states ψ = ±R e^{iθ} of eq1 at ``p.omega``, ``p.gamma``
+    (:func:`pglsolver.theory.linear.flat_state`); :class:`InapplicableStart` naming ``gamma``
+    where s ≤ 1 (no flat states), with that function's reason."""
+    from pglsolver.theory import TheoryError
+    from pglsolver.theory.linear import flat_state
+
+    try:
+        return flat_state(p.omega, p.gamma)
+    except TheoryError as exc:
+        reason = str(exc).removeprefix(f"gamma={p.gamma!r}: ")
+        raise InapplicableStart("gamma", p.gamma, reason) from None
+
+
+def eq1_most_unstable_k(p, kmax: float = 4.0) -> float:
+    """Wavenumber of fastest growth of eq1's flat state (or of ψ = 0 below s = 1).
+
+    Maximises :func:`pglsolver.theory.linear.flat_growth_rate` (eq4), or
+    ``trivial_growth_rate`` (cond1) where there are no flat states, on a fine k grid.
+    """
+    from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
+
+    k = np.linspace(1e-3, kmax, 4000)
+    flat = p.gamma**2 - p.omega**2 > 1
+    rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
+    return float(k[np.argmax(rate)])
+
+
+class Eq1States:
+    """The facts of a model whose ψ obeys eq1 about its flat states (PGLE, the density model at
+    ρ = 0): their frame (:func:`eq1_flat_frame`) and the fastest wavenumber
+    (:func:`eq1_most_unstable_k`). Listed before :class:`Model` in the bases."""
+
+    @classmethod
+    def flat_frame(cls, params) -> tuple[float, float]:
+        """The flat states of eq1 (:func:`eq1_flat_frame`)."""
+        return eq1_flat_frame(params)
+
+    @classmethod
+    def most_unstable_k(cls, params, kmax: float = 4.0) -> float:
+        """eq1's (:func:`eq1_most_unstable_k`)."""
+        return eq1_most_unstable_k(params, kmax)
+
+
+class PGLE(Eq1States, Model):
     r"""PGLE in the original ψ variables, state X = (Re ψ, Im ψ):
 
     .. math::
@@ -95,10 +142,19 @@ class PGLE(Model):
     params_class = PGLEParams
     components = ("psi_re", "psi_im")
     exact_flow = True
+    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
+        "eps": {"type": "number", "default": 0.0,
+                "description": "non-local coupling amplitude eps (pgle)"},
+        "r0": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
+               "description": "range r0 of the non-local coupling (pgle)"},
+        "w_norm": {"enum": list(W_NORMS), "default": "area",
+                   "description": "normalisation of the non-local kernel (pgle)"},
+    }  # fmt: skip
+    grid_axes = ("eps", "r0")
+    eq1 = True
 
-    def __init__(self, params: PGLEParams, grid, threads: int = 1, planner: str = "estimate",
-                 precision: str = "float64", kernels: str = "auto"):  # fmt: skip
-        super().__init__(params, grid, threads, planner, precision, kernels)
+    def __init__(self, params: PGLEParams, grid, setup: FieldSetup = DEFAULT_SETUP):
+        super().__init__(params, grid, setup)
         p = params
         self._kernel = None
         self._buf = np.empty(grid.shape, self.dtype)
