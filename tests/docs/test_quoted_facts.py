@@ -33,8 +33,6 @@ BOUNDS = pd.read_csv(ROOT / "docs/default/boundaries.csv")
 #: Committed pictures made before pictures were stamped, each with what redraws it. Keep this
 #: short: a picture leaves it when it is redrawn (and then must stay current).
 UNSTAMPED = {
-    "docs/density/gallery.png": "python scripts/docs_pictures.py results/density docs/density",
-    "docs/density/phase_diagram.png": "as docs/density/gallery.png",
     "docs/density_patterns.png": "the density runs of docs/density.md",
     "docs/figures/drift_gallery.png": "scripts/docs_pictures.py results/drift docs/figures "
     "--prefix drift_",
