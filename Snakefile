@@ -20,13 +20,12 @@ include: "workflow/rules/theory.smk"
 include: "workflow/rules/cube.smk"
 include: "workflow/rules/plot.smk"
 include: "workflow/rules/studies.smk"
+include: "workflow/rules/paper.smk"
 
 
-# The result cube (grid and point-indexed) and the figures of the configured study.
+# The result cube (grid and point-indexed) and the figures of the configured study; with a
+# paper: section (config/paper.yaml), the paper's figures and page instead (paper.smk).
 rule all:
     input:
-        CUBE,
-        POINTS,
-        FIGURES,
-        EXTRA_FIGURES,
+        PAPER_TARGETS or [CUBE, POINTS, FIGURES, EXTRA_FIGURES],
     default_target: True

@@ -1,5 +1,6 @@
 """``pgl theory``: phase-diagram lines to netCDF; ``pgl theory interface``: sigma, alpha, Phi0;
-``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF."""
+``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF;
+``pgl theory superoscillon``: the stable states at one gamma (Fig. sup_osc)."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import time
 from typing import TYPE_CHECKING
 
 from pglsolver.cli.checks import add_allow_large, finite, output_file, size
+from pglsolver.cli.theory_superoscillon import add_superoscillon_parser
 from pglsolver.study.limits import MAX_SAMPLES
 
 if TYPE_CHECKING:
@@ -58,10 +60,12 @@ def add_parser(subparsers) -> None:
     q.add_argument("--plot", default=None, metavar="PNG", help="plot profile and spectrum here")
     q.set_defaults(func=_run_interface)
     _add_branch_parser(sub)
+    add_superoscillon_parser(sub)
 
 
 def _add_branch_parser(sub) -> None:
-    """``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF."""
+    """``pgl theory superoscillon-branch``: the continued branch of super-oscillons to netCDF;
+``pgl theory superoscillon``: the stable states at one gamma (Fig. sup_osc)."""
     q = sub.add_parser(
         "superoscillon-branch",
         help="branch of axisymmetric super-oscillons in gamma (continuation, folds, stability)",

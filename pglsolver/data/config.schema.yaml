@@ -276,6 +276,12 @@ properties:
     properties:
       fields: {type: boolean, default: true, description: "store the final psi_re, psi_im of every point (needed by the gallery)"}
       drop_points: {type: boolean, default: false, description: "let the merge leave out solved points in runs/ that the config no longer lists (e.g. a refinement round's fragment removed from point_files); false: the merge refuses, so a refined study never shrinks silently"}
+  paper:
+    description: >-
+      The paper's figures (config/paper.yaml, workflow/rules/paper.smk): output folder, page,
+      the sequences (runs with snapshot times) and the cube of Fig. phase; checked by
+      pglsolver.study.paper.paper_settings. No default: a study without it has no paper target.
+    type: object
   plot:
     description: "Figures."
     type: object
