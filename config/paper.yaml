@@ -55,6 +55,19 @@ paper:
       series_every: 50
       title: "Fig. supos (a): ω = 1.2, γ = 1.85, b = 4, ε = 0.002, r0 = 40, L = 160, N = 128, w_norm none"
       start: "two straight interfaces + seeded noise 0.01 (seed 1)"
+    supos_b:
+      # continued from (a)'s final state, gamma lowered to 1.75 (the issue's "continuation from
+      # (a) down in gamma"); the clock goes on from (a)'s t = 5000
+      run: {model: pgle, omega: 1.2, gamma: 1.75, b: 4.0, eps: 0.002, r0: 40.0, w_norm: none,
+            L: 160.0, N: 128, dt: 0.1, stepper: split, init: results/paper/sequences/supos_a.nc,
+            perturb: 0.01, seed: 1, t_end: 3000.0}
+      times: [6000, 8000]
+      series_every: 50
+      title: "Fig. supos (b): ω = 1.2, γ = 1.75, b = 4, ε = 0.002, r0 = 40, L = 160, N = 128, w_norm none"
+      start: "the final state of (a) (γ = 1.85, t = 5000) + seeded noise 0.01, γ lowered to 1.75"
+      note: >-
+        Bound super-oscillons were looked for by continuing (a) down to γ = 1.75; what the run
+        gives is in the table and the series figure.
     supos_c:
       run: {model: pgle, omega: 1.2, gamma: 2.2, b: 4.0, eps: 0.002, r0: 40.0, w_norm: none,
             L: 100.0, N: 128, dt: 0.1, stepper: split, init: spot, radius: 10.0, seed: 1,

@@ -24,6 +24,7 @@ FIGURE_ORDER: dict[str, tuple[str, ...]] = {
     "adj": ("adj.png",),
     "interf_fig": ("interf_fig.png", "interf_fig_series.png"),
     "supos_a": ("supos_a.png", "supos_a_series.png"),
+    "supos_b": ("supos_b.png", "supos_b_series.png"),
     "supos_c": ("supos_c.png", "supos_c_series.png"),
     "sup_osc": ("sup_osc_a.png", "sup_osc_b.png"),
     "phase_theory": ("phase_theory.png",),
@@ -46,6 +47,8 @@ CAPTIONS = {
     "1600, 2300, 4640.",
     "supos_a": "Computer simulations of modified Eq. (eq1). Surface plots show Re Ψ for "
     "different stationary solutions: (a) the saturated interface, ω = 1.2, γ = 1.85, b = 4, "
+    "ε = 0.002, r0 = 40, L = 160.",
+    "supos_b": "(b) saturated interface with bound super-oscillons, ω = 1.2, γ = 1.75, b = 4, "
     "ε = 0.002, r0 = 40, L = 160.",
     "supos_c": "(c) single super-oscillon at ω = 1.2, γ = 2.2, b = 4, ε = 0.002, r0 = 40, "
     "L = 100.",
@@ -181,6 +184,7 @@ def _phase(n: Mapping) -> tuple[list, str]:
 PANELS = {
     "interf_fig": ("undulating interface", "fingers", "labyrinth forming", "labyrinth"),
     "supos_a": ("decorated interface", "saturated interface"),
+    "supos_b": ("interface with bound super-oscillons",),
     "supos_c": ("single super-oscillon",),
     "interf_fig1": ("spot", "fingers from the spot", "labyrinth forming", "labyrinth"),
     "density_squares": ("squares",),
@@ -199,7 +203,7 @@ def _sequence(n: Mapping) -> tuple[list, str]:
     rows.append(("run", "", f"labels seen: {', '.join(n['labels_seen'])}; wall time "
                  f"{_f(n['wall_time'], '.0f')} s"))
     note = ""
-    if n["figure"] in ("supos_a", "supos_c"):
+    if n["figure"] in ("supos_a", "supos_b", "supos_c"):
         note = ("eq. w's 1/S makes the coupling ≈ 1e-5 at L = 160 and the interface turns "
                 "into a labyrinth; these runs omit 1/S (`w_norm: none`).")
     return rows, note

@@ -97,7 +97,9 @@ class MeasureSeries(Tracker):
 
 
 def sequence_spec(run: Mapping[str, Any], times: Sequence[float]) -> RunSpec:
-    """The RunSpec of a sequence: ``run`` with ``t_end`` = the last snapshot time unless given.
+    """The RunSpec of a sequence: ``run`` with ``t_end`` = the last snapshot time unless given
+    (a run continued from a run file, ``init: PATH``, must give ``t_end``: its clock starts at
+    the file's ``t_reached``).
 
     Raises :class:`ParameterError` (field ``snapshot_times``) for no times, a time that is not
     positive or one beyond ``t_end``."""
@@ -110,7 +112,8 @@ def sequence_spec(run: Mapping[str, Any], times: Sequence[float]) -> RunSpec:
     flat = dict(run)
     flat.setdefault("t_end", max(times))
     spec = RunSpec.from_dict(flat)
-    if max(times) > spec.numerics.t_end + 1e-9:
+    # a run continued from a file starts its clock at the file's t_reached: run_sequence checks
+    if not spec.init.is_file and max(times) > spec.numerics.t_end + 1e-9:
         raise ParameterError("snapshot_times", max(times),
                              f"must not exceed t_end={spec.numerics.t_end}")  # fmt: skip
     return spec
@@ -138,6 +141,9 @@ def run_sequence(
         series = MeasureSeries(spec.numerics.steps(series_every))
         trackers.append(series)
     ds = solve(spec, trackers=trackers)
+    if ds.sizes.get("t_snap", 0) != len(set(times)):
+        raise ParameterError("snapshot_times", sorted(times), f"not all within the run, "
+                             f"t = {ds.attrs['t_start']:g} to {ds.attrs['t_reached']:g}")
     ds.attrs["snapshot_times"] = np.asarray(sorted(float(t) for t in times))
     if series is not None:
         rows = np.array(series.rows, dtype=float).reshape(-1, 5)

@@ -53,6 +53,7 @@ if PAPER:
         log:
             f"{LOGS}/paper/{{fig}}.log",
         params:
+            out=lambda w, output: os.path.dirname(output.numbers),
             dpi=PAPER_DPI,
             config_hash=PAPER_HASH,
         threads: OTHER_THREADS
@@ -61,7 +62,7 @@ if PAPER:
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -m pglsolver.cli.paper theory {wildcards.fig} --out-dir {PAPER_OUT:q}"
+            "python -m pglsolver.cli.paper theory {wildcards.fig} --out-dir {params.out:q}"
             " --dpi {params.dpi} --config-hash {params.config_hash} --log {log:q}"
 
     # Fig. sup_osc: both stable super-oscillons at gamma = 1.8, (a) profiles, (b) eigenfunctions.
@@ -73,6 +74,7 @@ if PAPER:
         log:
             f"{LOGS}/paper/sup_osc.log",
         params:
+            out=lambda w, output: os.path.dirname(output.numbers),
             dpi=PAPER_DPI,
             config_hash=PAPER_HASH,
         threads: OTHER_THREADS
@@ -81,12 +83,20 @@ if PAPER:
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -m pglsolver.cli.paper theory sup_osc --out-dir {PAPER_OUT:q}"
+            "python -m pglsolver.cli.paper theory sup_osc --out-dir {params.out:q}"
             " --dpi {params.dpi} --config-hash {params.config_hash} --log {log:q}"
 
     # One sequence: a run with snapshot times (pglsolver.study.sequence.run_sequence); its spec
-    # is a param (a change reruns it), numerics_version too, as for the study's solves.
+    # is a param (a change reruns it), numerics_version too, as for the study's solves. A run
+    # continued from another sequence's file (init: PATH) waits for it.
     rule paper_sequence:
+        input:
+            # a sequence continued from another's run file (init: PATH) runs after it
+            lambda w: [
+                i
+                for i in [PAPER_SEQ[w.seq]["run"].get("init", "noise")]
+                if i.endswith(".nc")
+            ],
         output:
             f"{PAPER_RUNS}/{{seq}}.nc",
         log:
@@ -117,6 +127,7 @@ if PAPER:
         log:
             f"{LOGS}/paper/figures_{{seq}}.log",
         params:
+            out=lambda w, output: os.path.dirname(output.numbers),
             dpi=PAPER_DPI,
             config_hash=PAPER_HASH,
             title=lambda w: PAPER_SEQ[w.seq]["title"],
@@ -129,7 +140,7 @@ if PAPER:
             "../envs/pglsolver.yaml"
         shell:
             "python -m pglsolver.cli.paper sequence-figures {input:q} --name {wildcards.seq}"
-            " --out-dir {PAPER_OUT:q} --title {params.title:q} --start {params.start:q}"
+            " --out-dir {params.out:q} --title {params.title:q} --start {params.start:q}"
             " --note {params.note:q} --dpi {params.dpi} --config-hash {params.config_hash}"
             " --log {log:q}"
 
@@ -144,6 +155,7 @@ if PAPER:
         log:
             f"{LOGS}/paper/phase.log",
         params:
+            out=lambda w, output: os.path.dirname(output.numbers),
             dpi=PAPER_DPI,
             source="the paper_b4 study" if PHASE_FROM_B4 else "the coarse noise study of config/paper.yaml",
         threads: OTHER_THREADS
@@ -153,7 +165,7 @@ if PAPER:
             "../envs/pglsolver.yaml"
         shell:
             "python -m pglsolver.cli.paper phase {input.cube:q} --theory {input.theory:q}"
-            " --source {params.source:q} --out-dir {PAPER_OUT:q} --dpi {params.dpi}"
+            " --source {params.source:q} --out-dir {params.out:q} --dpi {params.dpi}"
             " --log {log:q}"
 
     # docs/paper.md from the numbers of every figure (pglsolver.study.paper_page).
@@ -164,13 +176,15 @@ if PAPER:
             PAPER["page"],
         log:
             f"{LOGS}/paper/page.log",
+        params:
+            out=lambda w, input: os.path.dirname(input[0]),
         threads: OTHER_THREADS
         resources:
             **OTHER_RESOURCES,
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -m pglsolver.cli.paper page --numbers-dir {PAPER_OUT:q} --out {output:q}"
+            "python -m pglsolver.cli.paper page --numbers-dir {params.out:q} --out {output:q}"
             " --log {log:q}"
 
     # Every figure of the paper and its page.

@@ -1,0 +1,102 @@
+"""docs/paper.md: its tables are rebuilt from the numbers the paper workflow wrote
+(docs/paper/<label>.json), and those numbers are recomputed here, independently where cheap.
+
+The page is written by `snakemake --cores 2 --configfile config/paper.yaml` (rule paper_page);
+nothing in its tables is typed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from pglsolver.study.paper_page import FIGURE_ORDER, load_numbers, render_page
+from tests.docs.test_quoted_numbers import ROOT, text
+
+NUMBERS = load_numbers(ROOT / "docs/paper")
+
+
+def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
+    assert text("docs/paper.md") == render_page(NUMBERS)
+
+
+def test_every_figure_of_the_page_is_committed() -> None:
+    """Each figure with numbers has its pictures in docs/paper/, and every figure is made."""
+    assert set(NUMBERS) == set(FIGURE_ORDER)
+    for pictures in FIGURE_ORDER.values():
+        for p in pictures:
+            assert (ROOT / "docs/paper" / p).stat().st_size < 400_000, p
+
+
+def test_interface_numbers_against_the_flat_states() -> None:
+    """Fig. int_num: A(±∞) = ±√(s−1), s² = γ² − ω² (eq2a), B(±∞) = 0; the adjoint mode is
+    normalised as the paper's (speed) needs."""
+    n = NUMBERS["int_num"]
+    p = n["params"]
+    a = math.sqrt(math.sqrt(p["gamma"] ** 2 - p["omega"] ** 2) - 1)
+    assert n["A_left"] == pytest.approx(-a, abs=1e-8)
+    assert n["A_right"] == pytest.approx(a, abs=1e-8)
+    assert NUMBERS["adj"]["normalisation"] == pytest.approx(1.0, abs=1e-10)
+
+
+def test_interface_numbers_recomputed() -> None:
+    """σ, α, Φ0 and the adjoint's integrals again from pglsolver.theory (a changed solver or
+    a stale JSON fails here)."""
+    from pglsolver.theory.interface import adjoint_mode, drift, interface_fd, surface_tension
+
+    for c in NUMBERS["int_spec"]["curves"]:
+        f = interface_fd(c["omega"], c["gamma"], c["b"])
+        assert surface_tension(f) == pytest.approx(c["sigma"], rel=1e-8)
+    n = NUMBERS["interf_speed"]
+    p = n["params"]
+    d = drift(interface_fd(p["omega"], p["gamma"], p["b"]))
+    assert d.alpha == pytest.approx(n["alpha"], rel=1e-8)
+    assert d.Phi0 == pytest.approx(n["Phi0"], abs=1e-8)
+    assert n["dv_dq"] == pytest.approx(d.alpha * math.sin(-d.Phi0), rel=1e-8)
+    n = NUMBERS["adj"]
+    f = interface_fd(**n["params"])
+    ap, _ = adjoint_mode(f)
+    assert np.sum(ap) * f.h == pytest.approx(n["int_A_plus"], rel=1e-8)
+
+
+def test_int_spec_signs_match_the_surface_tension() -> None:
+    """λ(k) ≈ −σ k² at small k: an unstable band exactly where σ < 0 (line 7's meaning)."""
+    for c in NUMBERS["int_spec"]["curves"]:
+        assert (c["lam_max"] > 1e-9) == (c["sigma"] < 0)
+
+
+def test_phase_lines_1_and_2_are_the_captions_formulas() -> None:
+    """Fig. phase's caption: line 1, γ² = (ω + b)²/(1 + b²) (cond1, bω > 1 here); line 2,
+    γ² − ω² = 1; and line 7 above line 3 at ω = 1, 2."""
+    n = NUMBERS["phase_theory"]
+    b = n["params"]["b"]
+    for w, g in n["gamma"].items():
+        om = float(w)
+        assert g["1"] == pytest.approx(math.sqrt((om + b) ** 2 / (1 + b * b)), rel=1e-10)
+        assert g["2"] == pytest.approx(math.sqrt(1 + om * om), rel=1e-10)
+        assert g["7"] > g["3"] > g["2"] > g["1"]
+
+
+def test_sup_osc_numbers_recomputed() -> None:
+    """Fig. sup_osc: both stable states at γ = 1.8 again, A(0) and λ0 (docs/theory.md,
+    erratum 12: the paper prints −0.0009 for the first, it is −0.00895)."""
+    from pglsolver.study.paper import superoscillon_states
+
+    n = NUMBERS["sup_osc"]
+    again = superoscillon_states(**n["params"])
+    assert len(again) == len(n["states"]) == 2
+    for s, t in zip(again, n["states"], strict=True):
+        assert s["A0"] == pytest.approx(t["A0"], abs=1e-8)
+        assert s["lam"] == pytest.approx(t["lam"], abs=1e-8)
+    assert n["states"][0]["lam"] == pytest.approx(-0.00895, abs=1e-4)
+    assert n["states"][1]["lam"] == pytest.approx(-0.00061, abs=1e-5)
+
+
+def test_sequences_reach_the_papers_times_and_phase_counts_add_up() -> None:
+    cfg_times = {"interf_fig": [1000, 1600, 2300, 4640], "interf_fig1": [200, 1300, 1700, 1900]}
+    for name, times in cfg_times.items():
+        assert [s["t"] for s in NUMBERS[name]["snapshots"]] == pytest.approx(times)
+    ph = NUMBERS["phase"]
+    assert sum(sum(c.values()) for c in ph["counts"].values()) == ph["points"]
