@@ -2,6 +2,7 @@
 ``python -m pglsolver.cli.paper STAGE ... --log LOG``.
 
 Stages: ``theory NAME`` (a theory figure, :func:`pglsolver.study.paper.theory_figure`),
+``drift`` (Fig. interf_speed's simulated points, :func:`pglsolver.study.paper.drift_points`),
 ``sequence`` (a run with snapshot times, its spec as JSON on stdin:
 :func:`pglsolver.study.sequence.run_sequence`), ``sequence-figures`` (its panels, series and
 numbers), ``phase`` (Fig. phase from a cube) and ``page`` (docs/paper.md from the numbers).
@@ -23,6 +24,9 @@ def build_parser() -> argparse.ArgumentParser:
     t = sub.add_parser("theory", help="a theory figure and its numbers")
     t.add_argument("name")
     t.add_argument("--out-dir", required=True)
+    t.add_argument("--drift", default=None, help="Fig. interf_speed: the drift points file")
+    d = sub.add_parser("drift", help="Fig. interf_speed's numerical points")
+    d.add_argument("--out", required=True)
     s = sub.add_parser("sequence", help="a run with snapshot times (spec as JSON on stdin)")
     s.add_argument("--out", required=True)
     f = sub.add_parser("sequence-figures", help="panels, series figure and numbers of a run")
@@ -40,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("page", help="docs/paper.md from the numbers")
     g.add_argument("--numbers-dir", required=True)
     g.add_argument("--out", required=True)
-    for q in (t, s, f, h, g):
+    for q in (t, d, s, f, h, g):
         q.add_argument("--log", required=True)
     for q in (t, f, h):
         q.add_argument("--dpi", type=int, default=90)
@@ -95,7 +99,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.stage == "theory":
             from pglsolver.study.paper import theory_figure
 
-            theory_figure(args.name, args.out_dir, dpi=args.dpi, config_hash=args.config_hash)
+            theory_figure(args.name, args.out_dir, dpi=args.dpi, config_hash=args.config_hash,
+                          drift=args.drift)  # fmt: skip
+        elif args.stage == "drift":
+            from pglsolver.study.paper import drift_points
+
+            drift_points(args.out)
         elif args.stage == "sequence":
             from pglsolver.study.sequence import run_sequence
 

@@ -46,6 +46,14 @@ THEORY_PARAMS: dict[str, Any] = {
     "sup_osc": {"omega": 1.0, "gamma": 1.8, "b": 4.0},
 }
 
+#: The numerical points of Fig. interf_speed: straight interfaces under q e^{i Phi} (eq_11), the
+#: box and numerics of config/drift.yaml; v against q at Phi = 0, and against Phi at q = 0.01.
+DRIFT_RUN: dict[str, Any] = {"model": "pgle", "omega": 1.0, "gamma": 2.5, "b": 4.0, "Lx": 96.0,
+                             "Nx": 256, "Ly": 2.5, "Ny": 8, "stepper": "split", "dt": 0.05,
+                             "t_end": 240.0, "init": "interface", "noise": 0.0, "seed": 1}
+DRIFT_Q = (0.005, 0.01, 0.015, 0.02)
+DRIFT_PHI = tuple(k * np.pi / 3 for k in range(-2, 4))
+
 #: Wavenumbers of Fig. int_spec.
 SPEC_K = np.linspace(0.0, 1.0, 51)
 
@@ -67,15 +75,18 @@ def _meta(config_hash: str | None = None) -> dict[str, str]:
 
 
 def theory_figure(name: str, out_dir: str | os.PathLike, *, dpi: int = 90,
-                  config_hash: str | None = None) -> dict[str, Any]:  # fmt: skip
+                  config_hash: str | None = None,
+                  drift: str | os.PathLike | None = None) -> dict[str, Any]:  # fmt: skip
     """Compute and draw the theory figure ``name`` (a key of :data:`THEORY_FIGURES`) into
     ``out_dir`` (``<name>.png``, ``sup_osc_a`` also ``sup_osc_b.png``) and write its numbers
-    (``<name>.json``). Returns the numbers."""
+    (``<name>.json``); ``drift``: the file of :func:`drift_points` (Fig. interf_speed's
+    numerical points). Returns the numbers."""
     if name not in THEORY_FIGURES:
         raise ParameterError("figure", name, f"must be one of {', '.join(THEORY_FIGURES)}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    numbers = THEORY_FIGURES[name](out, dpi, _meta(config_hash))
+    extra = {"drift": drift} if name == "interf_speed" else {}
+    numbers = THEORY_FIGURES[name](out, dpi, _meta(config_hash), **extra)
     numbers["figure"] = name
     write_numbers(numbers, out / f"{name}.json")
     return numbers
@@ -139,21 +150,64 @@ def _adj(out: Path, dpi: int, meta) -> dict[str, Any]:
             "normalisation": norm}  # fmt: skip
 
 
-def _interf_speed(out: Path, dpi: int, meta) -> dict[str, Any]:
-    """Fig. interf_speed (speed): v = q alpha sin(Phi - Phi0) at omega = 1, gamma = 2.5."""
+def _interf_speed(out: Path, dpi: int, meta, drift=None) -> dict[str, Any]:
+    """Fig. interf_speed (speed): v = q alpha sin(Phi - Phi0) at omega = 1, gamma = 2.5, and
+    the simulated velocities of :func:`drift_points` (``drift``, a file) where given."""
     from pglsolver.figures.paper import interf_speed_figure
-    from pglsolver.theory.interface import drift
+    from pglsolver.theory.interface import drift as theory_drift
 
     p = THEORY_PARAMS["interf_speed"]
-    d = drift(_interface(p))
+    d = theory_drift(_interface(p))
     q = np.linspace(0.0, p["q_max"], 51)
     phi = np.linspace(-np.pi, np.pi, 181)
+    pts_q = pts_phi = None
+    rows = []
+    if drift is not None:
+        pts = xr.load_dataset(drift)
+        qv, fv, vv = (pts[k].values for k in ("q", "Phi", "v"))
+        on_q = np.isclose(fv, p["Phi_main"])
+        on_phi = np.isclose(qv, p["q_inset"])
+        pts_q, pts_phi = (qv[on_q], vv[on_q]), (fv[on_phi], vv[on_phi])
+        for qq, ff, v, se in zip(qv, fv, vv, pts["v_stderr"].values, strict=True):
+            vt = float(d.velocity(qq, ff))
+            rows.append({"q": float(qq), "Phi": float(ff), "v": float(v), "v_stderr": float(se),
+                         "v_theory": vt})  # fmt: skip
     interf_speed_figure(q, d.velocity(q, p["Phi_main"]), phi, d.velocity(p["q_inset"], phi), p,
                         out / "interf_speed.png", q_inset=p["q_inset"],
-                        Phi_main=p["Phi_main"], dpi=dpi, meta=meta)  # fmt: skip
+                        Phi_main=p["Phi_main"], points_q=pts_q, points_Phi=pts_phi, dpi=dpi,
+                        meta=meta)  # fmt: skip
     return {"params": p, "alpha": d.alpha, "Phi0": d.Phi0,
             "dv_dq": float(d.alpha * np.sin(p["Phi_main"] - d.Phi0)),
-            "v_amplitude_inset": float(p["q_inset"] * d.alpha)}  # fmt: skip
+            "v_amplitude_inset": float(p["q_inset"] * d.alpha), "points": rows}  # fmt: skip
+
+
+def drift_points(out: str | os.PathLike, run: Mapping[str, Any] | None = None,
+                 q_values=DRIFT_Q, Phi_values=DRIFT_PHI, q_inset: float = 0.01,
+                 Phi_main: float = 0.0) -> xr.Dataset:  # fmt: skip
+    """Fig. interf_speed's numerical points: the velocity of straight interfaces under
+    q e^{i Phi} (eq_11; :func:`pglsolver.analysis.drift.interface_velocity`) at each q of
+    ``q_values`` with Phi = ``Phi_main`` and each Phi of ``Phi_values`` with q = ``q_inset``
+    (``run``: the base run, default :data:`DRIFT_RUN`). Written to ``out`` (dim ``point``)."""
+    from pglsolver.analysis.drift import interface_velocity
+    from pglsolver.io import write_atomic
+    from pglsolver.numerics.params import RunSpec
+    from pglsolver.numerics.solver import run as solve
+
+    base = dict(DRIFT_RUN if run is None else run)
+    pts = [(float(q), float(Phi_main)) for q in q_values]
+    pts += [(float(q_inset), float(f)) for f in Phi_values
+            if not (np.isclose(f, Phi_main) and any(np.isclose(q_inset, q) for q in q_values))]
+    rows = []
+    for q, f in pts:
+        ds = solve(RunSpec.from_dict({**base, "q": q, "Phi": f}))
+        rows.append((q, f, *interface_velocity(ds)))
+    a = np.array(rows, dtype=float).reshape(-1, 4)
+    res = xr.Dataset({"v": ("point", a[:, 2], {"long_name": "interface velocity", "units": "1"}),
+                      "v_stderr": ("point", a[:, 3], {"units": "1"})},
+                     coords={"q": ("point", a[:, 0]), "Phi": ("point", a[:, 1])},
+                     attrs={k: v for k, v in base.items() if isinstance(v, (int, float, str))})
+    write_atomic(res, out)
+    return res
 
 
 def _phase_theory(out: Path, dpi: int, meta) -> dict[str, Any]:

@@ -137,10 +137,12 @@ def _interf_speed(n: Mapping) -> tuple[list, str]:
          f"Φ0 = {_f(n['Phi0'], '.5f')})"),
         (f"inset, q = {p['q_inset']:g}", "v ∝ sin(Φ − Φ0)",
          f"amplitude q α = {_f(n['v_amplitude_inset'], '.5f')}"),
-        ("numerical points", "(•) on the line",
-         "not drawn here; the drift study config/drift.yaml gives them (docs/figures.md), the "
-         "solver agrees to 0.02 % (tests/theory/test_drift_simulation.py)"),
     ]
+    for pt in n["points"]:
+        rel = abs(pt["v"] - pt["v_theory"]) / max(abs(pt["v_theory"]), 1e-12)
+        rows.append((f"(•) q = {pt['q']:g}, Φ = {pt['Phi']:.4f}", "on the line",
+                     f"v = {_f(pt['v'], '.5f')} (theory {_f(pt['v_theory'], '.5f')}; "
+                     f"differs by {_f(rel * 100, '.2f')} %)"))
     return rows, ("at b = 0 the paper prints v = ∓(3/2) q/(s−1); it is ∓3q/(√2 (s−1)) "
                   "(docs/theory.md, erratum 8).")
 

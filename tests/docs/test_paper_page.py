@@ -100,3 +100,14 @@ def test_sequences_reach_the_papers_times_and_phase_counts_add_up() -> None:
         assert [s["t"] for s in NUMBERS[name]["snapshots"]] == pytest.approx(times)
     ph = NUMBERS["phase"]
     assert sum(sum(c.values()) for c in ph["counts"].values()) == ph["points"]
+
+
+def test_interf_speed_points_lie_on_the_line() -> None:
+    """Fig. interf_speed: the simulated velocities on q α sin(Φ − Φ0) (speed) within 1 % of
+    q α, at every q (Φ = 0) and every Φ of the inset (q = 0.01)."""
+    n = NUMBERS["interf_speed"]
+    assert len(n["points"]) >= 8
+    for pt in n["points"]:
+        scale = pt["q"] * n["alpha"]
+        assert pt["v_theory"] == pytest.approx(scale * math.sin(pt["Phi"] - n["Phi0"]), rel=1e-10)
+        assert abs(pt["v"] - pt["v_theory"]) < 0.01 * scale

@@ -2,8 +2,9 @@
 # a config with a paper: section (config/paper.yaml):
 #   snakemake --cores 2 --configfile config/paper.yaml
 # writes into paper.out, each file named by the paper's label:
-#   theory figures   one job each (pglsolver.theory): int_num, int_spec, adj, interf_speed,
-#                    phase_theory, sup_osc_a + sup_osc_b; <label>.png and <label>.json
+#   theory figures   one job each (pglsolver.theory): int_num, int_spec, adj, phase_theory,
+#                    sup_osc_a + sup_osc_b; <label>.png and <label>.json; interf_speed with its
+#                    simulated points (rule paper_drift: results/<study>/paper_drift.nc)
 #   sequences        one solve job per sequence (a run with snapshot times and a series of label,
 #                    wall length, minority fraction: results/<study>/sequences/<label>.nc, cached
 #                    like any solve) and one figure job: <label>.png (the panels),
@@ -24,7 +25,7 @@ if PAPER:
     PAPER_HASH = _config_hash(config)
     PAPER_SEQ = PAPER["sequences"]
     PAPER_RUNS = f"{STUDY}/sequences"
-    PAPER_THEORY = ["int_num", "int_spec", "adj", "interf_speed", "phase_theory"]
+    PAPER_THEORY = ["int_num", "int_spec", "adj", "phase_theory"]
     _b4 = PAPER["phase_cube"]
     PHASE_FROM_B4 = bool(_b4) and os.path.exists(_b4)
     PHASE_CUBE = _b4 if PHASE_FROM_B4 else CUBE
@@ -33,12 +34,13 @@ if PAPER:
     )
     PAPER_FIGURES = (
         [f"{PAPER_OUT}/{n}.png" for n in PAPER_THEORY]
-        + [f"{PAPER_OUT}/sup_osc_a.png", f"{PAPER_OUT}/sup_osc_b.png", f"{PAPER_OUT}/phase.png"]
+        + [f"{PAPER_OUT}/{n}.png" for n in ("sup_osc_a", "sup_osc_b", "phase", "interf_speed")]
         + [f"{PAPER_OUT}/{n}{s}.png" for n in PAPER_SEQ for s in ("", "_series")]
     )
     PAPER_TARGETS = [*PAPER_FIGURES, PAPER["page"]]
     PAPER_NUMBERS = [
-        f"{PAPER_OUT}/{n}.json" for n in [*PAPER_THEORY, "sup_osc", "phase", *PAPER_SEQ]
+        f"{PAPER_OUT}/{n}.json"
+        for n in [*PAPER_THEORY, "sup_osc", "phase", "interf_speed", *PAPER_SEQ]
     ]
 
     wildcard_constraints:
@@ -85,6 +87,45 @@ if PAPER:
         shell:
             "python -m pglsolver.cli.paper theory sup_osc --out-dir {params.out:q}"
             " --dpi {params.dpi} --config-hash {params.config_hash} --log {log:q}"
+
+    # Fig. interf_speed's numerical points: straight interfaces under q exp(i Phi), their
+    # velocities (pglsolver.study.paper.drift_points), and the figure with the theory line.
+    rule paper_drift:
+        output:
+            f"{STUDY}/paper_drift.nc",
+        log:
+            f"{LOGS}/paper/drift.log",
+        params:
+            numerics_version=pglsolver.NUMERICS_VERSION,
+        threads: OTHER_THREADS
+        resources:
+            **OTHER_RESOURCES,
+        conda:
+            "../envs/pglsolver.yaml"
+        shell:
+            "python -m pglsolver.cli.paper drift --out {output:q} --log {log:q}"
+
+    rule paper_interf_speed:
+        input:
+            f"{STUDY}/paper_drift.nc",
+        output:
+            png=f"{PAPER_OUT}/interf_speed.png",
+            numbers=f"{PAPER_OUT}/interf_speed.json",
+        log:
+            f"{LOGS}/paper/interf_speed.log",
+        params:
+            out=lambda w, output: os.path.dirname(output.numbers),
+            dpi=PAPER_DPI,
+            config_hash=PAPER_HASH,
+        threads: OTHER_THREADS
+        resources:
+            **OTHER_RESOURCES,
+        conda:
+            "../envs/pglsolver.yaml"
+        shell:
+            "python -m pglsolver.cli.paper theory interf_speed --drift {input:q}"
+            " --out-dir {params.out:q} --dpi {params.dpi} --config-hash {params.config_hash}"
+            " --log {log:q}"
 
     # One sequence: a run with snapshot times (pglsolver.study.sequence.run_sequence); its spec
     # is a param (a change reruns it), numerics_version too, as for the study's solves. A run
