@@ -65,9 +65,6 @@ paper:
       series_every: 50
       title: "Fig. supos (b): ω = 1.2, γ = 1.75, b = 4, ε = 0.002, r0 = 40, L = 160, N = 128, w_norm none"
       start: "the final state of (a) (γ = 1.85, t = 5000) + seeded noise 0.01, γ lowered to 1.75"
-      note: >-
-        Bound super-oscillons were looked for by continuing (a) down to γ = 1.75; what the run
-        gives is in the table and the series figure.
     supos_c:
       run: {model: pgle, omega: 1.2, gamma: 2.2, b: 4.0, eps: 0.002, r0: 40.0, w_norm: none,
             L: 100.0, N: 128, dt: 0.1, stepper: split, init: spot, radius: 10.0, seed: 1,
@@ -93,3 +90,5 @@ paper:
       series_every: 25
       title: "density model (eq0a/eq0b): K = 1.4, ε = 0.04, ω = 3.5, b = 2, L = 8π, N = 64"
       start: "seeded noise 0.01 (seed 1)"
+  # what each picture shows (written after looking at it), printed after its table
+  notes: {}

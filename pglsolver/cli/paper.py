@@ -35,7 +35,6 @@ def build_parser() -> argparse.ArgumentParser:
     f.add_argument("--out-dir", required=True)
     f.add_argument("--title", default="")
     f.add_argument("--start", default="")
-    f.add_argument("--note", default="")
     h = sub.add_parser("phase", help="Fig. phase from a study's cube")
     h.add_argument("cube")
     h.add_argument("--theory", nargs="*", default=[])
@@ -44,6 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("page", help="docs/paper.md from the numbers")
     g.add_argument("--numbers-dir", required=True)
     g.add_argument("--out", required=True)
+    g.add_argument("--notes", default="{}", help="JSON: figure label -> text after its table")
     for q in (t, d, s, f, h, g):
         q.add_argument("--log", required=True)
     for q in (t, f, h):
@@ -53,7 +53,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", start: str = "",
-                     note: str = "", dpi: int = 90, config_hash: str | None = None) -> dict:
+                     dpi: int = 90, config_hash: str | None = None) -> dict:
     """``<name>.png`` (the panels), ``<name>_series.png`` and ``<name>.json`` of a sequence's
     run file."""
     import xarray as xr
@@ -68,8 +68,6 @@ def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", star
     sequence_figure(ds, out / f"{name}.png", title=caption, dpi=dpi, meta=meta)
     series_figure(ds, out / f"{name}_series.png", title=title, dpi=dpi, meta=meta)
     numbers = sequence_numbers(ds, name, start)
-    if note:
-        numbers["note"] = note
     write_numbers(numbers, out / f"{name}.json")
     return numbers
 
@@ -115,14 +113,14 @@ def main(argv: Sequence[str] | None = None) -> int:
                      ds.attrs["wall_time"])  # fmt: skip
         elif args.stage == "sequence-figures":
             sequence_figures(args.run, args.name, args.out_dir, title=args.title,
-                             start=args.start, note=args.note, dpi=args.dpi,
+                             start=args.start, dpi=args.dpi,
                              config_hash=args.config_hash)  # fmt: skip
         elif args.stage == "phase":
             phase_figure(args.cube, args.theory, args.out_dir, args.source, dpi=args.dpi)
         else:
             from pglsolver.study.paper_page import write_page
 
-            write_page(args.numbers_dir, args.out)
+            write_page(args.numbers_dir, args.out, json.loads(args.notes))
     return 0
 
 

@@ -304,7 +304,8 @@ def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, An
                      "frac_minor": float(lab.features["frac_minor"]),
                      "series_t": float(t[j]),
                      "series_label": pattern_name(int(ds["series_pattern"].values[j]))})
-    keys = ("model", "omega", "gamma", "b", "delta", "eps", "r0", "w_norm", "K", "Lx", "Nx",
+    keys = ("model", "omega", "gamma", "b", "delta", "eps", "r0", "w_norm", "zeta", "beta",
+            "rho0", "Lx", "Nx",
             "dt", "stepper", "init", "seed", "noise", "radius")  # fmt: skip
     params = {k: _plain(a[k]) for k in keys if k in a}
     return {"figure": name, "start": start, "params": params, "snapshots": rows,
@@ -344,6 +345,7 @@ PAPER_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
     "phase_cube": ((str, type(None)), None),
     "phase_theory": (list, []),
     "sequences": (dict, {}),
+    "notes": (dict, {}),
 }
 #: Keys of one sequence (key: (type, default; ... : required)).
 SEQUENCE_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
@@ -352,7 +354,6 @@ SEQUENCE_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
     "series_every": ((int, float), 20.0),
     "title": (str, ""),
     "start": (str, ""),
-    "note": (str, ""),
 }
 
 
@@ -403,4 +404,9 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
             raise ParameterError(f"{where}.{sub}", exc.value, exc.reason) from None
         seqs[name] = s
     cfg["sequences"] = seqs
+    for name, text in cfg["notes"].items():
+        if name not in FIGURE_ORDER:
+            raise ParameterError(f"paper.notes.{name}", text, "is not a figure of the paper")
+        if not isinstance(text, str):
+            raise ParameterError(f"paper.notes.{name}", text, "must be a string")
     return cfg

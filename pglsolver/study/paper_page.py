@@ -138,7 +138,7 @@ def _interf_speed(n: Mapping) -> tuple[list, str]:
         (f"inset, q = {p['q_inset']:g}", "v ∝ sin(Φ − Φ0)",
          f"amplitude q α = {_f(n['v_amplitude_inset'], '.5f')}"),
     ]
-    for pt in n["points"]:
+    for pt in n.get("points", []):
         rel = abs(pt["v"] - pt["v_theory"]) / max(abs(pt["v_theory"]), 1e-12)
         rows.append((f"(•) q = {pt['q']:g}, Φ = {pt['Phi']:.4f}", "on the line",
                      f"v = {_f(pt['v'], '.5f')} (theory {_f(pt['v_theory'], '.5f')}; "
@@ -236,8 +236,9 @@ paper states against what pglsolver gives, and the erratum where the paper is wr
 
 def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, str] | None = None,
                 missing: str = "not made in this run") -> str:  # fmt: skip
-    """The page for ``numbers`` (label -> that figure's JSON; its ``note``, if any, follows
-    the table); ``notes``: more text per label."""
+    """The page for ``numbers`` (label -> that figure's JSON); ``notes`` (label -> text, the
+    config's ``paper.notes``: what the picture shows, written after looking at it) follow the
+    tables."""
     notes = notes or {}
     lines = [HEADER]
     for name, pictures in FIGURE_ORDER.items():
@@ -251,9 +252,8 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
         lines += [*_table(rows), ""]
         if erratum:
             lines += [f"**Erratum / difference:** {erratum}", ""]
-        extra = notes.get(name) or n.get("note")
-        if extra:
-            lines += [str(extra).strip(), ""]
+        if notes.get(name):
+            lines += [" ".join(str(notes[name]).split()), ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -19,7 +19,12 @@ NUMBERS = load_numbers(ROOT / "docs/paper")
 
 
 def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
-    assert text("docs/paper.md") == render_page(NUMBERS)
+    """The page is the committed numbers and config/paper.yaml's notes, rendered again."""
+    from pglsolver.study.config import load_config
+    from pglsolver.study.paper import paper_settings
+
+    notes = paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"]
+    assert text("docs/paper.md") == render_page(NUMBERS, notes)
 
 
 def test_every_figure_of_the_page_is_committed() -> None:

@@ -173,7 +173,6 @@ if PAPER:
             config_hash=PAPER_HASH,
             title=lambda w: PAPER_SEQ[w.seq]["title"],
             start=lambda w: PAPER_SEQ[w.seq]["start"],
-            note=lambda w: PAPER_SEQ[w.seq]["note"],
         threads: OTHER_THREADS
         resources:
             **OTHER_RESOURCES,
@@ -182,7 +181,7 @@ if PAPER:
         shell:
             "python -m pglsolver.cli.paper sequence-figures {input:q} --name {wildcards.seq}"
             " --out-dir {params.out:q} --title {params.title:q} --start {params.start:q}"
-            " --note {params.note:q} --dpi {params.dpi} --config-hash {params.config_hash}"
+            " --dpi {params.dpi} --config-hash {params.config_hash}"
             " --log {log:q}"
 
     # Fig. phase from the paper_b4 cube when it exists, else from this config's coarse study.
@@ -209,7 +208,7 @@ if PAPER:
             " --source {params.source:q} --out-dir {params.out:q} --dpi {params.dpi}"
             " --log {log:q}"
 
-    # docs/paper.md from the numbers of every figure (pglsolver.study.paper_page).
+    # docs/paper.md from the numbers of every figure and paper.notes (pglsolver.study.paper_page).
     rule paper_page:
         input:
             PAPER_NUMBERS,
@@ -219,6 +218,7 @@ if PAPER:
             f"{LOGS}/paper/page.log",
         params:
             out=lambda w, input: os.path.dirname(input[0]),
+            notes=json.dumps(PAPER["notes"], sort_keys=True),
         threads: OTHER_THREADS
         resources:
             **OTHER_RESOURCES,
@@ -226,7 +226,7 @@ if PAPER:
             "../envs/pglsolver.yaml"
         shell:
             "python -m pglsolver.cli.paper page --numbers-dir {params.out:q} --out {output:q}"
-            " --log {log:q}"
+            " --notes {params.notes:q} --log {log:q}"
 
     # Every figure of the paper and its page.
     rule paper:
