@@ -69,7 +69,7 @@ def int_spec_figure(curves: Sequence[Mapping], out: Path_, *, dpi: int = 90,
     ax.set_title("transverse spectrum of the interface (eq16, corrected sign)", fontsize=10)
     if zoom is not None:  # the unstable band is a few 1e-3 high: an inset near k = 0
         kz, lz = zoom
-        ins = ax.inset_axes([0.55, 0.5, 0.42, 0.4])
+        ins = ax.inset_axes([0.1, 0.3, 0.4, 0.38])
         for c in curves:
             keep = np.asarray(c["k"]) <= kz
             ins.plot(np.asarray(c["k"])[keep], np.asarray(c["lam"])[keep], c.get("style", "-"),

@@ -40,7 +40,7 @@ THEORY_PARAMS: dict[str, Any] = {
                  {"omega": 1.0, "gamma": 2.0, "b": 4.0, "style": "--"}],
     "adj": {"omega": 1.3, "gamma": 2.0, "b": 4.0},
     "interf_speed": {"omega": 1.0, "gamma": 2.5, "b": 4.0, "q_inset": 0.01, "Phi_main": 0.0,
-                     "q_max": 0.05},
+                     "q_max": 0.025},
     "phase_theory": {"b": 4.0, "omega": [0.0, 3.0, 121], "line7_points": 25,
                      "at_omega": [1.0, 2.0]},
     "sup_osc": {"omega": 1.0, "gamma": 1.8, "b": 4.0},
