@@ -91,4 +91,4 @@ paper:
       title: "density model (eq0a/eq0b): K = 1.4, ε = 0.04, ω = 3.5, b = 2, L = 8π, N = 64"
       start: "seeded noise 0.01 (seed 1)"
   # what each picture shows (written after looking at it), printed after its table
-  notes: {}
+  notes: docs/paper/notes.yaml

@@ -43,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     g = sub.add_parser("page", help="docs/paper.md from the numbers")
     g.add_argument("--numbers-dir", required=True)
     g.add_argument("--out", required=True)
-    g.add_argument("--notes", default="{}", help="JSON: figure label -> text after its table")
+    g.add_argument("--notes", default=None, help="YAML file: figure label -> text after its table")
     for q in (t, d, s, f, h, g):
         q.add_argument("--log", required=True)
     for q in (t, f, h):
@@ -118,9 +118,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.stage == "phase":
             phase_figure(args.cube, args.theory, args.out_dir, args.source, dpi=args.dpi)
         else:
+            from pglsolver.study.paper import read_notes
             from pglsolver.study.paper_page import write_page
 
-            write_page(args.numbers_dir, args.out, json.loads(args.notes))
+            write_page(args.numbers_dir, args.out, read_notes(args.notes))
     return 0
 
 

@@ -345,7 +345,7 @@ PAPER_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
     "phase_cube": ((str, type(None)), None),
     "phase_theory": (list, []),
     "sequences": (dict, {}),
-    "notes": (dict, {}),
+    "notes": ((str, type(None)), None),
 }
 #: Keys of one sequence (key: (type, default; ... : required)).
 SEQUENCE_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
@@ -404,9 +404,21 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
             raise ParameterError(f"{where}.{sub}", exc.value, exc.reason) from None
         seqs[name] = s
     cfg["sequences"] = seqs
-    for name, text in cfg["notes"].items():
+    return cfg
+
+
+def read_notes(path: str | os.PathLike | None) -> dict[str, str]:
+    """The notes file of the page (YAML: figure label -> what its picture shows, written after
+    looking at it); {} for None. An unknown label or a non-text note is refused, naming it."""
+    from pglsolver.io import read_yaml_mapping
+    from pglsolver.study.paper_page import FIGURE_ORDER
+
+    if path is None:
+        return {}
+    notes = read_yaml_mapping(path, "paper.notes")
+    for name, text in notes.items():
         if name not in FIGURE_ORDER:
             raise ParameterError(f"paper.notes.{name}", text, "is not a figure of the paper")
         if not isinstance(text, str):
             raise ParameterError(f"paper.notes.{name}", text, "must be a string")
-    return cfg
+    return notes

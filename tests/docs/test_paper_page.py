@@ -21,9 +21,9 @@ NUMBERS = load_numbers(ROOT / "docs/paper")
 def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
     """The page is the committed numbers and config/paper.yaml's notes, rendered again."""
     from pglsolver.study.config import load_config
-    from pglsolver.study.paper import paper_settings
+    from pglsolver.study.paper import paper_settings, read_notes
 
-    notes = paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"]
+    notes = read_notes(paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"])
     assert text("docs/paper.md") == render_page(NUMBERS, notes)
 
 

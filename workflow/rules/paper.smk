@@ -208,17 +208,19 @@ if PAPER:
             " --source {params.source:q} --out-dir {params.out:q} --dpi {params.dpi}"
             " --log {log:q}"
 
-    # docs/paper.md from the numbers of every figure and paper.notes (pglsolver.study.paper_page).
+    # docs/paper.md from the numbers of every figure and the notes file paper.notes (what each
+    # picture shows, written after looking at it; pglsolver.study.paper_page).
     rule paper_page:
         input:
-            PAPER_NUMBERS,
+            numbers=PAPER_NUMBERS,
+            notes=[PAPER["notes"]] if PAPER["notes"] else [],
         output:
             PAPER["page"],
         log:
             f"{LOGS}/paper/page.log",
         params:
-            out=lambda w, input: os.path.dirname(input[0]),
-            notes=json.dumps(PAPER["notes"], sort_keys=True),
+            out=lambda w, input: os.path.dirname(input.numbers[0]),
+            notes=lambda w, input: f"--notes {input.notes[0]}" if input.notes else "",
         threads: OTHER_THREADS
         resources:
             **OTHER_RESOURCES,
@@ -226,7 +228,7 @@ if PAPER:
             "../envs/pglsolver.yaml"
         shell:
             "python -m pglsolver.cli.paper page --numbers-dir {params.out:q} --out {output:q}"
-            " --notes {params.notes:q} --log {log:q}"
+            " {params.notes} --log {log:q}"
 
     # Every figure of the paper and its page.
     rule paper:
