@@ -308,10 +308,33 @@ def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, An
             "rho0", "Lx", "Nx",
             "dt", "stepper", "init", "seed", "noise", "radius")  # fmt: skip
     params = {k: _plain(a[k]) for k in keys if k in a}
+    growth = None
+    pgle = a.get("model") == "pgle" and float(a.get("eps", 0.0)) == 0.0
+    if pgle and a.get("init") == "interface":
+        growth = interface_growth(*(float(a[k]) for k in ("omega", "gamma", "b")))
     return {"figure": name, "start": start, "params": params, "snapshots": rows,
+            "interface_growth": growth,
             "t_reached": float(a["t_reached"]), "wall_time": float(a["wall_time"]),
             "final_label": rows[-1]["label"],
             "labels_seen": sorted({pattern_name(int(c)) for c in ds["series_pattern"].values})}
+
+
+def interface_growth(omega: float, gamma: float, b: float) -> dict[str, float]:
+    """Largest transverse growth rate of the straight interface (corrected eq16) over
+    k = 0..0.5 (refined around the maximum by a parabola), its k and 1/lambda_max."""
+    from pglsolver.theory.interface import interface_fd, transverse_spectrum
+
+    f = interface_fd(omega, gamma, b)
+    k = np.linspace(0.0, 0.5, 26)
+    lam = np.asarray(transverse_spectrum(k, f), float)
+    j = int(np.clip(np.argmax(lam), 1, k.size - 2))
+    kk = np.linspace(k[j - 1], k[j + 1], 9)
+    ll = np.asarray(transverse_spectrum(kk, f), float)
+    c = np.polyfit(kk, ll, 2)
+    k_max = float(-c[1] / (2 * c[0]))
+    lam_max = float(np.polyval(c, k_max))
+    return {"lam_max": lam_max, "k_max": k_max,
+            "efold_time": 1.0 / lam_max if lam_max > 0 else None}
 
 
 def _plain(v: Any) -> Any:

@@ -202,6 +202,12 @@ def _sequence(n: Mapping) -> tuple[list, str]:
         rows.append((f"t = {s['t']:g}", paper,
                      f"{s['label']}; wall length {_f(s['wall_length'], '.0f')}, minority "
                      f"fraction {_f(s['frac_minor'], '.3f')}"))
+    g = n.get("interface_growth")
+    if g:
+        rows.append(("interface instability", "(not stated)",
+                     f"λ_max = {_f(g['lam_max'], '.5f')} at k = {_f(g['k_max'], '.3f')}: "
+                     f"{_f(g['efold_time'], '.0f')} time units per e-fold (so the start's "
+                     "noise amplitude sets when the panels' stages come)"))
     rows.append(("run", "", f"labels seen: {', '.join(n['labels_seen'])}; wall time "
                  f"{_f(n['wall_time'], '.0f')} s"))
     note = ""
