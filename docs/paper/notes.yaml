@@ -1,2 +1,59 @@
-# What each picture of docs/paper.md shows (read by the rule paper_page), written after looking at it.
-{}
+# What each picture of docs/paper.md shows, written after looking at it (read by the rule
+# paper_page and printed after the figure's table; changing it redraws nothing).
+int_num: >-
+  As the caption: A (solid) rises from −√(s−1) to +√(s−1) through x = 0 with one overshoot on
+  each side; B (dashed) is a small odd bump, positive left of the centre and negative right of it.
+int_spec: >-
+  Both curves in one panel as in the paper: the solid one (ω = 1.3) is positive for 0 < k < 0.26
+  (the inset), the dashed one (ω = 1) is below zero for every k > 0. The kinks near k = 0.8 are
+  where the largest eigenvalue changes branch.
+adj: >-
+  A⁺ (solid) is one even peak at the interface with small side lobes, B⁺ (dashed) an even trough
+  of the opposite sign; both vanish by |x| ≈ 15.
+interf_fig: >-
+  The paper's four stages at its four times: (a) a slightly undulating pair of walls, (b)
+  fingers grown from them across the box, (c) a labyrinth, (d) a labyrinth whose wall length
+  changed by 2 % since (c). The start's noise 0.1 is ten times the default: at 226 time units
+  per e-fold that brings the stages ln 10 × 226 ≈ 520 time units earlier, the delay issue 21
+  found with the default noise.
+  The series shows the labels interface → decorated interface → mixed → labyrinth and the
+  wall length growing eightfold between t ≈ 1000 and 2300, then flat.
+supos_a: >-
+  A straight pair of walls at t = 1000, undulating at t = 3000 and a strongly decorated
+  interface of about five periodic undulations per wall at t = 5000, as the paper's (a). The
+  wall length is 1.4 times its start at t = 3000 and 2.4 times at t = 5000, where its growth
+  has nearly stopped: the interface is not yet saturated at t = 3000.
+supos_b: >-
+  **Not reproduced.** Continued from (a)'s final state down to γ = 1.75, the undulations grow
+  into long interleaved fingers that fill the box (the wall length levels off near 1160 by
+  t = 8000); no super-oscillons bind to the interface. From straight interfaces at
+  γ = 1.75, docs/classify.md found long fingers at t = 3000 (`w_norm: none`) and a labyrinth
+  (`w_norm: area`). Under which start, box or normalisation the paper's bound super-oscillons
+  form is not known. The classifier calls these fingers `squares`, a misnomer: no class
+  describes interleaved fingers.
+supos_c: >-
+  The spot of radius 10 shrinks within t ≈ 200 to a stable single super-oscillon of radius
+  about 3.5 (wall length 22 = its circumference), unchanged to t = 2000, as the paper's (c).
+sup_osc: >-
+  (a) Both stable states at γ = 1.8: the paper's (left; A(0) = −0.942) and a second, wider one
+  (right; A(0) = −0.666) the paper does not show. (b) Their m = 0 eigenfunctions, peaked at the
+  spot's wall (r ≈ 6 and 10).
+phase_theory: >-
+  Lines 1–7 alone, numbered where they leave the frame: line 1 lowest, lines 2, 4, 5 nearly on
+  one another, then 3 and 6, line 7 highest; all meet near γ = 1 as ω → 0.
+phase: >-
+  The coarse noise study of config/paper.yaml (6 × 11 points, L = 50, N = 64): none below line 1,
+  stripes between lines 1 and 3, labyrinths between lines 3 and 7, flat states, interfaces and
+  super-oscillons above line 7 — the regions of the paper's caption. Run the paper_b4 study for
+  the figure at the paper's resolution: this figure is then drawn from its cube.
+interf_fig1: >-
+  The spot's wall (t = 200) breaks into fingers that fill most of the box by t = 1300 (the
+  classifier says `squares` there) and a
+  labyrinth by t = 1700, unchanged at t = 1900: the paper's sequence at its times, from a spot of
+  radius 10 and noise 0.01 (the paper does not state them).
+interf_speed: >-
+  The simulated velocities (•) lie on the theory line in both panels, as in the paper; the
+  inset's Φ = ±π point is at the right edge.
+density_squares: >-
+  From noise, a disordered pattern at t = 500 orders into squares by t = 1000 (labelled
+  `squares`) and stays so to t = 1500.

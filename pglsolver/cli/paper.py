@@ -64,7 +64,7 @@ def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", star
     ds = xr.load_dataset(run)
     out = Path(out_dir)
     meta = _meta(config_hash)
-    caption = f"{title}; start: {start}" if start else title
+    caption = f"{title}\nstart: {start}" if start else title
     sequence_figure(ds, out / f"{name}.png", title=caption, dpi=dpi, meta=meta)
     series_figure(ds, out / f"{name}_series.png", title=title, dpi=dpi, meta=meta)
     numbers = sequence_numbers(ds, name, start)

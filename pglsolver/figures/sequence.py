@@ -82,9 +82,9 @@ def series_figure(
     axes[1].set_ylabel("wall length")
     axes[2].plot(t, ds["series_frac_minor"].values, "k-")
     axes[2].set_ylabel("minority fraction")
-    axes[2].set_ylim(0, 0.5)
+    axes[2].set_ylim(0, 0.52)
     axes[2].set_xlabel("t")
-    axes[2].set_xlim(0, float(t.max()))
+    axes[2].set_xlim(float(ds.attrs.get("t_start", 0.0)), float(t.max()))
     if "t_snap" in ds.coords:
         for ax in axes:
             for ts in ds["t_snap"].values:

@@ -88,7 +88,7 @@ def _f(v: float | None, fmt: str = ".4g") -> str:
 
 def _table(rows: list[tuple[str, str, str]]) -> list[str]:
     out = ["| | the paper states | pglsolver gives |", "|---|---|---|"]
-    out += [f"| {a} | {b} | {c} |" for a, b, c in rows]
+    out += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in rows]
     return out
 
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from pglsolver.study.paper_page import FIGURE_ORDER, load_numbers, render_page
-from tests.docs.test_quoted_numbers import ROOT, text
+from tests.docs.test_quoted_numbers import ROOT
 
 NUMBERS = load_numbers(ROOT / "docs/paper")
 
@@ -24,7 +24,7 @@ def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
     from pglsolver.study.paper import paper_settings, read_notes
 
     notes = read_notes(paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"])
-    assert text("docs/paper.md") == render_page(NUMBERS, notes)
+    assert (ROOT / "docs/paper.md").read_text() == render_page(NUMBERS, notes)
 
 
 def test_every_figure_of_the_page_is_committed() -> None:

@@ -130,7 +130,7 @@ def test_series_figure_shows_label_length_fraction_and_marks_snapshots(tmp_path)
     assert [t.get_text() for t in lab.get_yticklabels()] == ["stripes", "labyrinth"]
     np.testing.assert_array_equal(lab.get_lines()[0].get_ydata(), [0, 0, 1, 1])
     np.testing.assert_array_equal(length.get_lines()[0].get_ydata(), [1, 2, 3, 4])
-    assert frac.get_ylim() == (0.0, 0.5)
+    assert frac.get_ylim() == (0.0, 0.52)
     assert frac.get_xlim() == (0.0, 40.0)
     marks = [ln.get_xdata()[0] for ln in frac.get_lines()[1:]]
     assert marks == [10.0, 30.0]
