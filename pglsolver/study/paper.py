@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.errors import ParameterError
+from pglsolver.numerics.models import is_eq1
 
 __all__ = [
     "THEORY_FIGURES",
@@ -292,7 +293,7 @@ def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, An
 
     t = ds["t_series"].values
     a = ds.attrs
-    eq1 = {k: float(a[k]) for k in ("omega", "gamma", "b")} if a.get("model") == "pgle" else {}
+    eq1 = {k: float(a[k]) for k in ("omega", "gamma", "b")} if is_eq1(a.get("model")) else {}
     box = (float(a["Lx"]), float(a["Ly"]))
     rows = []
     for i, ts in enumerate(ds["t_snap"].values):
@@ -309,7 +310,7 @@ def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, An
             "dt", "stepper", "init", "seed", "noise", "radius")  # fmt: skip
     params = {k: _plain(a[k]) for k in keys if k in a}
     growth = None
-    pgle = a.get("model") == "pgle" and float(a.get("eps", 0.0)) == 0.0
+    pgle = is_eq1(a.get("model")) and float(a.get("eps", 0.0)) == 0.0
     if pgle and a.get("init") == "interface":
         growth = interface_growth(*(float(a[k]) for k in ("omega", "gamma", "b")))
     return {"figure": name, "start": start, "params": params, "snapshots": rows,

@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.errors import ParameterError
+from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.runfile import fields
 from pglsolver.numerics.trackers import RunState, Tracker
@@ -86,7 +87,7 @@ class MeasureSeries(Tracker):
         psi = f["psi_re"] + 1j * f["psi_im"]
         box = (spec.domain.Lx, spec.domain.Ly)
         eq1 = {}
-        if spec.model == "pgle":
+        if is_eq1(spec.model):
             p = spec.params
             eq1 = {"omega": p.omega, "gamma": p.gamma, "b": p.b}
         lab = classify(psi, box, **eq1)
