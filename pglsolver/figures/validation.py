@@ -18,6 +18,9 @@ from pglsolver.figures.style import provenance, save
 A_OVER_A_RANGE = 2.5
 #: Resolution of the saved picture (titles readable, file about a few MB for ~100 panels).
 DPI = 70
+#: Size of one member's panel in inches (width, height: the height leaves room for a
+#: three-line title above the tile)
+PANEL_INCHES = (2.3, 3.0)
 #: Short tags of the parts of the set in the titles.
 _PART_TAG = {"held_out": "HELD-OUT", "tuning": "tuning", "ambiguous": "AMBIGUOUS"}
 
@@ -54,7 +57,8 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
         for kind in SYNTHETIC_CLASSES:
             members.extend(list(synthetic_members(1, seed=1, classes=(kind,))))
     nrows = int(np.ceil(len(members) / ncols))
-    fig, axes = plt.subplots(nrows, ncols, figsize=(2.3 * ncols, 3.0 * nrows), squeeze=False)
+    pw, ph = PANEL_INCHES
+    fig, axes = plt.subplots(nrows, ncols, figsize=(pw * ncols, ph * nrows), squeeze=False)
     for ax in axes.ravel():
         ax.axis("off")
     for ax, m in zip(axes.ravel(), members, strict=False):
@@ -65,7 +69,7 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
         ax.set_title(f"{text} · {scale}", fontsize=7, color="black" if ok else "red")
     fig.suptitle("classifier validation set: A = Re(psi e^{-i theta}); red title = prediction"
                  " differs from the eye label", fontsize=10)  # fmt: skip
-    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (3.0 * nrows)), h_pad=1.2)
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.4 / (ph * nrows)), h_pad=1.2)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     save(fig, path, DPI, provenance())
