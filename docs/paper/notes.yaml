@@ -42,10 +42,13 @@ phase_theory: >-
   Lines 1–7 alone, numbered where they leave the frame: line 1 lowest, lines 2, 4, 5 nearly on
   one another, then 3 and 6, line 7 highest; all meet near γ = 1 as ω → 0.
 phase: >-
-  The coarse noise study of config/paper.yaml (6 × 11 points, L = 50, N = 64): none below line 1,
-  stripes between lines 1 and 3, labyrinths between lines 3 and 7, flat states, interfaces and
-  super-oscillons above line 7 — the regions of the paper's caption. Run the paper_b4 study for
-  the figure at the paper's resolution: this figure is then drawn from its cube.
+  The paper_b4 study (b = 4, 31 × 33 points from noise, left, and from two straight interfaces,
+  right; L = 100, N = 128): none below line 1, stripes between line 1 and lines 3–6, labyrinths
+  between lines 3 and 7, super-oscillons, interfaces and then flat states above line 7 from
+  noise; from the interface start straight walls everywhere above line 7, decorating into
+  labyrinths below it — the regions of the paper's caption (docs/paper_b4.md has the counts).
+  Without the paper_b4 cube this figure is drawn from the coarse noise study of
+  config/paper.yaml.
 interf_fig1: >-
   The spot's wall (t = 200) breaks into fingers that fill most of the box by t = 1300 (the
   classifier says `squares` there) and a
