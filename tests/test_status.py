@@ -91,3 +91,17 @@ def test_record_form(status, tmp_path):
         assert type(ds.attrs["status"]) is str
         assert ds.attrs["status"] == status
         assert ds.attrs["failure_reason"] == "boom"
+
+
+def test_explorer_page_spells_no_status():
+    """The explorer's JavaScript draws a cell by its status's mark, given by the page's data
+    (pglsolver.figures.explorer.STATUS_MARKS), not by comparing status names: the template
+    quotes none, and every mark it is given is one it draws."""
+    from pglsolver.figures.explorer import STATUS_MARKS
+
+    page = (PACKAGE / "figures" / "explorer.html").read_text()
+    quoted = re.compile(r"""["']({})["']""".format("|".join(sorted(NAMES))))
+    assert quoted.findall(page) == []
+    assert set(STATUS_MARKS) <= NAMES
+    for mark in STATUS_MARKS.values():
+        assert f'mark === "{mark}"' in page

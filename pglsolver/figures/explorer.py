@@ -63,6 +63,17 @@ THUMB = 64
 _LINE_SAMPLES = 121
 #: SVG dash pattern of theory line k (the figures' LINE_STYLES, in pixels).
 _DASHES = {1: "", 2: "6 3", 3: "6 2 1 2", 4: "1.5 2", 5: "5 1 1 1", 6: "3 1 1 1 1 1", 7: "8 2"}
+#: How the page marks a cell of each status (the JavaScript reads these, never status names):
+#: "hatch" and "dots" overlays, a "cross", "na" the plain NOT_APPLICABLE_COLOR fill; a status
+#: without a mark is drawn in its class colour. "fade": low confidence may fade the cell.
+STATUS_MARKS: dict[str, str] = {
+    Status.PROVISIONAL: "hatch",
+    Status.NOT_CONVERGED: "dots",
+    Status.FAILED: "cross",
+    Status.NOT_APPLICABLE: "na",
+}
+_FADED = tuple(s.value for s in Status if STATUS_MARKS.get(s) not in ("cross", "na"))
+_MARK_WORDS = {"hatch": "hatched", "dots": "dotted", "cross": "\u00d7"}
 _PLANE_LABELS = {"omega": "detuning ω", "gamma": "forcing amplitude γ",
                  ONSET_AXIS: "ε = γ/γ_c − 1", "K": "K = ζρ0/β"}  # fmt: skip
 
@@ -302,10 +313,21 @@ def explorer_data(
         "points_form": points,
         "classes": [{"name": n, "color": _css(PATTERN_COLORS[n])} for n in PATTERN_FLAGS],
         "statuses": list(STATUS_FLAGS),
+        "marks": {str(k): v for k, v in STATUS_MARKS.items()},
+        "faded": list(_FADED),
+        "mark_legend": _mark_legend(),
         "low_confidence": LOW_CONFIDENCE, "fade": FADE,
-        "na_color": _css(NOT_APPLICABLE_COLOR), "na_label": NOT_APPLICABLE_LABEL,
+        "na_color": _css(NOT_APPLICABLE_COLOR),
         "panels": out_panels,
     }  # fmt: skip
+
+
+def _mark_legend() -> str:
+    """The page's key to its status marks, e.g. "hatched: provisional; ...; plain light grey:
+    no start state (s ≤ 1)"."""
+    words = [f"{_MARK_WORDS[m]}: {str(s).replace('_', ' ')}"
+             for s, m in STATUS_MARKS.items() if m in _MARK_WORDS]  # fmt: skip
+    return "; ".join([*words, f"plain light grey: {NOT_APPLICABLE_LABEL}"])
 
 
 def _plain(v: Any) -> Any:
