@@ -148,10 +148,14 @@ def label_path(path: str | os.PathLike) -> Path:
     )
 
 
-def label_dataset(label: Label, attrs: dict[str, Any]) -> xr.Dataset:
+def label_dataset(
+    label: Label, attrs: dict[str, Any], settings: ClassifierSettings | None = None
+) -> xr.Dataset:
     """The CF label Dataset: int8 flag ``pattern``, ``confidence``, ``converged``, features.
 
-    ``attrs`` are the run file's global attributes (parameters), copied into the label file.
+    ``attrs`` are the run file's global attributes (parameters), copied into the label file;
+    ``settings`` (default ``ClassifierSettings()``), the ones the label was decided with, are
+    recorded whole as ``classifier_settings`` (JSON) beside ``classifier_version``.
     """
     data: dict[str, tuple] = {
         "pattern": ((), np.int8(pattern_code(label.pattern)), flag_attrs()),
@@ -177,6 +181,7 @@ def label_dataset(label: Label, attrs: dict[str, Any]) -> xr.Dataset:
                 "history": history_line("pgl classify"),
                 "label_reason": label.reason,
                 "classifier_version": CLASSIFIER_VERSION,
+                "classifier_settings": (settings or ClassifierSettings()).as_json(),
                 "label_patterns": " ".join(PATTERNS),
                 **{f"run_{k}" if k in ("source",) else k: v for k, v in run_attrs.items()},
             }
@@ -204,5 +209,6 @@ def classify_file(
         omega, gamma, b = point
         label = classify(psi, box, omega=omega, gamma=gamma, b=b, settings=settings)
     label.features["converged"] = float(converged(attrs))
-    write_atomic(label_dataset(label, attrs), out if out is not None else label_path(path))
+    out = out if out is not None else label_path(path)
+    write_atomic(label_dataset(label, attrs, settings), out)
     return label

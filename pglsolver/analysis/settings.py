@@ -12,6 +12,7 @@ which the workflow reads while it builds its DAG.
 from __future__ import annotations
 
 import dataclasses
+import json
 from dataclasses import dataclass
 from typing import Any
 
@@ -139,3 +140,8 @@ class ClassifierSettings:
             if value <= 0:
                 raise ValueError(f"ClassifierSettings: {name}={value!r} must be > 0")
             object.__setattr__(self, name, value)
+
+    def as_json(self) -> str:
+        """Every setting, defaults included, as sorted JSON: the ``classifier_settings``
+        attribute of a label file, so a label says what it was decided with."""
+        return json.dumps(dataclasses.asdict(self), sort_keys=True)

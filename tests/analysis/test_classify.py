@@ -240,3 +240,27 @@ def test_features_take_the_settings_whole():
     assert base == extract_features(psi, (L, L), settings=ClassifierSettings())
     quiet = extract_features(psi, (L, L), settings=ClassifierSettings(quiet_level=0.9))
     assert quiet["quiet_fraction"] > base["quiet_fraction"]
+
+
+def test_label_file_records_the_settings_it_was_decided_with(tmp_path):
+    """A study's classify job (pglsolver.study.jobs.classify_point, the config's classifier
+    overrides) writes every setting, defaults and overrides alike, into the label file.
+    Thresholds above the stripes' coherence (1.0) and their 7.2 wavelengths turn the label
+    into mixed, and the file says which thresholds did it."""
+    import dataclasses
+    import json
+
+    from pglsolver.study.jobs import classify_point
+
+    psi, _ = synthetic("stripes", Transform(length=80.0), seed=2)
+    attrs = {"omega": 1.2, "gamma": 1.4, "b": 4.0, "status": "ok"}
+    run = _plain_file(tmp_path / "run.nc", psi, 80.0, attrs)
+    defaults = dataclasses.asdict(ClassifierSettings())
+    labels = {}
+    above = {"min_periods": 10.0, "coherence_min": 1.5, "roll_coherence_min": 1.5}
+    for name, overrides in (("a", {}), ("b", above)):
+        labels[name] = classify_point(run, tmp_path / f"{name}.nc", overrides)
+        with xr.open_dataset(tmp_path / f"{name}.nc") as ds:
+            assert json.loads(ds.attrs["classifier_settings"]) == {**defaults, **overrides}
+    assert labels["a"] == "stripes"
+    assert labels["b"] == "mixed"
