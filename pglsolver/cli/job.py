@@ -1,19 +1,20 @@
 """Job entry point of the workflow's rules: ``python -m pglsolver.cli.job STAGE ... --log LOG``.
 
-The rules that run once per point or batch (solve, classify, drift) and the small plot rules
-call :mod:`pglsolver.study.jobs` through this module in ``shell:`` rather than a ``script:``
-adapter: it spares each job the import of Snakemake itself (about 0.2 s). The figure jobs
-(:func:`plot_study`, ...) live here, above :mod:`pglsolver.figures` in the layers; the
-``script:`` adapters (workflow/scripts) and ``pgl plot`` use them and :func:`log_to` too.
+Every rule of the workflow runs one stage of :data:`STAGES` in ``shell:`` (one adapter style;
+no ``script:``, which would cost each of the many per-batch jobs the import of Snakemake, about
+0.2 s). A stage calls :mod:`pglsolver.study.jobs` or a figure job; the figure jobs
+(:func:`plot_study`, ...) live here, above :mod:`pglsolver.figures` in the layers, and
+``pgl plot`` uses them too.
 """
 
 from __future__ import annotations
 
 import sys
 
-if __name__ == "__main__":
-    # Only in a job's own process (never when imported): its arrays are small and in memory,
-    # yet xarray's duck-array probe on the first DataArray imports dask when it is installed,
+if __name__ == "__main__" and sys.argv[1:2] not in (["merge"], ["plot-study"]):
+    # Only in a job's own process (never when imported), and not in the once-per-study merge
+    # and plot jobs, which stream the cube's fields with dask. A per-point job's arrays are small
+    # and in memory, yet xarray's duck-array probe on the first DataArray imports dask if it can,
     # about 0.5 s per job. ``None`` in sys.modules makes ``import dask`` raise ImportError, so
     # xarray treats dask as not installed. This must run before xarray is first imported,
     # hence before the imports below (the package root and pglsolver.cli import no xarray).
@@ -157,6 +158,32 @@ def write_explorer_file(
                    theory=_theory_lines(theory))  # fmt: skip
 
 
+def study_figures(
+    cube: str | os.PathLike,
+    theory: Sequence[str | os.PathLike],
+    *,
+    png: str | os.PathLike,
+    svg: str | os.PathLike,
+    gallery: str | os.PathLike,
+    boundaries_csv: str | os.PathLike,
+    boundaries_md: str | os.PathLike,
+    explorer: str | os.PathLike,
+    dpi: int = 150,
+) -> None:
+    """Everything rule phase_diagram makes from a cube: :func:`plot_study`'s phase diagram
+    and gallery, the boundary table (:func:`pglsolver.study.boundaries.write_boundary_files`)
+    and the explorer page (:func:`write_explorer_file`)."""
+    from pglsolver.study.boundaries import write_boundary_files
+
+    plot_study(cube, theory, png, svg, gallery, dpi=dpi)
+    write_boundary_files(cube, theory, boundaries_csv, boundaries_md)
+    write_explorer_file(cube, explorer, theory)
+
+
+#: The outputs of :func:`study_figures` (options of the plot-study stage, ``_`` as ``-``).
+_STUDY_FIGURES = ("png", "svg", "gallery", "boundaries_csv", "boundaries_md", "explorer")
+
+
 @dataclass(frozen=True)
 class Stage:
     """A job stage: its help, its arguments (besides ``--log``: ``(names, keywords)`` of
@@ -204,6 +231,26 @@ STAGES: dict[str, Stage] = {
     ),
     "plot-drift": Stage(
         "drift.png of a cube", _PLOT, lambda a: plot_drift_file(a.cube, a.out, dpi=a.dpi)
+    ),
+    "merge": Stage(
+        "merge a study's point files into cube.nc and points.nc (the study config on stdin)",
+        ((("--cube",), {"required": True}), (("--points",), {"required": True})),
+        lambda a: jobs.merge_study(json.loads(sys.stdin.read()), a.cube, points_out=a.points),
+    ),
+    "theory": Stage(
+        "phase-diagram lines 1-7 at one b",
+        ((("--b",), {"type": float, "required": True}), (("--out",), {"required": True}),
+         (("--omega",), {"type": float, "nargs": "+", "required": True}),
+         (("--line7-points",), {"type": int, "default": 9})),
+        lambda a: jobs.theory_file(a.omega, a.b, a.out, a.line7_points),
+    ),
+    "plot-study": Stage(
+        "phase diagram, gallery, boundary table and explorer page of a cube",
+        ((("cube",), {}), (("--theory",), {"nargs": "*", "default": []}),
+         *((("--" + k.replace("_", "-"),), {"required": True}) for k in _STUDY_FIGURES),
+         (("--dpi",), {"type": int, "default": 150})),
+        lambda a: study_figures(a.cube, a.theory, **{k: getattr(a, k) for k in _STUDY_FIGURES},
+                                dpi=a.dpi),
     ),
 }  # fmt: skip
 

@@ -73,8 +73,8 @@ def job_counts(output: str) -> dict[str, int]:
 
 
 def stage_jobs(counts: dict[str, int], stage: str) -> int:
-    """Jobs of a stage in :func:`job_counts`: its batch rules ``<stage>_batch_<i>`` (solve,
-    classify) or its one rule (drift, merge, ...)."""
+    """Jobs of a stage in :func:`job_counts`: its one rule ``<stage>`` (solve and classify at
+    batch size 1, drift, merge, ...) or its batch rules ``<stage>_batch_<i>``."""
     return sum(n for r, n in counts.items() if r == stage or r.startswith(f"{stage}_batch_"))
 
 

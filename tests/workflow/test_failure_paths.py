@@ -189,9 +189,8 @@ def test_sigkill_at_random_moments_then_one_restart(tmp_path):
     _kill_when(_start(tmp_path, cfg, "--rerun-incomplete"), in_merge, 120)
     # 3. a forced rerun of every solve killed at a random moment
     run_snakemake(tmp_path, cfg, "--unlock")
-    solves = [f"solve_batch_{i}" for i in range(6)]
     t_kill = time.monotonic() + rng.uniform(1.0, 6.0)
-    _kill_when(_start(tmp_path, cfg, "--forcerun", *solves), lambda: time.monotonic() > t_kill,
+    _kill_when(_start(tmp_path, cfg, "--forcerun", "solve"), lambda: time.monotonic() > t_kill,
                60)  # fmt: skip
     # solved points finished and recorded (their label is as new as their state) must not be
     # rewritten (failure records are: `pgl retry` retries failed points)

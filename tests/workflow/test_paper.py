@@ -9,7 +9,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.study.paper_page import FIGURE_ORDER, render_page
-from tests.workflow.conftest import TINY, job_counts, run_snakemake, write_config
+from tests.workflow.conftest import TINY, job_counts, run_snakemake, stage_jobs, write_config
 
 SEQ = {"run": {"model": "pgle", "omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 30.0, "N": 32,
                "dt": 0.1, "stepper": "split", "init": "interface", "seed": 1, "noise": 0.05},
@@ -26,7 +26,7 @@ def test_a_sequence_runs_once_and_gives_its_panels_series_and_numbers(tmp_path):
     counts = job_counts(proc.stdout)
     assert counts.get("paper_sequence") == 1
     assert counts.get("paper_sequence_figures") == 1
-    assert not any(r.startswith("solve_batch") for r in counts)  # no study point was needed
+    assert stage_jobs(counts, "solve") == 0  # no study point was needed
     ds = xr.load_dataset(tmp_path / "results/tiny/sequences/interf_fig.nc")
     np.testing.assert_allclose(ds["t_snap"].values, [2.0, 5.0])
     assert ds.sizes["t_series"] == 5

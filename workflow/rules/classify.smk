@@ -1,24 +1,29 @@
 # Classify the solved points (pglsolver.study.jobs.classify_batch, pglsolver.analysis.classify),
-# one job per batch of common.smk, like the solves; a failure record gets the not_run label.
+# like the solves: rule `classify` per point at batch size 1, else `classify_batch_<i>`; a
+# failure record gets the not_run label.
 # Changing classifier settings or pglsolver.analysis.settings.CLASSIFIER_VERSION (a param: a
 # classifier change reruns classify) reruns only this, the merge and the plots. The settings
 # module is light: building the DAG does not import the classifier (scipy).
 from pglsolver.analysis.settings import CLASSIFIER_VERSION
 
 
-for _i, _batch in enumerate(BATCHES):
+_CLASSIFY = dict(
+    settings=json.dumps(config["classifier"], sort_keys=True),
+    shell="python -m pglsolver.cli.job classify-batch --settings {params.settings:q}"
+    " --log {log:q} --states {input:q} --out {output:q}",
+)
 
-    rule:
-        name:
-            f"classify_batch_{_i}"
+if BATCH_SIZE == 1:
+
+    rule classify:
         input:
-            batch_files(_batch, STATE_FILE),
+            f"{RUN}/{STATE_FILE}",
         output:
-            batch_files(_batch, LABEL_FILE),
+            f"{RUN}/{LABEL_FILE}",
         log:
-            f"{LOGS}/classify/batch_{_i}.log",
+            f"{LOGS}/classify/{POINT}.log",
         params:
-            settings=json.dumps(config["classifier"], sort_keys=True),
+            settings=_CLASSIFY["settings"],
             classifier_version=CLASSIFIER_VERSION,
         threads: OTHER_THREADS
         resources:
@@ -28,8 +33,32 @@ for _i, _batch in enumerate(BATCHES):
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -m pglsolver.cli.job classify-batch --settings {params.settings:q}"
-            " --log {log:q} --states {input:q} --out {output:q}"
+            _CLASSIFY["shell"]
+
+else:
+    for _i, _batch in enumerate(BATCHES):
+
+        rule:
+            name:
+                f"classify_batch_{_i}"
+            input:
+                batch_files(_batch, STATE_FILE),
+            output:
+                batch_files(_batch, LABEL_FILE),
+            log:
+                f"{LOGS}/classify/batch_{_i}.log",
+            params:
+                settings=_CLASSIFY["settings"],
+                classifier_version=CLASSIFIER_VERSION,
+            threads: OTHER_THREADS
+            resources:
+                **OTHER_RESOURCES,
+            group:
+                GROUP
+            conda:
+                "../envs/pglsolver.yaml"
+            shell:
+                _CLASSIFY["shell"]
 
 
 # Interface velocity of one run (pglsolver.study.jobs.drift_point -> pglsolver.analysis.drift),

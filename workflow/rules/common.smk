@@ -60,6 +60,9 @@ for _f in workflow.config_settings.configfiles:  # as pgl reads them: a key give
 config.clear()
 config.update(load_config(_raw))
 
+# The validated config as JSON, for the merge job (stdin): the same mapping in the same order.
+STUDY_CONFIG_JSON = json.dumps(config)
+
 # Every path of the study (runs/, cube.nc, points.nc, theory/, logs/, the figures) comes from
 # its layout (pglsolver.study.layout), as in the CLI and the jobs.
 LAYOUT = StudyLayout.of(config)
@@ -151,6 +154,19 @@ def point_files(name):
 def batch_files(batch, name):
     """The file `name` of every point of a batch."""
     return [f"{RUN_DIRS[i]}/{name}" for i in batch]
+
+
+_POINT_INDEX = {d: i for i, d in enumerate(RUN_DIRS)}
+
+
+def point_index(wildcards):
+    """The grid index of the point whose run directory the wildcards name (rules solve and
+    classify at batch size 1)."""
+    run = RUN.format(**dict(wildcards.items()))
+    try:
+        return _POINT_INDEX[run]
+    except KeyError:
+        raise WorkflowError(f"{run} is not a point of the study {STUDY}") from None
 
 
 def previous_state(i):

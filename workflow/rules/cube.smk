@@ -1,7 +1,9 @@
 # Merge every point's state and label file (and drift file) into the result cube
 # (pglsolver.study.cube.merge): dims omega, gamma, b, q, Phi, init, seed (and sweep in a hysteresis
 # study); failed points stay in it, marked failed. points.nc: the same data indexed by point
-# (dim `point`, the axes as coordinates), the form for irregular (refined) grids.
+# (dim `point`, the axes as coordinates), the form for irregular (refined) grids. The job gets
+# the study's config on stdin (STUDY_CONFIG_JSON, common.smk): not a param, so only what params:
+# names (the cube settings) and the points' files make the merge run again.
 rule merge:
     input:
         states=point_files(STATE_FILE),
@@ -21,5 +23,6 @@ rule merge:
         **OTHER_RESOURCES,
     conda:
         "../envs/pglsolver.yaml"
-    script:
-        "../scripts/merge.py"
+    shell:
+        "python -m pglsolver.cli.job merge --cube {output.cube:q} --points {output.points:q}"
+        " --log {log:q} <<'PGL_CONFIG'\n{STUDY_CONFIG_JSON}\nPGL_CONFIG"

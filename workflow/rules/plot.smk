@@ -10,8 +10,8 @@ rule phase_diagram:
         cube=CUBE,
         theory=THEORY_FILES,
     output:
-        png=report(FIGURES[0], caption="../report/phase_diagram.rst", category="Phase diagram"),
-        svg=FIGURES[1],
+        phase_png=report(FIGURES[0], caption="../report/phase_diagram.rst", category="Phase diagram"),
+        phase_svg=FIGURES[1],
         gallery=report(FIGURES[2], caption="../report/gallery.rst", category="Gallery"),
         boundaries_csv=str(LAYOUT.boundaries_csv),
         boundaries_md=str(LAYOUT.boundaries_md),
@@ -25,5 +25,8 @@ rule phase_diagram:
         **OTHER_RESOURCES,
     conda:
         "../envs/pglsolver.yaml"
-    script:
-        "../scripts/plot.py"
+    shell:
+        "python -m pglsolver.cli.job plot-study {input.cube:q} --theory {input.theory:q}"
+        " --png {output.phase_png:q} --svg {output.phase_svg:q} --gallery {output.gallery:q}"
+        " --boundaries-csv {output.boundaries_csv:q} --boundaries-md {output.boundaries_md:q}"
+        " --explorer {output.explorer:q} --dpi {params.dpi} --log {log:q}"

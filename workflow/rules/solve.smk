@@ -1,6 +1,7 @@
-# Solve the grid points with pglsolver.study.jobs.solve_batch: one job per batch of points
-# (common.smk: resources.batch_size points in grid order, one process, imports and FFT wisdom
-# reused; a batch of 1 is one job per point), the same rule whatever the batch size. A blow-up
+# Solve the grid points with pglsolver.study.jobs.solve_batch. At batch size 1 (the default, and
+# every hysteresis study) one rule `solve` makes runs/<point>/state.nc, one job per point; with
+# resources.batch_size > 1 (common.smk: that many points in grid order per job, one process,
+# imports and FFT wisdom reused) one rule per batch, `solve_batch_<i>`, the same job. A blow-up
 # or bad parameters leave a failure record (status="failed" and the reason) as the point's
 # state.nc, so it is marked failed in the cube and the other points go on. The batch's run
 # parameters are its params (a change reruns that batch) and reach the job on stdin (no limit
@@ -11,28 +12,56 @@
 # linked back, not solved (pglsolver.study.resume). In a hysteresis study the input is the
 # previous point's state.nc, the run's init (chained jobs). (shell: rather than script: spares
 # each of these many small jobs the import of Snakemake.)
-for _i, _batch in enumerate(BATCHES):
-    _states = batch_files(_batch, STATE_FILE)
+_SOLVE = dict(
+    threads=config["resources"]["solve"]["threads"],
+    shell="python -m pglsolver.cli.job solve-batch --log {log:q} --out {output:q}"
+    " <<'PGL_PARAMS'\n{params.runs}\nPGL_PARAMS",
+)
 
-    rule:
-        name:
-            f"solve_batch_{_i}"
+if BATCH_SIZE == 1:
+
+    rule solve:
         input:
-            [p for p in map(previous_state, _batch) if p is not None and p not in _states],
+            lambda w: [p] if (p := previous_state(point_index(w))) is not None else [],
         output:
-            _states,
+            f"{RUN}/{STATE_FILE}",
         log:
-            f"{LOGS}/solve/batch_{_i}.log",
+            f"{LOGS}/solve/{POINT}.log",
         params:
-            runs=batch_runs(_batch),
+            runs=lambda w: batch_runs([point_index(w)]),
             numerics_version=pglsolver.NUMERICS_VERSION,
-        threads: config["resources"]["solve"]["threads"]
+        threads: _SOLVE["threads"]
         resources:
-            **solve_resources(len(_batch)),
+            **solve_resources(1),
         group:
             GROUP
         conda:
             "../envs/pglsolver.yaml"
         shell:
-            "python -m pglsolver.cli.job solve-batch --log {log:q} --out {output:q}"
-            " <<'PGL_PARAMS'\n{params.runs}\nPGL_PARAMS"
+            _SOLVE["shell"]
+
+else:
+    for _i, _batch in enumerate(BATCHES):
+        _states = batch_files(_batch, STATE_FILE)
+
+        rule:
+            name:
+                f"solve_batch_{_i}"
+            input:
+                [p for p in map(previous_state, _batch) if p is not None and p not in _states],
+            output:
+                _states,
+            log:
+                f"{LOGS}/solve/batch_{_i}.log",
+            params:
+                runs=batch_runs(_batch),
+                numerics_version=pglsolver.NUMERICS_VERSION,
+            threads: _SOLVE["threads"]
+            resources:
+                **solve_resources(len(_batch)),
+            group:
+                GROUP
+            conda:
+                "../envs/pglsolver.yaml"
+            shell:
+                _SOLVE["shell"]

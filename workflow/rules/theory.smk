@@ -19,5 +19,6 @@ rule theory:
         **OTHER_RESOURCES,
     conda:
         "../envs/pglsolver.yaml"
-    script:
-        "../scripts/theory.py"
+    shell:
+        "python -m pglsolver.cli.job theory --b {wildcards.b} --omega {params.omega}"
+        " --line7-points {params.line7_points} --out {output:q} --log {log:q}"
