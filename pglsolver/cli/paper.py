@@ -1,7 +1,7 @@
 """Job entry point of the paper workflow (workflow/rules/paper.smk):
 ``python -m pglsolver.cli.paper STAGE ... --log LOG``.
 
-Stages: ``theory NAME`` (a theory figure, :func:`pglsolver.study.paper.theory_figure`),
+Stages: ``theory NAME`` (a theory figure, :func:`pglsolver.figures.paper_theory.theory_figure`),
 ``drift`` (Fig. interf_speed's simulated points, :func:`pglsolver.study.paper.drift_points`),
 ``sequence`` (a run with snapshot times, its spec as JSON on stdin:
 :func:`pglsolver.study.sequence.run_sequence`), ``sequence-figures`` (its panels, series and
@@ -58,12 +58,13 @@ def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", star
     run file."""
     import xarray as xr
 
+    from pglsolver.figures.paper_theory import figure_meta
     from pglsolver.figures.sequence import sequence_figure, series_figure
-    from pglsolver.study.paper import _meta, sequence_numbers, write_numbers
+    from pglsolver.study.paper import sequence_numbers, write_numbers
 
     ds = xr.load_dataset(run)
     out = Path(out_dir)
-    meta = _meta(config_hash)
+    meta = figure_meta(config_hash)
     caption = f"{title}\nstart: {start}" if start else title
     sequence_figure(ds, out / f"{name}.png", title=caption, dpi=dpi, meta=meta)
     series_figure(ds, out / f"{name}_series.png", title=title, dpi=dpi, meta=meta)
@@ -95,7 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     with log_to(args.log) as log:
         if args.stage == "theory":
-            from pglsolver.study.paper import theory_figure
+            from pglsolver.figures.paper_theory import theory_figure
 
             theory_figure(args.name, args.out_dir, dpi=args.dpi, config_hash=args.config_hash,
                           drift=args.drift)  # fmt: skip

@@ -1,9 +1,15 @@
-"""Figures of a study: phase diagram with the theory lines, gallery, hysteresis, drift.
+"""Figures of a study: phase diagram with the theory lines, gallery, hysteresis, drift, the
+explorer page, and the paper's figures.
 
-Modules: ``style`` (colours, line styles, panels, status marks, the study's shape),
+Modules: ``style`` (colours, line styles, panels, status marks, the study's shape, stamps),
 ``diagram`` (grid cells or the Voronoi cells of refined points), ``sweep`` (1-D sweeps and drift
 studies: line plots with a class band), ``gallery``, ``hysteresis``, ``drift`` (drift cube,
-velocities, eq2_1 fits), ``interface`` (``pgl theory interface --plot``). docs/figures.md.
+velocities, eq2_1 fits), ``interface`` (``pgl theory interface --plot``), ``superoscillon``
+(profiles and branch), ``runview`` (``pgl show``), ``explorer`` (+ explorer.html: every cell's
+field, label and run line) and ``headless`` (its Chromium screenshots), ``validation`` (the
+classifier's gallery), ``paper`` (the paper's panels), ``paper_theory`` (its theory figures
+computed and drawn, with their numbers), ``sequence`` (a run's snapshots and series).
+docs/figures.md.
 """
 
 from pglsolver.figures.diagram import phase_diagram

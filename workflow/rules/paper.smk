@@ -47,7 +47,7 @@ if PAPER:
         fig="|".join(PAPER_THEORY),
         seq="|".join(PAPER_SEQ) or "no-sequence",
 
-    # A theory figure of the paper and its numbers (pglsolver.study.paper.theory_figure).
+    # A theory figure of the paper and its numbers (pglsolver.figures.paper_theory.theory_figure).
     rule paper_theory:
         output:
             png=f"{PAPER_OUT}/{{fig}}.png",
