@@ -148,3 +148,34 @@ def test_large_spot_fit_recovers_known_coefficients():
     np.testing.assert_allclose(large_spot_fit(br), [1.9, 0.02, 0.8], rtol=1e-3, atol=1e-6)
     with pytest.raises(TheoryError, match="rmin=80"):
         large_spot_fit(br, rmin=80.0)
+
+
+@pytest.fixture(scope="module")
+def branch_12():
+    """The branch at Fig. supos's omega = 1.2, b = 4, continued from (c)'s gamma = 2.2."""
+    return superoscillon_branch(1.2, 4.0, 2.2)
+
+
+def test_no_stable_superoscillon_at_supos_b(branch_12):
+    """Fig. supos (b) shows super-oscillons bound to an interface at omega = 1.2, gamma = 1.75.
+    In local eq1 (no eq. w term) an isolated axisymmetric super-oscillon there is stable
+    (leading eigenvalues of m = 0..3 all < 0) only between the branch's lower end, where the
+    spot's radius grows without bound as gamma -> 2.048, and its saddle-node at 2.3447: at
+    gamma = 1.75 (and at (a)'s 1.85) the only localised state is the small one, unstable
+    (lambda0 = +0.237 at 1.75). A super-oscillon at gamma = 1.75 cannot exist alone; the
+    paper's would have to be held by the interface or by eq. w (docs/paper.md, supos (b))."""
+    for gamma in (1.75, 1.85):
+        states = states_at(branch_12, gamma)
+        assert len(states) == 1
+        lam = leading_eigenvalues(states[0])
+        assert max(lam.real) > 0.2
+    assert leading_eigenvalues(states_at(branch_12, 1.75)[0])[0].real == pytest.approx(0.2373,
+                                                                                     abs=2e-3)
+    assert branch_12.gamma.min() == pytest.approx(1.6488, abs=2e-3)  # the small state's end
+    assert max(branch_12.fold_gamma) == pytest.approx(2.3447, abs=2e-3)
+
+    def any_stable(gamma):
+        return any(max(leading_eigenvalues(s).real) < 0 for s in states_at(branch_12, gamma))
+
+    assert [any_stable(g) for g in (1.75, 2.0, 2.06, 2.34, 2.35)] == [False, False, True, True,
+                                                                      False]  # fmt: skip
