@@ -24,13 +24,23 @@ supos_a: >-
   wall length is 1.4 times its start at t = 3000 and 2.4 times at t = 5000, where its growth
   has nearly stopped: the interface is not yet saturated at t = 3000.
 supos_b: >-
-  **Not reproduced.** Continued from (a)'s final state down to γ = 1.75, the undulations grow
-  into long interleaved fingers that fill the box (the wall length levels off near 1160 by
-  t = 8000); no super-oscillons bind to the interface. From straight interfaces at
-  γ = 1.75, docs/classify.md found long fingers at t = 3000 (`w_norm: none`) and a labyrinth
-  (`w_norm: area`). Under which start, box or normalisation the paper's bound super-oscillons
-  form is not known. The classifier calls these fingers `squares`, a misnomer: no class
-  describes interleaved fingers.
+  **Not reproduced, and the local theory says why.** Continued from (a)'s final state down to
+  γ = 1.75, the undulations grow into long interleaved fingers that fill the box (the wall
+  length levels off near 1160 by t = 8000); no super-oscillons bind to the interface. From
+  straight interfaces at γ = 1.75, docs/classify.md found long fingers at t = 3000
+  (`w_norm: none`) and a labyrinth (`w_norm: area`). The paper's γ = 1.75 lies below line 7
+  (γ = 2.047 at ω = 1.2), where a wall's line tension is negative: continued in γ, the
+  isolated super-oscillon of local eq1 at ω = 1.2 is stable only for 2.05 ≤ γ ≤ 2.345, its
+  radius growing without bound as γ falls to line 7, and at γ = 1.75 the only localised state
+  is unstable (λ0 = +0.237; test_no_stable_superoscillon_at_supos_b). The service's runs agree:
+  a spot of radius 10 with eq. w (`w_norm: none`, L = 100, t = 2000) grows into a four-armed
+  finger domain at γ = 1.75 and into a large round domain at γ = 1.85 instead of shrinking to a
+  super-oscillon (`pgl run --omega 1.2 --gamma 1.75 --b 4 --eps 0.002 --r0 40 --w-norm none
+  --L 100 --N 128 --dt 0.1 --t-end 2000 --stepper split --init spot --radius 10 --seed 1
+  --noise 0.01 -o spot.nc`). Bound super-oscillons at γ = 1.75 would have to be held by the
+  interface itself or by a stronger eq. w than either reading gives; no start tried here made
+  them. The classifier calls these fingers `squares`, a misnomer: no class describes
+  interleaved fingers.
 supos_c: >-
   The spot of radius 10 shrinks within t ≈ 200 to a stable single super-oscillon of radius
   about 3.5 (wall length 22 = its circumference), unchanged to t = 2000, as the paper's (c).

@@ -160,7 +160,8 @@ def test_no_stable_superoscillon_at_supos_b(branch_12):
     """Fig. supos (b) shows super-oscillons bound to an interface at omega = 1.2, gamma = 1.75.
     In local eq1 (no eq. w term) an isolated axisymmetric super-oscillon there is stable
     (leading eigenvalues of m = 0..3 all < 0) only between the branch's lower end, where the
-    spot's radius grows without bound as gamma -> 2.048, and its saddle-node at 2.3447: at
+    spot's radius grows without bound as gamma -> 2.048 = line 7 (2.0473: below it a wall's
+    line tension is negative, and a spot grows), and its saddle-node at 2.3447: at
     gamma = 1.75 (and at (a)'s 1.85) the only localised state is the small one, unstable
     (lambda0 = +0.237 at 1.75). A super-oscillon at gamma = 1.75 cannot exist alone; the
     paper's would have to be held by the interface or by eq. w (docs/paper.md, supos (b))."""
@@ -172,6 +173,7 @@ def test_no_stable_superoscillon_at_supos_b(branch_12):
     assert leading_eigenvalues(states_at(branch_12, 1.75)[0])[0].real == pytest.approx(0.2373,
                                                                                      abs=2e-3)
     assert branch_12.gamma.min() == pytest.approx(1.6488, abs=2e-3)  # the small state's end
+    assert branch_12.gamma[-1] == pytest.approx(line7(1.2, 4.0), abs=2e-3)  # the large spot's
     assert max(branch_12.fold_gamma) == pytest.approx(2.3447, abs=2e-3)
 
     def any_stable(gamma):
