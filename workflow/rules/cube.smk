@@ -2,8 +2,8 @@
 # (pglsolver.study.cube.merge): dims omega, gamma, b, q, Phi, init, seed (and sweep in a hysteresis
 # study); failed points stay in it, marked failed. points.nc: the same data indexed by point
 # (dim `point`, the axes as coordinates), the form for irregular (refined) grids. The job gets
-# the study's config on stdin (STUDY_CONFIG_JSON, common.smk): not a param, so only what params:
-# names (the cube settings) and the points' files make the merge run again.
+# the validated study config as JSON on stdin (params.config): the cube records it
+# (study_config), so any change of the config makes the cube again.
 rule merge:
     input:
         states=point_files(STATE_FILE),
@@ -15,8 +15,8 @@ rule merge:
     log:
         f"{LOGS}/merge.log",
     params:
-        # what the cube holds besides the points' files: changing it remakes the cube
-        cube=json.dumps(config["cube"], sort_keys=True),
+        # the whole config, in its order (the cube's study_config): changing it remakes the cube
+        config=STUDY_CONFIG_JSON,
         drift=DRIFT,
     threads: OTHER_THREADS
     resources:
@@ -25,4 +25,4 @@ rule merge:
         "../envs/pglsolver.yaml"
     shell:
         "python -m pglsolver.cli.job merge --cube {output.cube:q} --points {output.points:q}"
-        " --log {log:q} <<'PGL_CONFIG'\n{STUDY_CONFIG_JSON}\nPGL_CONFIG"
+        " --log {log:q} <<'PGL_CONFIG'\n{params.config}\nPGL_CONFIG"
