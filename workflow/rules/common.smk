@@ -60,7 +60,8 @@ for _f in workflow.config_settings.configfiles:  # as pgl reads them: a key give
 config.clear()
 config.update(load_config(_raw))
 
-# The validated config as JSON, for the merge job (stdin): the same mapping in the same order.
+# The validated config as JSON, the merge's params (its job reads it on stdin): the same mapping in
+# the same order.
 STUDY_CONFIG_JSON = json.dumps(config)
 
 # Every path of the study (runs/, cube.nc, points.nc, theory/, logs/, the figures) comes from
