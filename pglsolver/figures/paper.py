@@ -36,19 +36,26 @@ __all__ = [
 Path_ = str | os.PathLike
 
 
-def int_num_figure(x, A, B, params: Mapping[str, float], out: Path_, *, dpi: int = 90,
-                   meta: Mapping[str, str] | None = None, xlim=(-20.0, 20.0)) -> plt.Figure:
-    """Fig. int_num: the interface (eqs. int_s) A(x) solid, B(x) dashed."""
+def _pair_figure(x, solid, dashed, labels: tuple[str, str], title: str, out: Path_, *,
+                 dpi: int, meta: Mapping[str, str] | None, xlim) -> plt.Figure:
+    """Two profiles on x, the first solid, the second dashed, the zero line drawn."""
     fig, ax = plt.subplots(figsize=(5.5, 3.6), constrained_layout=True)
-    ax.plot(x, A, "-", color="k", label="A")
-    ax.plot(x, B, "--", color="k", label="B")
+    ax.plot(x, solid, "-", color="k", label=labels[0])
+    ax.plot(x, dashed, "--", color="k", label=labels[1])
     ax.axhline(0, color="0.8", lw=0.6)
     ax.set_xlim(*xlim)
     ax.set_xlabel("x")
     ax.legend(fontsize=8)
-    ax.set_title(_ptitle("interface", params), fontsize=10)
+    ax.set_title(title, fontsize=10)
     save(fig, out, dpi, meta)
     return fig
+
+
+def int_num_figure(x, A, B, params: Mapping[str, float], out: Path_, *, dpi: int = 90,
+                   meta: Mapping[str, str] | None = None, xlim=(-20.0, 20.0)) -> plt.Figure:
+    """Fig. int_num: the interface (eqs. int_s) A(x) solid, B(x) dashed."""
+    return _pair_figure(x, A, B, ("A", "B"), _ptitle("interface", params), out, dpi=dpi,
+                        meta=meta, xlim=xlim)
 
 
 def int_spec_figure(curves: Sequence[Mapping], out: Path_, *, dpi: int = 90,
@@ -87,16 +94,8 @@ def adj_figure(x, ap, bp, params: Mapping[str, float], out: Path_, *, dpi: int =
                meta: Mapping[str, str] | None = None, xlim=(-20.0, 20.0)) -> plt.Figure:
     """Fig. adj: the adjoint null mode A+ solid, B+ dashed (normalised as
     :func:`pglsolver.theory.interface.adjoint_mode`)."""
-    fig, ax = plt.subplots(figsize=(5.5, 3.6), constrained_layout=True)
-    ax.plot(x, ap, "-", color="k", label="$A^+$")
-    ax.plot(x, bp, "--", color="k", label="$B^+$")
-    ax.axhline(0, color="0.8", lw=0.6)
-    ax.set_xlim(*xlim)
-    ax.set_xlabel("x")
-    ax.legend(fontsize=8)
-    ax.set_title(_ptitle("adjoint mode", params), fontsize=10)
-    save(fig, out, dpi, meta)
-    return fig
+    return _pair_figure(x, ap, bp, ("$A^+$", "$B^+$"), _ptitle("adjoint mode", params), out,
+                        dpi=dpi, meta=meta, xlim=xlim)
 
 
 def interf_speed_figure(
