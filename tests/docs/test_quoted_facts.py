@@ -34,9 +34,6 @@ BOUNDS = pd.read_csv(ROOT / "docs/default/boundaries.csv")
 #: short: a picture leaves it when it is redrawn (and then must stay current).
 UNSTAMPED = {
     "docs/density_patterns.png": "the density runs of docs/density.md",
-    "docs/figures/drift_gallery.png": "scripts/docs_pictures.py results/drift docs/figures "
-    "--prefix drift_",
-    "docs/figures/drift_phase_diagram.png": "as drift_gallery.png",
     "docs/figures/refined_gallery.png": "the refined study of docs/figures.md",
     "docs/figures/refined_phase_diagram.png": "as refined_gallery.png",
 }
