@@ -223,6 +223,25 @@ properties:
       steady_window: {type: number, exclusiveMinimum: 0, description: "time the steady criterion must hold"}
       diag_every: {type: number, exclusiveMinimum: 0, description: "time between diagnostics samples"}
       max_amplitude: {type: number, exclusiveMinimum: 0, description: "|psi| above this is a blow-up (the point is marked failed)"}
+  numerics_rule:
+    description: >-
+      Per-point numerics for a study over b (pglsolver.study.numerics_rule, docs/resolution.md):
+      mesh.L, numerics.dt and numerics.t_end are taken as validated at b = b_ref, and each
+      point gets the box L scaled with the onset wavelength of line 1 at the study's largest
+      omega (N unchanged), dt = min(numerics.dt, the stepper's stability limit at its gamma)
+      and a cap t_end of at least cap_growth_times growth times of the noise, at most cap_max.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: false, description: "take each point's L, dt and t_end from the rule"}
+      b_ref: {type: number, exclusiveMinimum: 0, default: 4.0, description: "the b at which mesh and numerics were validated"}
+      cap_growth_times: {type: number, exclusiveMinimum: 0, default: 4.0, description: "the cap is at least this many growth times ln(1/noise)/sigma* of the fastest mode of psi = 0"}
+      cap_max:
+        type: ["number", "null"]
+        exclusiveMinimum: 0
+        default: null
+        description: "largest cap (null: 2 x numerics.t_end)"
   convergence:
     description: >-
       The label-stability stop (pglsolver.analysis.convergence): classify the field during each

@@ -35,6 +35,7 @@ from pglsolver.study.limits import (
     check_size,
     run_sizes,
 )
+from pglsolver.study.numerics_rule import check_rule, point_numerics, rule_enabled
 from pglsolver.study.points import (
     AXES,
     FLOAT_AXES,
@@ -179,6 +180,7 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     _check_sizes(cfg)
     _check_points(cfg)
     _check_classifier(cfg["classifier"])
+    check_rule(cfg)
     # cross-field checks (dt <= t_end, ...) through the same object a solve builds
     first = {name: axis_values(cfg, name)[0] for name in grid_axes(cfg)}
     try:
@@ -187,6 +189,10 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
         path = _FIELD_PATHS.get(exc.field, exc.field)
         raise ParameterError(path, exc.value, exc.reason) from None
     allow = bool(cfg.get("allow_large"))
+    if rule_enabled(cfg):  # the longest run the rule can give
+        rule = cfg["numerics_rule"]
+        cap = rule["cap_max"] or 2.0 * cfg["numerics"]["t_end"]
+        spec = RunSpec.from_dict({**run_params(cfg, first), "t_end": cap})
     for key, value, n, limit in run_sizes(spec):  # every point's: the numerics are the study's
         check_size(f"numerics.{key}", value, n, limit, allow_large=allow,
                    override="allow_large: true")  # fmt: skip
@@ -197,8 +203,8 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
 def _check_dt(cfg: Mapping[str, Any]) -> None:
     """The stepper must be stable at the study's largest γ (pglsolver.numerics.stability; the
     rule is eq1's: :attr:`~pglsolver.numerics.models.base.Model.eq1`)."""
-    if not is_eq1(cfg["model"]["name"]) or "gamma" not in grid_axes(cfg):
-        return
+    if not is_eq1(cfg["model"]["name"]) or "gamma" not in grid_axes(cfg) or rule_enabled(cfg):
+        return  # (the rule takes each point's dt within its stepper's limit)
     from pglsolver.numerics.stability import check_dt
 
     gammas = [float(g) for g in axis_values(cfg, "gamma")]
@@ -320,6 +326,8 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
     if config["convergence"]["enabled"]:
         d.update({k: v for k, v in config["convergence"].items() if k != "enabled"})
     d.update(config["initial"])
+    if rule_enabled(config):  # L, dt and t_end of this point (pglsolver.study.numerics_rule)
+        d.update(point_numerics(config, point))
     if SWEEP in point and chain_previous(config, point) is not None:
         # a continued state gets the point's seeded noise: an unstable one leaves (issue 13)
         d["perturb"] = d["noise"]
