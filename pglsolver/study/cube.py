@@ -48,7 +48,7 @@ from pglsolver.io import (
     write_atomic,
 )
 from pglsolver.study.field_stream import field_sources, field_vars, first_fields
-from pglsolver.study.point_reader import FIELDS, read_points
+from pglsolver.study.point_reader import FIELDS, RUN_NUMERICS, read_points
 from pglsolver.study.point_reader import start_of as start_of
 from pglsolver.study.points import (
     ALL_AXES,
@@ -95,6 +95,11 @@ _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     },
     "v_stderr": DRIFT_ATTRS["v_stderr"],
     "drift_reason": {"long_name": "why no interface velocity was measured (empty when it was)"},
+    # per point only where they differ between points (a numerics rule)
+    "Lx": {"long_name": "box length along x of the solve", "units": "1"},
+    "Ly": {"long_name": "box length along y of the solve", "units": "1"},
+    "dt": {"long_name": "time step of the solve", "units": "1"},
+    "t_end": {"long_name": "end time (the cap) of the solve", "units": "1"},
     "start": {
         "long_name": "initial state the solve started from (its state file's init)",
         "comment": "an init kind, or continued:<point path> of the point whose final state, "
@@ -110,8 +115,6 @@ def cube_axes(ds: xr.Dataset | pd.DataFrame) -> list[str]:
     axes), plus ``sweep`` last in a hysteresis cube."""
     names = ds.columns if isinstance(ds, pd.DataFrame) else ds.dims
     return [a for a in (*ALL_AXES, SWEEP) if a in names]
-
-
 
 
 def _cf_units(units: str) -> str:
@@ -144,11 +147,35 @@ def _scalar_vars(recs: list[dict[str, Any]], drift: bool) -> dict[str, Any]:
         "t_reached": ("point", col("t_reached"), _SCALAR_ATTRS["t_reached"]),
         "wall_time": ("point", col("wall_time"), _SCALAR_ATTRS["wall_time"]),
     }
+    for name in varying_numerics(recs):
+        vals = np.array([r.get("numerics", {}).get(name, np.nan) for r in recs], dtype=float)
+        data[name] = ("point", vals, _SCALAR_ATTRS[name])
     if drift:
         for k, name in enumerate(("v", "v_stderr", "drift_reason")):
             arr = np.array([r["drift"][k] for r in recs], dtype=object if k == 2 else float)
             data[name] = ("point", arr, _SCALAR_ATTRS[name])
     return data
+
+
+def varying_numerics(recs: list[dict[str, Any]]) -> list[str]:
+    """The run settings (:data:`~.point_reader.RUN_NUMERICS`) that differ between the solved
+    points: the cube holds them per point (a numerics rule; elsewhere they are the study's)."""
+    out = []
+    for name in RUN_NUMERICS:
+        vals = {r["numerics"][name] for r in recs if name in r.get("numerics", {})}
+        if len(vals) > 1:
+            out.append(name)
+    return out
+
+
+def _field_grid(recs: list[dict[str, Any]], first: dict[str, Any]) -> dict[str, Any]:
+    """The x, y of the cube's fields (:func:`field_vars`' ``xy``, ``box_units``): the first
+    point's, or where the boxes differ from point to point, the cell centres in units of each
+    point's box side (x/Lx, y/Ly)."""
+    if not {"Lx", "Ly"} & set(varying_numerics(recs)):
+        return {"xy": first["xy"]}
+    ny, nx = first["shape"]
+    return {"xy": (np.arange(nx) / nx, np.arange(ny) / ny), "box_units": True}
 
 
 def _feature_vars(recs: list[dict[str, Any]]) -> dict[str, Any]:
@@ -188,7 +215,10 @@ def point_dataset(
     if first is not None:
         states = {(j,): r["psi"] for j, r in enumerate(recs) if r["psi"] is not None}
         field_data, field_coords = field_vars(
-            field_sources((len(recs),), states), ("point",), first["xy"], first["shape"]
+            field_sources((len(recs),), states),
+            ("point",),
+            shape=first["shape"],
+            **_field_grid(recs, first),
         )
         data.update(field_data)
         coords.update(field_coords)
@@ -282,7 +312,7 @@ def merge(
         states = {cell[j]: r["psi"] for j, r in enumerate(recs) if r["psi"] is not None}
         sources = field_sources(where.shape, states)
         field_data, field_coords = field_vars(
-            sources, tuple(cube_axes(points)), first["xy"], first["shape"]
+            sources, tuple(cube_axes(points)), shape=first["shape"], **_field_grid(recs, first)
         )
         ds = ds.assign(field_data).assign_coords(field_coords)
     ds.attrs = _cube_attrs(flat, attrs)
@@ -298,7 +328,8 @@ def merge(
                     if r["psi"] is not None
                 }
                 sources = field_sources((len(recs),), in_cube)
-                flat = flat.assign(field_vars(sources, ("point",), first["xy"], first["shape"])[0])
+                grid = _field_grid(recs, first)
+                flat = flat.assign(field_vars(sources, ("point",), shape=first["shape"], **grid)[0])
             pts = _points_file(flat, cube_axes(points), ds.attrs)
             write_atomic(pts, points_out, encoding=cube_encoding(pts, chunked=False))
     return ds

@@ -71,11 +71,16 @@ FIELD_BLOCK_BYTES = 4 * 2**20
 
 
 def field_vars(
-    sources: np.ndarray, dims: tuple[str, ...], xy: tuple[np.ndarray, np.ndarray], shape: tuple
+    sources: np.ndarray,
+    dims: tuple[str, ...],
+    xy: tuple[np.ndarray, np.ndarray],
+    shape: tuple,
+    box_units: bool = False,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """``psi_re``, ``psi_im`` on ``dims`` + (y, x) and the x, y coords: dask arrays read from
     ``sources`` (:func:`field_block`) when computed, :data:`FIELD_BLOCK_BYTES` a block, so
-    the fields are never all in memory."""
+    the fields are never all in memory. ``box_units``: x, y are in units of each point's box
+    side (the boxes differ between points)."""
     import dask.array as da
 
     cells = max(1, FIELD_BLOCK_BYTES // (2 * 4 * int(np.prod(shape))))
@@ -99,8 +104,8 @@ def field_vars(
         )
     x, y = xy
     coords = {
-        "x": ("x", x, {"long_name": "x position (cell centres, periodic)", "units": "1"}),
-        "y": ("y", y, {"long_name": "y position (cell centres, periodic)", "units": "1"}),
+        a: (a, v, {"long_name": f"{a} position{of_box} (cell centres, periodic)", "units": "1"})
+        for a, v, of_box in (("x", x, " / Lx" * box_units), ("y", y, " / Ly" * box_units))
     }
     return data, coords
 

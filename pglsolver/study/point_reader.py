@@ -56,6 +56,8 @@ def start_of(init: object) -> str:
 #: The state-file attributes a cube takes (run_status, DERIVED_AXES values, init).
 _STATE_ATTRS = ("status", "t_reached", "wall_time", "failure_reason", "init",
                 *DERIVED_AXES.values())  # fmt: skip
+#: Run settings the cube holds per point where they differ between points (numerics_rule).
+RUN_NUMERICS = ("Lx", "Ly", "dt", "t_end")
 #: The final fields a cube holds, in this order.
 FIELDS = ("psi_re", "psi_im")
 #: Bytes of fields the merge keeps from its first read of the state files; the others it reads
@@ -117,6 +119,7 @@ def _read_point(
         rec.update(run_status(attrs))
         rec["run"] = {n: float(attrs[n]) for n in DERIVED_AXES.values() if n in attrs}
         rec["start"] = start_of(attrs.get("init"))
+        rec["numerics"] = {k: float(nc.getncattr(k)) for k in RUN_NUMERICS if k in names}
         if fields and "psi_re" in nc.variables and rec["status"] not in RECORD_STATUSES:
             if seen.shape is None:
                 seen.xy = tuple(nc_read(nc[n], attrs=False)[0] for n in ("x", "y"))
