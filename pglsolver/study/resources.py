@@ -55,7 +55,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -135,8 +135,13 @@ def solve_resources(
     }
 
 
-def study_solve_resources(config: Mapping[str, Any], points: int = 1) -> dict[str, int]:
+def study_solve_resources(
+    config: Mapping[str, Any], points: int = 1, runs: Sequence[Mapping[str, Any]] | None = None
+) -> dict[str, int]:
     """:func:`solve_resources` of a validated study config (its ``mesh`` and ``numerics``).
+
+    ``runs``: the run parameters of the job's points where they differ from point to point
+    (``numerics_rule``); each of its points is budgeted the steps of the longest one.
 
     >>> study_solve_resources({"mesh": {"N": 256}, "numerics": {"t_end": 1000.0, "dt": 0.1,
     ...                        "stepper": "etdrk4"}}, points=8)
@@ -145,6 +150,9 @@ def study_solve_resources(config: Mapping[str, Any], points: int = 1) -> dict[st
     num, mesh = config["numerics"], config["mesh"]
     sides = [mesh.get(k) or mesh.get("N") for k in ("Nx", "Ny")]
     N = math.sqrt(sides[0] * sides[1])  # the cost goes with the number of mesh points
+    if runs:
+        steps = max(r["t_end"] / r["dt"] for r in runs)
+        return solve_resources(N, steps * num["dt"], num["dt"], num["stepper"], points=len(runs))
     return solve_resources(N, num["t_end"], num["dt"], num["stepper"], points=points)
 
 

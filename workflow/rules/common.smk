@@ -44,6 +44,7 @@ from pglsolver.study.layout import StudyLayout, UnlistedPointsError
 from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
+from pglsolver.study.numerics_rule import rule_enabled
 
 # A study config is read alone, the way `pgl` reads it (pglsolver.study.config.read_config):
 # the --configfile files (merged in order) and --config overrides *replace* config/config.yaml
@@ -108,6 +109,7 @@ B_VALUES = axis_values(config, "b")
 CUBE = str(LAYOUT.cube)
 POINTS = str(LAYOUT.points)
 HYSTERESIS = config["hysteresis"]["enabled"]
+RULE = rule_enabled(config)  # per-point L, dt, t_end (pglsolver.study.numerics_rule)
 DRIFT = config["analysis"]["drift"]
 FIGURES = [str(LAYOUT.phase_diagram_png), str(LAYOUT.phase_diagram_svg), str(LAYOUT.gallery)]
 EXTRA_FIGURES = [str(LAYOUT.hysteresis_figure)] * HYSTERESIS + [str(LAYOUT.drift_figure)] * DRIFT
@@ -206,12 +208,25 @@ onerror:
     release_claim(STUDY)
 
 
-def solve_resources(points=1):
-    """mem_mb and runtime of a job solving `points` points: the config's, else derived."""
-    res = study_solve_resources(config, points=points)
+def solve_resources(batch):
+    """mem_mb and runtime of the job solving the points `batch` (indices): the config's, else
+    derived; with a numerics rule, from the batch's own runs (their dt and caps differ)."""
+    runs = [solve_params(config, RECORDS[i]) for i in batch] if RULE else None
+    res = study_solve_resources(config, points=len(batch), runs=runs)
     given = config["resources"]["solve"]
     if given.get("mem_mb") is not None:
         res["mem_mb"] = given["mem_mb"]
     if given.get("runtime") is not None:
-        res["runtime"] = given["runtime"] * points
+        res["runtime"] = given["runtime"] * len(batch)
     return res
+
+
+def point_resources():
+    """The resources of rule solve (batch size 1), point by point: with a numerics rule each
+    point's own, otherwise every point's the same."""
+    if not RULE:
+        return solve_resources([0])
+    return {
+        key: (lambda w, key=key: solve_resources([point_index(w)])[key])
+        for key in ("mem_mb", "runtime")
+    }

@@ -32,7 +32,7 @@ if BATCH_SIZE == 1:
             numerics_version=pglsolver.NUMERICS_VERSION,
         threads: _SOLVE["threads"]
         resources:
-            **solve_resources(1),
+            **point_resources(),
         group:
             GROUP
         conda:
@@ -58,7 +58,7 @@ else:
                 numerics_version=pglsolver.NUMERICS_VERSION,
             threads: _SOLVE["threads"]
             resources:
-                **solve_resources(len(_batch)),
+                **solve_resources(_batch),
             group:
                 GROUP
             conda:
