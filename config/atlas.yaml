@@ -1,0 +1,55 @@
+# The phase atlas (issue 22): the numerical diagram of eq1 over (omega, gamma, b), from noise.
+#   snakemake --cores 2 --configfile config/atlas.yaml
+# (wall time, figures and what they show: docs/atlas.md)
+#
+# b = 0.5, 1, 2, 4, 8: a factor 2 apart. b enters the lines through omega*b (line 1 needs
+# omega*b > 1, line 3 needs omega*b > 1 too) and 1 + b^2, so equal steps in log b see the
+# change evenly; b = 4 is the paper's plane. More b values (3, 6) extend the same cube: only
+# their points are solved.
+# omega in [0, 3] and gamma in [0.8, 5.0], steps of 0.2 (16 x 22 per plane): gamma = 0.8 lies
+# below line 1 at every (omega, b) (line 1 >= 1), and gamma = 5 above line 7 at every omega and
+# b (line 7 is at most 4.69, at omega = 3, b = 8); one gamma range for every b keeps the cube
+# a full box that `sel(b=...)` and the small multiples compare cell by cell.
+# Numerics: those of config/paper_b4.yaml (validated at b = 4, docs/resolution.md), carried to
+# each point by the numerics rule (pglsolver.study.numerics_rule): N = 128 everywhere, the box
+# L = 100 scaled with the onset wavelength of line 1 at omega = 3, dt = 0.1 (the split step has
+# no stability limit), the cap t = 1000 or four growth times of the noise if longer (at most
+# 2000). The rule's check at b = 0.5 and 8: docs/resolution.md.
+# The interface start is not run: it would double the cost (docs/atlas.md).
+study: atlas
+grid:
+  omega: {start: 0.0, stop: 3.0, num: 16}
+  gamma: {start: 0.8, stop: 5.0, num: 22}
+  b: [0.5, 1.0, 2.0, 4.0, 8.0]
+  q: [0.0]
+  Phi: [0.0]
+  init: [noise]
+  seed: [1]
+model:
+  name: pgle
+mesh:
+  L: 100.0
+  N: 128
+numerics:
+  stepper: split
+  dt: 0.1
+  t_end: 1000.0
+  steady_tol: null
+numerics_rule:
+  enabled: true
+  b_ref: 4.0
+  cap_growth_times: 4.0
+  cap_max: 2000.0
+convergence:
+  enabled: true
+theory:
+  omega_points: 601
+  line7_points: 31
+cube:
+  # 1760 fields of 128 x 128 float32 x 2 = 0.23 GB before compression (gallery, explorer)
+  fields: true
+resources:
+  batch_size: 16
+  solve:
+    threads: 1
+    mem_mb: 1000
