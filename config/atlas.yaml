@@ -13,8 +13,9 @@
 # Numerics: those of config/paper_b4.yaml (validated at b = 4, docs/resolution.md), carried to
 # each point by the numerics rule (pglsolver.study.numerics_rule): N = 128 everywhere, the box
 # L = 100 scaled with the onset wavelength of line 1 at omega = 3, dt = 0.1 (the split step has
-# no stability limit), the cap t = 1000 or four growth times of the noise if longer (at most
-# 2000). The rule's check at b = 0.5 and 8: docs/resolution.md.
+# no stability limit), the cap t = 1000 (L/100)^2 (domains shrink by curvature; never below
+# 1000) or four growth times of the noise if longer, at most 2000. The rule's check at b = 0.5
+# and 8: docs/resolution.md.
 # The interface start is not run: it would double the cost (docs/atlas.md).
 study: atlas
 grid:

@@ -229,7 +229,8 @@ properties:
       mesh.L, numerics.dt and numerics.t_end are taken as validated at b = b_ref, and each
       point gets the box L scaled with the onset wavelength of line 1 at the study's largest
       omega (N unchanged), dt = min(numerics.dt, the stepper's stability limit at its gamma)
-      and a cap t_end of at least cap_growth_times growth times of the noise, at most cap_max.
+      and a cap t_end of at least t_end (L/L_ref)^2 and cap_growth_times growth times of the
+      noise, at most cap_max.
     type: object
     additionalProperties: false
     default: {}

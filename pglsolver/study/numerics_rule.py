@@ -12,9 +12,11 @@ to every point (ω, γ, b) of the study:
   measured in wavelengths. Where b ω_max ≤ 1 nothing grows at finite k and the box stays L_ref.
 * **Time step** (per point): min(dt_ref, the stepper's stability limit at the point's γ)
   (:func:`pglsolver.numerics.stability.max_stable_dt`; the split step has none).
-* **Cap** (per point): at least t_ref, at least ``cap_growth_times`` growth times
-  ln(1/noise)/σ* of the noise (σ* the largest growth rate of ψ = 0, :func:`fastest_growth`) so
-  that a slowly growing pattern exists before its label is judged, and at most ``cap_max``.
+* **Cap** (per point): t_ref (L/L_ref)², since closed domains shrink by curvature at a rate
+  ~ 1/R² and the validated cap left the slowest of them time to vanish (docs/resolution.md),
+  but at least t_ref; at least ``cap_growth_times`` growth times ln(1/noise)/σ* of the noise
+  (σ* the largest growth rate of ψ = 0, :func:`fastest_growth`) so that a slowly growing
+  pattern exists before its label is judged; at most ``cap_max``.
 
 N stays the study's on every plane, so the fields of the cube stack (its ``Lx``, ``Ly``, ``dt``,
 ``t_end`` variables say what each point ran with). docs/resolution.md has the check of the rule
@@ -106,9 +108,9 @@ def point_numerics(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[
     cap_max = float(rule["cap_max"]) if rule.get("cap_max") is not None else 2.0 * t_ref
     _, rate = fastest_growth(omega, gamma, b)
     noise = float(config["initial"].get("noise") or 0.0)
-    cap = t_ref
+    cap = t_ref * max(1.0, scale * scale)
     if rate > 0 and 0 < noise < 1:
-        cap = max(t_ref, float(rule["cap_growth_times"]) * math.log(1.0 / noise) / rate)
+        cap = max(cap, float(rule["cap_growth_times"]) * math.log(1.0 / noise) / rate)
     # whole label intervals: the cap is where a label is taken (convergence.label_every)
     every = float(config["convergence"].get("label_every") or 10.0)
     out["t_end"] = float(min(cap_max, every * np.ceil(cap / every - 1e-9)))

@@ -94,6 +94,11 @@ def test_cap_covers_four_growth_times_of_the_noise():
     interval; at most cap_max; below line 1 (nothing grows) t_ref."""
     cfg = load_config(RULED)
     noise = cfg["initial"]["noise"]
+    # a larger box: t_ref (L/L_ref)^2, the time closed domains need to shrink; never below t_ref
+    scale = box_scale(8.0, 4.0, 3.0)
+    want = 10 * math.ceil(1000 * scale**2 / 10)
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 8.0})["t_end"] == want == 1830
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 2.0})["t_end"] == 1000.0
     assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 4.0})["t_end"] == 1000.0
     assert point_numerics(cfg, {"omega": 1.5, "gamma": 0.8, "b": 4.0})["t_end"] == 1000.0
     g1 = float(theory.line1(3.0, 4.0))
