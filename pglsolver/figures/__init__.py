@@ -9,6 +9,7 @@ velocities, eq2_1 fits), ``interface`` (``pgl theory interface --plot``), ``supe
 field, label and run line) and ``headless`` (its Chromium screenshots), ``validation`` (the
 classifier's gallery), ``paper`` (the paper's panels), ``paper_theory`` (its theory figures
 computed and drawn, with their numbers), ``sequence`` (a run's snapshots and series).
+``atlas`` (a study over b: boundary families against lines 1–7, the collapse in (ω b, s)).
 docs/figures.md.
 """
 

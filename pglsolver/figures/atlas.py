@@ -1,0 +1,278 @@
+"""The phase atlas of a study over (ω, γ, b): how the class boundaries move with b.
+
+Draws :func:`boundary_shift_figure` (one panel per boundary family of :data:`FAMILIES`: the
+numerical boundary of every b as an error bar from ``gamma_lo`` to ``gamma_hi`` at its ω, the
+family's theory lines at that b in the same colour) and :func:`collapse_figure` (one panel per
+b: every solved point at the theory variables (ω b, s) of :func:`theory_coordinates`, coloured
+by class, with s = s_c and s = 1). :func:`boundary_families` reduces a boundary table
+(:func:`pglsolver.study.boundaries.boundary_table`) to the families' first boundaries;
+:func:`collapse_overlap` says in one number per pair of b whether the classes collapse in (ω b, s).
+"""
+
+from __future__ import annotations
+
+import itertools
+import os
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+import pandas as pd
+import xarray as xr
+from matplotlib.colors import LogNorm, Normalize
+
+from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.figures.style import (
+    LINE_COLORS,
+    LINE_NAMES,
+    LINE_STYLES,
+    PATTERN_COLORS,
+    line_handle,
+    pattern_handles,
+    provenance,
+    save,
+    study_suffix,
+)
+from pglsolver.status import SOLVED_STATUSES, Status
+from pglsolver.study.boundaries import BOUNDARY_COLUMNS, lines_at
+from pglsolver.theory.linear import s_c
+
+__all__ = [
+    "FAMILIES",
+    "boundary_families",
+    "boundary_shift_figure",
+    "collapse_figure",
+    "collapse_overlap",
+    "plain_coordinates",
+    "theory_coordinates",
+]
+
+#: Boundary family -> (description, the theory lines 1–7 it is compared with; the first is
+#: ``gamma_theory`` of :func:`boundary_families`).
+FAMILIES: dict[str, tuple[str, tuple[int, ...]]] = {
+    "onset": ("none → pattern", (1,)),
+    "stripes_to_labyrinth": ("stripes/hexagons/squares → labyrinth/mixed", (3, 6)),
+    "to_flat": ("pattern → flat/interface", (7,)),
+    "super_oscillons": ("super-oscillons enter / leave", (7,)),
+}
+_ANY = frozenset(PATTERN_FLAGS) - {NOT_RUN}
+_ORDERED = frozenset({"stripes", "hexagons", "squares"})
+_SO = frozenset({"super_oscillons"})
+#: family -> edge -> (classes below, classes above) of its boundary rows.
+_EDGES: dict[str, dict[str, tuple[frozenset[str], frozenset[str]]]] = {
+    "onset": {"enter": (frozenset({"none"}), _ANY - {"none"})},
+    "stripes_to_labyrinth": {"enter": (_ORDERED, frozenset({"labyrinth", "mixed"}))},
+    "to_flat": {
+        "enter": (
+            _ORDERED | {"labyrinth", "mixed", "super_oscillons", "decorated_interface"},
+            frozenset({"flat", "interface"}),
+        )
+    },
+    "super_oscillons": {"enter": (_ANY - _SO, _SO), "leave": (_SO, _ANY - _SO)},
+}
+_EDGE_MARKERS = {"enter": "o", "leave": "v"}
+_SOLVED = [Status(s).flag for s in SOLVED_STATUSES]
+_CODE_COLORS = {v: PATTERN_COLORS[k] for k, v in PATTERN_FLAGS.items()}
+
+
+_Theory = Mapping[float, xr.Dataset]
+
+
+def _theory_gamma(theory: _Theory | None, b: float, fam: str, om: float) -> float:
+    """γ of the family's first line at (ω, b); NaN without that b or line."""
+    t = (theory or {}).get(float(b))
+    return np.nan if t is None else lines_at(t, float(om)).get(FAMILIES[fam][1][0], np.nan)
+
+
+def boundary_families(
+    table: pd.DataFrame, theory: Mapping[float, xr.Dataset] | None = None
+) -> pd.DataFrame:
+    """The first boundary (lowest ``gamma_lo``) of each family of :data:`FAMILIES` per (b, ω)
+    and per every other axis of the table (init, seed, sweep, …).
+
+    ``table`` is a :func:`~pglsolver.study.boundaries.boundary_table`. A row may belong to two
+    families (super_oscillons → flat: ``to_flat`` and the ``leave`` edge of
+    ``super_oscillons``). ``edge`` is "enter" (class_hi starts), for super_oscillons also
+    "leave" (class_lo ends: the range's upper edge). ``gamma_theory`` is the family's first
+    line at (ω, b) from ``theory`` (b -> ``gamma(line, omega)`` of
+    :func:`pglsolver.theory.phase_lines`), NaN where absent; ``offset = gamma_mid −
+    gamma_theory`` (units 1).
+    """
+    keys = [c for c in table.columns if c not in BOUNDARY_COLUMNS]
+    parts = [
+        table.loc[table["class_lo"].isin(lo) & table["class_hi"].isin(hi),
+                  [*keys, "omega", "gamma_lo", "gamma_hi"]].assign(family=fam, edge=edge)
+        for fam, edges in _EDGES.items() for edge, (lo, hi) in edges.items()
+    ]  # fmt: skip
+    df = pd.concat(parts, ignore_index=True).sort_values("gamma_lo", kind="stable")
+    df = df.groupby([*keys, "omega", "family", "edge"], sort=False, dropna=False).head(1)
+    if "b" not in df:  # b does not vary: the theory's one b, if it has one
+        df.insert(0, "b", float(next(iter(theory))) if theory and len(theory) == 1 else np.nan)
+    df["gamma_mid"] = 0.5 * (df["gamma_lo"] + df["gamma_hi"])
+    df["gamma_theory"] = [
+        _theory_gamma(theory, b, f, om)
+        for b, f, om in zip(df["b"], df["family"], df["omega"], strict=True)
+    ]
+    df["offset"] = df["gamma_mid"] - df["gamma_theory"]
+    order = {f: i for i, f in enumerate(FAMILIES)}
+    by = ["b", *(k for k in keys if k != "b"), "omega", "family", "edge"]
+    df = df.sort_values(by, key=lambda c: c.map(order) if c.name == "family" else c)
+    cols = [*by, "gamma_lo", "gamma_hi", "gamma_mid", "gamma_theory", "offset"]
+    return df[cols].reset_index(drop=True)
+
+
+def _b_colors(bs: np.ndarray) -> dict[float, tuple]:
+    """One colour per b from viridis, over log b (linear where some b ≤ 0)."""
+    lo, hi = float(bs.min()), float(bs.max())
+    norm = LogNorm(lo, hi) if lo > 0 else Normalize(lo, hi)
+    return {float(b): plt.get_cmap("viridis")(0.05 + 0.8 * float(norm(b))) for b in bs}
+
+
+def boundary_shift_figure(
+    table: pd.DataFrame,
+    theory: Mapping[float, xr.Dataset],
+    out: str | os.PathLike,
+    *,
+    dpi: int = 150,
+) -> Path:
+    """One panel per family of :data:`FAMILIES` on the (ω, γ) plane: per b, the family's first
+    boundaries (:func:`boundary_families`) as error bars gamma_lo–gamma_hi with a marker at the
+    midpoint (○ enter, ▽ leave), and its lines from ``theory[b]`` in the same colour (first
+    solid, second dashed). Saved atomically to ``out``; returns its path."""
+    fam = boundary_families(table, theory)
+    bs = np.unique(fam["b"].to_numpy(float))
+    colors = _b_colors(bs) if bs.size else {}
+    fig, axs = plt.subplots(2, 2, figsize=(11.5, 8.4), sharex=True, sharey=True,
+                            constrained_layout=True)  # fmt: skip
+    for ax, (name, (desc, lines)) in zip(axs.flat, FAMILIES.items(), strict=True):
+        for b, c in colors.items():
+            t = theory.get(b)
+            for k, ls in zip(lines, ("-", "--"), strict=False):
+                if t is not None and k in t["line"].values:
+                    g = t["gamma"].sel(line=k)
+                    ax.plot(g["omega"].values, g.values, color=c, ls=ls, lw=1.1)
+            for edge, rows in fam[(fam["family"] == name) & (fam["b"] == b)].groupby("edge"):
+                lo, mid, hi = (rows[f"gamma_{v}"].to_numpy(float) for v in ("lo", "mid", "hi"))
+                tag = "" if edge == "enter" else f" ({edge})"
+                ax.errorbar(rows["omega"], mid, yerr=[mid - lo, hi - mid], fmt=_EDGE_MARKERS[edge],
+                            color=c, ms=4, capsize=2, lw=1, label=f"b = {b:g}{tag}")  # fmt: skip
+        nums = ", ".join(str(k) for k in lines)
+        ax.set_title(f"{desc} vs line{'s' * (len(lines) > 1)} {nums}", fontsize=10)
+    for ax in axs[1]:
+        ax.set_xlabel(r"detuning $\omega$")
+    for ax in axs[:, 0]:
+        ax.set_ylabel(r"forcing amplitude $\gamma$")
+    handles = [plt.Line2D([], [], color=c, marker="o", label=f"b = {b:g}")
+               for b, c in colors.items()]  # fmt: skip
+    handles += [plt.Line2D([], [], color="0.3", ls=ls, label=f"{w} theory line")
+                for ls, w in (("-", "first"), ("--", "second"))]  # fmt: skip
+    handles.append(plt.Line2D([], [], color="0.3", marker="v", ls="", label="leave (super-osc.)"))
+    fig.legend(handles=handles, loc="outside right center", fontsize="small")
+    fig.suptitle("Class boundaries against the theory lines, by dispersion ratio b")
+    save(fig, out, dpi, provenance())
+    return Path(out)
+
+
+def theory_coordinates(omega, gamma, b) -> tuple[np.ndarray, np.ndarray]:
+    """The theory's variables (x, y) = (ω b, s) of points (ω, γ, b), broadcast (units 1).
+
+    s = √(γ² − ω²) (eq2a) where γ ≥ |ω|, signed s = −√(ω² − γ²) below (no flat states there, so
+    those points lie below 0); ω b is what line 1 (cond1: pattern onset at finite k where
+    ω b > 1) and s_c (sc) depend on besides b.
+    """
+    omega, gamma, b = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (omega, gamma, b)))
+    d = gamma**2 - omega**2
+    return omega * b, np.sign(d) * np.sqrt(np.abs(d))
+
+
+def _solved_points(cube: xr.Dataset, init: str) -> pd.DataFrame:
+    """The solved points (:attr:`~pglsolver.status.Status.solved`) of start ``init`` of a cube
+    or point form: columns b, omega, gamma, pattern, x = ω b, s."""
+    df = cube[["pattern", "status"]].to_dataframe().reset_index()
+    if "init" in df:
+        if not (df["init"] == init).any():
+            raise ValueError(f"init={init!r}: not in the cube ({sorted(set(df['init']))})")
+        df = df[df["init"] == init]
+    df = df[df["status"].isin(_SOLVED)]
+    x, s = theory_coordinates(df["omega"], df["gamma"], df["b"])
+    return df[["b", "omega", "gamma", "pattern"]].assign(x=x, s=s).reset_index(drop=True)
+
+
+def collapse_figure(
+    cube: xr.Dataset, out: str | os.PathLike, init: str = "noise", *, dpi: int = 150
+) -> Path:
+    """One panel per b (shared axes): every solved point of start ``init`` at (ω b, s) of
+    :func:`theory_coordinates`, coloured by class, with line 3 s = s_c(ω, b) (sc) over the
+    cube's ω range and line 2 s = 1 (eq2a). Saved atomically to ``out``; returns its path."""
+    pts = _solved_points(cube, init)
+    bs = np.unique(np.asarray(cube["b"].values, dtype=float))
+    om = np.linspace(float(cube["omega"].min()), float(cube["omega"].max()), 201)
+    ncol = min(bs.size, 5)
+    nrow = -(-bs.size // ncol)
+    fig, axs = plt.subplots(nrow, ncol, figsize=(3.4 * ncol + 2.0, 3.2 * nrow), squeeze=False,
+                            sharex=True, sharey=True, constrained_layout=True)  # fmt: skip
+    for ax, b in zip(axs.flat, bs, strict=False):
+        p = pts[pts["b"] == b]
+        ax.scatter(p["x"], p["s"], s=14, c=[_CODE_COLORS[int(v)] for v in p["pattern"]],
+                   edgecolors="0.4", linewidths=0.3, zorder=3)  # fmt: skip
+        ax.plot(om * b, s_c(om, b), color=LINE_COLORS[3], ls=LINE_STYLES[3], lw=1.4)
+        ax.axhline(1.0, color=LINE_COLORS[2], ls=LINE_STYLES[2], lw=1.4)
+        ax.axvline(1.0, color="0.6", ls=":", lw=0.8)  # ω b = 1: line 1 leaves s = 1 (cond1)
+        ax.set_title(f"b = {b:g}")
+        ax.set_xlabel(r"$\omega b$")
+    for ax in axs[:, 0]:
+        ax.set_ylabel(r"$s = \pm\sqrt{|\gamma^2 - \omega^2|}$")
+    for ax in list(axs.flat)[bs.size :]:
+        ax.set_visible(False)
+    handles = pattern_handles(set(pts["pattern"].astype(int).tolist()))
+    handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in (2, 3)]
+    fig.legend(handles=handles, loc="outside right center", title="class / theory",
+               fontsize="small")  # fmt: skip
+    fig.suptitle(f"Classes in the theory's variables (ω b, s), init = {init}{study_suffix(cube)}")
+    save(fig, out, dpi, provenance(cube))
+    return Path(out)
+
+
+def _bin(v: pd.Series, n: int) -> np.ndarray:
+    """Index 0..n−1 of ``v`` in n equal bins over its range."""
+    e = np.linspace(float(v.min()), float(v.max()), n + 1) if len(v) else np.linspace(0, 1, n + 1)
+    return np.clip(np.searchsorted(e, v.to_numpy(float), side="right") - 1, 0, n - 1)
+
+
+def plain_coordinates(omega, gamma, b) -> tuple[np.ndarray, np.ndarray]:
+    """The diagram's own variables (ω, γ), broadcast: :func:`collapse_overlap`'s baseline."""
+    omega, gamma, _ = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (omega, gamma, b)))
+    return omega, gamma
+
+
+def collapse_overlap(
+    cube: xr.Dataset,
+    init: str = "noise",
+    bins: tuple[int, int] = (12, 12),
+    coordinates: Callable[..., tuple[np.ndarray, np.ndarray]] = theory_coordinates,
+) -> pd.DataFrame:
+    """Whether the classes collapse in (ω b, s): per pair of b, the share of (ω b, s) bins
+    holding solved points of both whose majority classes agree.
+
+    ``bins`` equal bins span the range of all solved points of start ``init`` in ω b and in s
+    (``coordinates``: :func:`theory_coordinates`; :func:`plain_coordinates` gives the same
+    measure in (ω, γ), the baseline a collapse must beat); a tie for the majority goes to the
+    lower class code. Columns b1, b2, shared_bins, agree (NaN where no bin is shared); 1.0: a
+    collapse.
+    """
+    pts = _solved_points(cube, init)
+    x, y = coordinates(pts["omega"], pts["gamma"], pts["b"])
+    pts = pts.assign(x=x, s=y)
+    pts = pts.assign(ix=_bin(pts["x"], bins[0]), iy=_bin(pts["s"], bins[1]))
+    n = pts.groupby(["b", "ix", "iy", "pattern"]).size().reset_index(name="n")
+    n = n.sort_values(["n", "pattern"], ascending=[False, True], kind="stable")
+    major = n.drop_duplicates(["b", "ix", "iy"])
+    maj = {float(b): g.set_index(["ix", "iy"])["pattern"] for b, g in major.groupby("b")}
+    rows = []
+    bs = np.unique(np.asarray(cube["b"].values, dtype=float))
+    for b1, b2 in itertools.combinations(bs.tolist(), 2):
+        shared = maj[b1].index.intersection(maj[b2].index) if b1 in maj and b2 in maj else []
+        agree = float((maj[b1][shared] == maj[b2][shared]).mean()) if len(shared) else np.nan
+        rows.append({"b1": b1, "b2": b2, "shared_bins": len(shared), "agree": agree})
+    return pd.DataFrame(rows, columns=["b1", "b2", "shared_bins", "agree"])
