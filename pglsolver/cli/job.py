@@ -104,6 +104,50 @@ def plot_hysteresis_file(
     hysteresis_plot(_load_cube(cube), out, axis=axis, dpi=dpi, theory=_theory_lines(theory))
 
 
+def plot_atlas_files(
+    cube: str | os.PathLike,
+    boundaries: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None,
+    shift_png: str | os.PathLike,
+    families_csv: str | os.PathLike,
+    collapse_png: str | os.PathLike,
+    overlap_csv: str | os.PathLike,
+    dpi: int = 150,
+) -> None:
+    """The figures of a study over b (:mod:`pglsolver.figures.atlas`) from its cube and its
+    boundary table: each boundary family against its theory line by b (figure and table) and
+    the classes in the theory's variables (ω b, s) (figure, and the agreement per pair of b,
+    next to the same measure in (ω, γ))."""
+    import pandas as pd
+
+    from pglsolver.figures import atlas
+    from pglsolver.io import write_text_atomic
+    from pglsolver.study.boundaries import boundary_table
+
+    ds = _load_cube(cube)
+    lines = _theory_lines(theory)
+    if lines is None:  # computed as the boundary table computes them
+        lines = {float(b): t for b, t in _computed_lines(ds).items()}
+    table = pd.read_csv(boundaries) if boundaries else boundary_table(ds, lines)
+    atlas.boundary_shift_figure(table, lines, shift_png, dpi=dpi)
+    write_text_atomic(atlas.boundary_families(table, lines).to_csv(index=False), families_csv)
+    init = "noise" if "init" not in ds.dims or "noise" in ds["init"].values else None
+    init = init or str(ds["init"].values[0])
+    atlas.collapse_figure(ds, collapse_png, init=init, dpi=dpi)
+    theory_vars = atlas.collapse_overlap(ds, init=init)
+    plain = atlas.collapse_overlap(ds, init=init, coordinates=atlas.plain_coordinates)
+    both = theory_vars.merge(plain, on=["b1", "b2"], suffixes=("", "_omega_gamma"))
+    write_text_atomic(both.to_csv(index=False), overlap_csv)
+
+
+def _computed_lines(ds: xr.Dataset) -> dict[float, xr.Dataset]:
+    """Lines 1–7 at the cube's ω for each of its b (no theory files given)."""
+    from pglsolver.theory.sampling import sampled_phase_lines
+
+    omega = ds["omega"].values.astype(float)
+    return {float(b): sampled_phase_lines(omega, float(b)) for b in ds["b"].values}
+
+
 def plot_drift_file(cube: str | os.PathLike, out: str | os.PathLike, dpi: int = 150) -> None:
     """drift.png of a drift study (:func:`pglsolver.figures.drift_figure`)."""
     from pglsolver.figures import drift_figure
@@ -182,6 +226,8 @@ def study_figures(
 
 #: The outputs of :func:`study_figures` (options of the plot-study stage, ``_`` as ``-``).
 _STUDY_FIGURES = ("png", "svg", "gallery", "boundaries_csv", "boundaries_md", "explorer")
+#: The outputs of :func:`plot_atlas_files` (options of the plot-atlas stage).
+_ATLAS_FIGURES = ("shift_png", "families_csv", "collapse_png", "overlap_csv")
 
 
 @dataclass(frozen=True)
@@ -231,6 +277,15 @@ STAGES: dict[str, Stage] = {
     ),
     "plot-drift": Stage(
         "drift.png of a cube", _PLOT, lambda a: plot_drift_file(a.cube, a.out, dpi=a.dpi)
+    ),
+    "plot-atlas": Stage(
+        "the figures of a study over b: boundaries by b against the lines, the (ω b, s) collapse",
+        ((("cube",), {}), (("--boundaries",), {"required": True}),
+         (("--theory",), {"nargs": "*", "default": None}),
+         *((("--" + k.replace("_", "-"),), {"required": True}) for k in _ATLAS_FIGURES),
+         (("--dpi",), {"type": int, "default": 150})),
+        lambda a: plot_atlas_files(a.cube, a.boundaries, a.theory,
+                                   **{k: getattr(a, k) for k in _ATLAS_FIGURES}, dpi=a.dpi),
     ),
     "merge": Stage(
         "merge a study's point files into cube.nc and points.nc (the study config on stdin)",

@@ -4,6 +4,8 @@ does)."""
 from __future__ import annotations
 
 import argparse
+import os
+import tempfile
 from pathlib import Path
 
 #: pglsolver.figures.gallery.SCALES, spelt out so that ``pgl --help`` needs no matplotlib
@@ -20,11 +22,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help="draw the phase diagram and gallery of a cube, list its class boundaries",
         description="Write phase_diagram.png, phase_diagram.svg, gallery.png and the boundary "
         "table boundaries.csv / boundaries.md of CUBE (theory lines from --theory files, else "
-        "computed) and print the table; also hysteresis.png / drift.png of such a study.",
+        "computed) and print the table; also hysteresis.png / drift.png of such a study, and "
+        "atlas_boundaries.png/.csv, atlas_collapse.png/.csv of a study over b (--b draws one "
+        "b plane only).",
     )
     p.add_argument("cube", help="result cube (netCDF, cube.nc)")
     p.add_argument("-d", "--outdir", help="output directory (default: the cube's directory)")
     p.add_argument("--theory", nargs="*", help="theory files (theory/b~<b>.nc); none: computed")
+    p.add_argument("--b", type=float, help="draw only this b plane of the cube (an atlas over b)")
     p.add_argument(
         "--dpi",
         type=int,
@@ -44,15 +49,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 def run(args: argparse.Namespace) -> int:
     """Draw the figures, write and print the boundary table, list the files written."""
-    import xarray as xr
-    import yaml
-
     from pglsolver.cli.checks import input_file, output_file
-    from pglsolver.cli.job import plot_drift_file, plot_hysteresis_file, plot_study
     from pglsolver.errors import ParameterError
-    from pglsolver.figures import gallery
-    from pglsolver.study.boundaries import markdown_table, write_boundary_files
-    from pglsolver.study.points import SWEEP
 
     input_file(args.cube, "cube", "cube")
     for t in args.theory or ():
@@ -66,11 +64,58 @@ def run(args: argparse.Namespace) -> int:
         output_file(out, "--outdir")
         out.mkdir()
     output_file(out / "phase_diagram.png", "--outdir")
+    if args.b is not None:  # the plane as a cube of its own, drawn as any cube
+        with tempfile.TemporaryDirectory() as tmp:
+            args.cube = b_plane(args.cube, args.b, Path(tmp) / "plane.nc")
+            return _draw(args, out)
+    return _draw(args, out)
+
+
+def b_plane(cube: str | os.PathLike, b: float, out: Path) -> Path:
+    """Write the plane ``b`` of ``cube`` (its b dim kept, of length 1) to ``out``; a b the
+    cube does not hold is refused, naming the ones it holds."""
+    import numpy as np
+    import xarray as xr
+
+    from pglsolver.cli.checks import finite
+    from pglsolver.errors import ParameterError
+    from pglsolver.io import write_atomic
+    from pglsolver.study.cube import cube_encoding
+
+    finite("--b", b)
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        values = ds["b"].values.astype(float) if "b" in ds.dims else np.array([])
+        hit = np.flatnonzero(np.isclose(values, b, rtol=0, atol=1e-9))
+        if not hit.size:
+            held = ", ".join(f"{v:g}" for v in values) or "none (no b axis)"
+            raise ParameterError("--b", b, f"is not a b of the cube; it has b = {held}")
+        plane = ds.isel(b=[int(hit[0])]).load()
+    write_atomic(plane, out, encoding=cube_encoding(plane))
+    return out
+
+
+def _draw(args: argparse.Namespace, out: Path) -> int:
+    """The figures and the boundary table of the cube ``args.cube`` into ``out``."""
+    import xarray as xr
+    import yaml
+
+    from pglsolver.cli.job import (
+        plot_atlas_files,
+        plot_drift_file,
+        plot_hysteresis_file,
+        plot_study,
+    )
+    from pglsolver.figures import gallery
+    from pglsolver.study.boundaries import markdown_table, write_boundary_files
+    from pglsolver.study.layout import StudyLayout
+    from pglsolver.study.points import SWEEP
+
     paths = [out / "phase_diagram.png", out / "phase_diagram.svg", out / "gallery.png"]
     plot_study(args.cube, args.theory, paths[0], paths[1], dpi=args.dpi)
     with xr.open_dataset(args.cube, engine="netcdf4") as ds:
         gallery(ds.load(), paths[2], dpi=args.dpi, scale=args.scale)
         hyst, drift = SWEEP in ds.dims, "v" in ds
+        over_b = ds.sizes.get("b", 1) > 1 and "gamma" in ds.dims
         cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
     paths += [out / "boundaries.csv", out / "boundaries.md"]
     table = write_boundary_files(args.cube, args.theory, paths[-2], paths[-1])
@@ -81,6 +126,10 @@ def run(args: argparse.Namespace) -> int:
     if drift:
         paths.append(out / "drift.png")
         plot_drift_file(args.cube, paths[-1], dpi=args.dpi)
+    if over_b and len(table):  # a study over b: its boundaries by b, the (ω b, s) collapse
+        files = StudyLayout(out).atlas_files
+        plot_atlas_files(args.cube, paths[3], args.theory, **files, dpi=args.dpi)
+        paths += list(files.values())
     print("class boundaries along gamma (boundaries.md):")
     print(markdown_table(table))
     for p in paths:

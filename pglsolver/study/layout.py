@@ -196,6 +196,20 @@ class StudyLayout:
         """``drift.png`` (a study with ``analysis.drift``)."""
         return self.root / "drift.png"
 
+    @property
+    def atlas_files(self) -> dict[str, Path]:
+        """The figures and tables of a study over b (pglsolver.figures.atlas), by the
+        plot-atlas stage's option names: the boundary families against their lines by b
+        (``atlas_boundaries.png``, ``.csv``) and the classes in (ω b, s)
+        (``atlas_collapse.png``, ``atlas_collapse.csv``: agreement per pair of b)."""
+        names = {
+            "shift_png": "atlas_boundaries.png",
+            "families_csv": "atlas_boundaries.csv",
+            "collapse_png": "atlas_collapse.png",
+            "overlap_csv": "atlas_collapse.csv",
+        }
+        return {k: self.root / v for k, v in names.items()}
+
     def unlisted(self, points: pd.DataFrame) -> list[Path]:
         """State files of solved points in ``runs/`` that ``points`` does not list."""
         return unlisted_states(points, self.runs)

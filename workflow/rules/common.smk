@@ -45,6 +45,7 @@ from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 from pglsolver.study.numerics_rule import rule_enabled
+from pglsolver.study.schema import has_eq1_lines
 
 # A study config is read alone, the way `pgl` reads it (pglsolver.study.config.read_config):
 # the --configfile files (merged in order) and --config overrides *replace* config/config.yaml
@@ -113,6 +114,10 @@ RULE = rule_enabled(config)  # per-point L, dt, t_end (pglsolver.study.numerics_
 DRIFT = config["analysis"]["drift"]
 FIGURES = [str(LAYOUT.phase_diagram_png), str(LAYOUT.phase_diagram_svg), str(LAYOUT.gallery)]
 EXTRA_FIGURES = [str(LAYOUT.hysteresis_figure)] * HYSTERESIS + [str(LAYOUT.drift_figure)] * DRIFT
+# a study over b of eq1 (config/atlas.yaml): its boundaries by b and the (omega b, s) collapse
+ATLAS = len(B_VALUES) > 1 and has_eq1_lines(config["model"]["name"]) and "gamma" in config["grid"]
+ATLAS_FILES = {k: str(v) for k, v in LAYOUT.atlas_files.items()}
+EXTRA_FIGURES += list(ATLAS_FILES.values()) * ATLAS
 THEORY_PATTERN = str(LAYOUT.theory_file("{b}"))
 THEORY = expand(THEORY_PATTERN, b=B_VALUES)
 
@@ -220,13 +225,3 @@ def solve_resources(batch):
         res["runtime"] = given["runtime"] * len(batch)
     return res
 
-
-def point_resources():
-    """The resources of rule solve (batch size 1), point by point: with a numerics rule each
-    point's own, otherwise every point's the same."""
-    if not RULE:
-        return solve_resources([0])
-    return {
-        key: (lambda w, key=key: solve_resources([point_index(w)])[key])
-        for key in ("mem_mb", "runtime")
-    }

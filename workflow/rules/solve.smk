@@ -32,7 +32,9 @@ if BATCH_SIZE == 1:
             numerics_version=pglsolver.NUMERICS_VERSION,
         threads: _SOLVE["threads"]
         resources:
-            **point_resources(),
+            # each point's own (a numerics rule gives points different caps and steps)
+            mem_mb=lambda w: solve_resources([point_index(w)])["mem_mb"],
+            runtime=lambda w: solve_resources([point_index(w)])["runtime"],
         group:
             GROUP
         conda:

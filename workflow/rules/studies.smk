@@ -4,6 +4,8 @@
 #                   marked (pglsolver.figures.hysteresis.hysteresis_plot)
 #   drift.png       (analysis.drift) v vs q and vs Phi with the theory q alpha sin(Phi - Phi0)
 #                   (pglsolver.figures.drift.plot_velocity)
+#   atlas_*.png     (several b, eq1) each class boundary by b against its theory line, and the
+#                   classes in the theory's variables (omega b, s) (pglsolver.figures.atlas)
 rule hysteresis_plot:
     input:
         cube=CUBE,
@@ -43,3 +45,26 @@ rule drift_plot:
     shell:
         "python -m pglsolver.cli.job plot-drift {input:q} {output:q}"
         " --dpi {params.dpi} --log {log:q}"
+
+
+rule atlas_plot:
+    input:
+        cube=CUBE,
+        boundaries=str(LAYOUT.boundaries_csv),
+        theory=THEORY_FILES,
+    output:
+        **ATLAS_FILES,
+    log:
+        f"{LOGS}/atlas_plot.log",
+    params:
+        dpi=config["plot"]["dpi"],
+    threads: OTHER_THREADS
+    resources:
+        **OTHER_RESOURCES,
+    conda:
+        "../envs/pglsolver.yaml"
+    shell:
+        "python -m pglsolver.cli.job plot-atlas {input.cube:q} --boundaries {input.boundaries:q}"
+        " --theory {input.theory:q} --shift-png {output.shift_png:q}"
+        " --families-csv {output.families_csv:q} --collapse-png {output.collapse_png:q}"
+        " --overlap-csv {output.overlap_csv:q} --dpi {params.dpi} --log {log:q}"
