@@ -64,11 +64,11 @@ FLOAT32 = {"n128_split_dt0.1_stop_f32"}
 REGIONS = ("below line 1", "lines 1-3", "lines 3-7", "above line 7")
 
 
-def paper_config() -> dict:
-    """config/paper_b4.yaml as the workflow reads it (defaults filled in)."""
+def paper_config(path: Path = PAPER) -> dict:
+    """The study config ``path`` (config/paper_b4.yaml) as the workflow reads it."""
     from pglsolver.study.config import load_config
 
-    return load_config(str(PAPER))
+    return load_config(str(path))
 
 
 @functools.cache
@@ -99,14 +99,22 @@ def region(omega: float, gamma: float, b: float) -> str:
     return REGIONS[3]
 
 
-def sample_points(per_region: int, seed: int = 14, init: str = "noise") -> list[dict]:
+def sample_points(
+    per_region: int,
+    seed: int = 14,
+    init: str = "noise",
+    config: Path = PAPER,
+    b: float | None = None,
+) -> list[dict]:
     """``per_region`` grid points of paper_b4 from each region, drawn with a fixed seed (a
     third of that below line 1, where every setting finds ψ → 0), started from ``init``
     (``interface``: only points with flat states, s > 1)."""
     from pglsolver.study.config import grid
 
-    cfg = paper_config()
+    cfg = paper_config(config)
     pts = [p for p in grid(cfg).to_dict("records") if p["init"] == "noise"]  # one per (ω, γ)
+    if b is not None:  # one plane of a study over b (config/atlas.yaml)
+        pts = [p for p in pts if abs(p["b"] - b) < 1e-9]
     if init != "noise":
         pts = [dict(p, init=init) for p in pts if p["gamma"] ** 2 - p["omega"] ** 2 > 1]
     rng = np.random.default_rng(seed)
@@ -123,10 +131,12 @@ def sample_points(per_region: int, seed: int = 14, init: str = "noise") -> list[
     return out
 
 
-def setting_config(name: str) -> dict:
-    """paper_b4's config with the mesh and numerics of setting ``name``."""
+def setting_config(name: str, config: Path = PAPER) -> dict:
+    """The config ``config`` (paper_b4's) with the mesh and numerics of setting ``name``; under
+    a numerics rule (config/atlas.yaml) they are the rule's inputs: L and the cap scale per
+    point, dt stays within the stepper's stability limit."""
     N, stepper, dt, stop, t_end = SETTINGS[name]
-    cfg = paper_config()
+    cfg = paper_config(config)
     cfg["mesh"]["N"] = N
     cfg["numerics"].update(stepper=stepper, dt=dt, t_end=t_end, steady_tol=None)
     cfg["numerics"]["precision"] = "float32" if name in FLOAT32 else "float64"
@@ -134,14 +144,14 @@ def setting_config(name: str) -> dict:
     return cfg
 
 
-def solve_one(task: tuple[str, dict]) -> dict:
+def solve_one(task: tuple[str, dict, Path]) -> dict:
     """Solve and classify one point under one setting; CPU seconds of each stage."""
     from pglsolver.io import read_status
     from pglsolver.study.config import solve_params
     from pglsolver.study.jobs import classify_point, solve_point
 
-    name, point = task
-    cfg = setting_config(name)
+    name, point, config = task
+    cfg = setting_config(name, config)
     params = solve_params(cfg, {k: v for k, v in point.items() if k != "region"})
     with tempfile.TemporaryDirectory() as tmp:
         state, label = Path(tmp, "state.nc"), Path(tmp, "label.nc")
@@ -155,6 +165,7 @@ def solve_one(task: tuple[str, dict]) -> dict:
         "setting": name,
         "omega": float(point["omega"]),
         "gamma": float(point["gamma"]),
+        "b": float(point["b"]),
         "init": str(point.get("init", "noise")),
         "region": point["region"],
         "pattern": pattern,
@@ -166,20 +177,24 @@ def solve_one(task: tuple[str, dict]) -> dict:
 
 
 def key(r: dict) -> tuple:
-    return (r["setting"], round(float(r["omega"]), 6), round(float(r["gamma"]), 6))
+    """(setting, ω, γ, b) of a result (records without ``b`` are paper_b4's, b = 4)."""
+    point = (r["omega"], r["gamma"], r.get("b", 4.0))
+    return (r["setting"], *(round(float(v), 6) for v in point))
 
 
-def load(out: Path, init: str = "noise") -> dict[tuple, dict]:
-    """The saved results of start ``init`` (records without ``init`` are noise starts)."""
+def load(out: Path, init: str = "noise", b: float | None = None) -> dict[tuple, dict]:
+    """The saved results of start ``init`` (records without ``init`` are noise starts), of the
+    plane ``b`` only when given."""
     if not out.exists():
         return {}
     rows = (r for r in map(json.loads, out.read_text().splitlines()) if r)
-    return {key(r): r for r in rows if r.get("init", "noise") == init}
+    out_rows = {key(r): r for r in rows if r.get("init", "noise") == init}
+    return {k: r for k, r in out_rows.items() if b is None or abs(k[3] - b) < 1e-9}
 
 
 def report(results: dict[tuple, dict], names: list[str]) -> str:
     """Markdown table: agreement with the reference, per region, and cost per point."""
-    ref = {(k[1], k[2]): r for k, r in results.items() if k[0] == "ref"}
+    ref = {k[1:]: r for k, r in results.items() if k[0] == "ref"}
     ref_cost = statistics.mean(r["solve_cpu"] + r["classify_cpu"] for r in ref.values())
     lines = [
         "| setting | N | stepper | dt | stop | t cap | agree | "
@@ -189,11 +204,10 @@ def report(results: dict[tuple, dict], names: list[str]) -> str:
     ]
     disagreements = []
     for name in names:
-        rows = [r for k, r in results.items() if k[0] == name and (k[1], k[2]) in ref]
+        rows = [r for k, r in results.items() if k[0] == name and k[1:] in ref]
         if not rows:
             continue
-        same = [r["pattern"] == ref[(round(r["omega"], 6), round(r["gamma"], 6))]["pattern"]
-                for r in rows]  # fmt: skip
+        same = [r["pattern"] == ref[key(r)[1:]]["pattern"] for r in rows]
         per = []
         for reg in REGIONS:
             s = [ok for ok, r in zip(same, rows, strict=True) if r["region"] == reg]
@@ -210,9 +224,10 @@ def report(results: dict[tuple, dict], names: list[str]) -> str:
         )
         for ok, r in zip(same, rows, strict=True):
             if not ok:
-                rr = ref[(round(r["omega"], 6), round(r["gamma"], 6))]
+                rr = ref[key(r)[1:]]
                 disagreements.append(
-                    f"- {name}: ω = {r['omega']:g}, γ = {r['gamma']:g} ({r['region']}): "
+                    f"- {name}: ω = {r['omega']:g}, γ = {r['gamma']:g}, b = {key(r)[3]:g} "
+                    f"({r['region']}): "
                     f"{r['pattern']} ({r['status']}), reference {rr['pattern']}"
                 )
     verdict = "Disagreements:" if disagreements else "No disagreements."
@@ -228,15 +243,18 @@ def main() -> None:
         "--out", type=Path, default=ROOT / "benchmarks" / "results" / "resolution.jsonl"
     )
     ap.add_argument("--init", choices=["noise", "interface"], default="noise")
+    ap.add_argument("--config", type=Path, default=PAPER, help="study config (paper_b4's)")
+    ap.add_argument("--b", type=float, help="the plane b of a study over b (config/atlas.yaml)")
     ap.add_argument("--report-only", action="store_true")
     a = ap.parse_args()
     names = ["ref", *[n for n in a.settings if n != "ref"]]
     if not a.report_only:
         a.out.parent.mkdir(parents=True, exist_ok=True)
         done = load(a.out, a.init)
-        points = sample_points(a.per_region, init=a.init)
+        points = sample_points(a.per_region, init=a.init, config=a.config, b=a.b)
         # the expensive reference first
-        tasks = [(n, p) for n in names for p in points if key({"setting": n, **p}) not in done]
+        tasks = [(n, p, a.config) for n in names for p in points
+                 if key({"setting": n, **p}) not in done]  # fmt: skip
         print(f"{len(points)} points x {len(names)} settings: {len(tasks)} runs to do "
               f"(load {os.getloadavg()[0]:.2f})", flush=True)  # fmt: skip
         t0 = time.perf_counter()
@@ -247,7 +265,7 @@ def main() -> None:
                 print(f"[{i}/{len(tasks)} {time.perf_counter() - t0:.0f} s] {r['setting']} "
                       f"ω={r['omega']:g} γ={r['gamma']:g}: {r['pattern']} ({r['status']}, "
                       f"t={r['t_reached']:g}, {r['solve_cpu']:.1f} s)", flush=True)  # fmt: skip
-    results = load(a.out, a.init) if a.out.is_file() else {}
+    results = load(a.out, a.init, a.b) if a.out.is_file() else {}
     if not results:
         saved = ROOT / "docs" / "resolution" / ("results.jsonl" if a.init == "noise"
                                                else "interface.jsonl")  # fmt: skip

@@ -4,12 +4,13 @@
     python scripts/docs_pictures.py results/hysteresis docs/figures --prefix hysteresis_
     python scripts/docs_pictures.py results/default docs/default --explorer-shot --points-csv
 
-Draws phase_diagram.png, gallery.png (and hysteresis.png / drift.png of such a study) and the
-boundary table from ``<results>/cube.nc`` and its theory files at ``--dpi`` (90), stamped with
-what they were made with (:func:`pglsolver.figures.style.provenance`: tests/docs check the
-stamps against the code), and stores a PNG above ``--max-kb`` as a 256-colour palette PNG with
-the same stamps. ``--explorer-shot`` also writes the explorer page of the cube and a
-screenshot of it in headless Chromium (a point pinned), with its size and load time.
+Draws phase_diagram.png, gallery.png (and hysteresis.png / drift.png / atlas_*.png of such a
+study) and the boundary table from ``<results>/cube.nc`` and its theory files at ``--dpi``
+(90), stamped with what they were made with (:func:`pglsolver.figures.style.provenance`:
+tests/docs check the stamps against the code), and stores a PNG above ``--max-kb`` as a
+256-colour palette PNG with the same stamps. ``--explorer-shot`` also writes the explorer page
+of the cube and a screenshot of it in headless Chromium (a point pinned), with its size and
+load time.
 """
 
 from __future__ import annotations
@@ -84,20 +85,27 @@ def explorer_shot(cube: Path, out: Path, cell: str | None) -> dict:
     }
 
 
-def write_lines_csv(cube: Path, theory: Path, dst: Path) -> None:
+def write_lines_csv(cube: Path, theory: list[Path], dst: Path) -> None:
     """γ of lines 1–7 (columns line1..line7, NaN where a line does not exist) at each ω of the
-    cube, interpolated linearly in the study's theory file (its ω are 5–20× denser)."""
+    cube, interpolated linearly in the study's theory files (their ω are 5–20× denser); with
+    a column b when there are several (a study over b)."""
     import numpy as np
     import pandas as pd
     import xarray as xr
 
-    with xr.open_dataset(cube) as c, xr.open_dataset(theory) as t:
+    frames = []
+    with xr.open_dataset(cube) as c:
         omega = np.unique(c["omega"].values)
-        cols = {"omega": omega}
-        for k in t["line"].values:
-            g = t["gamma"].sel(line=k)
-            cols[f"line{int(k)}"] = g.interp(omega=omega).values
-    pd.DataFrame(cols).to_csv(dst, index=False, float_format="%.6g")
+    for path in theory:
+        with xr.open_dataset(path) as t:
+            cols = {"b": float(t.attrs["b"]), "omega": omega}
+            for k in t["line"].values:
+                g = t["gamma"].sel(line=k)
+                cols[f"line{int(k)}"] = g.interp(omega=omega).values
+        frames.append(pd.DataFrame(cols))
+    df = pd.concat(frames, ignore_index=True)
+    df = df.drop(columns="b") if len(frames) == 1 else df
+    df.to_csv(dst, index=False, float_format="%.6g")
     print(dst, dst.stat().st_size)
 
 
@@ -126,7 +134,8 @@ def main() -> None:
         argv += ["--theory", *map(str, theory)]
     assert pgl(argv) == 0
     for name in ("phase_diagram.png", "gallery.png", "hysteresis.png", "drift.png",
-                 "boundaries.md", "boundaries.csv"):  # fmt: skip
+                 "boundaries.md", "boundaries.csv", "atlas_boundaries.png", "atlas_boundaries.csv",
+                 "atlas_collapse.png", "atlas_collapse.csv"):  # fmt: skip
         src = tmp / name
         if src.is_file():
             dst = args.docs / (args.prefix + name)
@@ -153,7 +162,7 @@ def main() -> None:
         table.drop(columns=drop).to_csv(dst, index=False)
         print(dst, dst.stat().st_size)
         if theory:  # lines 1-7 at the grid's omega, for the docs tests' region counts
-            write_lines_csv(cube, theory[0], args.docs / f"{args.prefix}lines.csv")
+            write_lines_csv(cube, theory, args.docs / f"{args.prefix}lines.csv")
     if args.explorer_shot:
         shot = args.docs / (args.prefix + "explorer.png")
         facts = explorer_shot(cube, shot, args.cell)
