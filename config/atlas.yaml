@@ -2,11 +2,11 @@
 #   snakemake --cores 2 --configfile config/atlas.yaml
 # (wall time, figures and what they show: docs/atlas.md)
 #
-# b = 0.5, 1, 2, 4, 8: a factor 2 apart. b enters the lines through omega*b (line 1 needs
-# omega*b > 1, line 3 needs omega*b > 1 too) and 1 + b^2, so equal steps in log b see the
-# change evenly; b = 4 is the paper's plane. More b values (3, 6) extend the same cube: only
-# their points are solved.
-# omega in [0, 3] and gamma in [0.8, 5.0], steps of 0.2 (16 x 22 per plane): gamma = 0.8 lies
+# b = 0.5, 1, 2, 4, 8 a factor 2 apart, and 3, 6 between: b enters the lines through omega*b
+# (line 1 and line 3 need omega*b > 1) and 1 + b^2, so steps in log b see the change evenly;
+# b = 4 is the paper's plane. More b values extend the same cube: only their points are
+# solved (3 and 6 were added so, docs/atlas.md).
+# omega in [0, 3] and gamma in [0.8, 5.0], steps of 0.2 (16 x 22 per plane, 2464 points): gamma = 0.8 lies
 # below line 1 at every (omega, b) (line 1 >= 1), and gamma = 5 above line 7 at every omega and
 # b (line 7 is at most 4.69, at omega = 3, b = 8); one gamma range for every b keeps the cube
 # a full box that `sel(b=...)` and the small multiples compare cell by cell.
@@ -21,7 +21,7 @@ study: atlas
 grid:
   omega: {start: 0.0, stop: 3.0, num: 16}
   gamma: {start: 0.8, stop: 5.0, num: 22}
-  b: [0.5, 1.0, 2.0, 4.0, 8.0]
+  b: [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0]
   q: [0.0]
   Phi: [0.0]
   init: [noise]
@@ -47,7 +47,7 @@ theory:
   omega_points: 601
   line7_points: 31
 cube:
-  # 1760 fields of 128 x 128 float32 x 2 = 0.23 GB before compression (gallery, explorer)
+  # 2464 fields of 128 x 128 float32 x 2 = 0.32 GB before compression (gallery, explorer)
   fields: true
 resources:
   batch_size: 16
