@@ -6,16 +6,17 @@
 # (line 1 and line 3 need omega*b > 1) and 1 + b^2, so steps in log b see the change evenly;
 # b = 4 is the paper's plane. More b values extend the same cube: only their points are
 # solved (3 and 6 were added so, docs/atlas.md).
-# omega in [0, 3] and gamma in [0.8, 5.0], steps of 0.2 (16 x 22 per plane, 2464 points): gamma = 0.8 lies
-# below line 1 at every (omega, b) (line 1 >= 1), and gamma = 5 above line 7 at every omega and
-# b (line 7 is at most 4.69, at omega = 3, b = 8); one gamma range for every b keeps the cube
-# a full box that `sel(b=...)` and the small multiples compare cell by cell.
+# omega in [0, 3] and gamma in [0.8, 5.0], steps of 0.2 (16 x 22 per plane, 2464 points):
+# gamma = 0.8 lies below line 1 at every (omega, b) (line 1 >= 1), and gamma = 5 above line 7
+# at every omega and b (line 7 is at most 4.69, at omega = 3, b = 8); one gamma range for
+# every b keeps the cube a full box that `sel(b=...)` and the small multiples compare cell by
+# cell.
 # Numerics: those of config/paper_b4.yaml (validated at b = 4, docs/resolution.md), carried to
 # each point by the numerics rule (pglsolver.study.numerics_rule): N = 128 everywhere, the box
 # L = 100 scaled with the onset wavelength of line 1 at omega = 3, dt = 0.1 (the split step has
 # no stability limit), the cap t = 1000 (L/100)^2 (domains shrink by curvature; never below
-# 1000) or four growth times of the noise if longer, at most 2000. The rule's check at b = 0.5
-# and 8: docs/resolution.md.
+# 1000) or four growth times of the noise if longer, at most 2000. The rule's check at b = 0.5,
+# 1 and 8: docs/resolution.md.
 # The interface start is not run: it would double the cost (docs/atlas.md).
 study: atlas
 grid:
