@@ -2,7 +2,8 @@
 
 Modules: ``schema`` and ``config`` (the validated config and its grid), ``points`` (axes, point
 tables, ``name~value`` paths, fragments), ``layout`` (every path of a study's folder, and the
-unlisted-points check), ``limits`` (size bounds), ``jobs`` (what the rules and the CLI call:
+unlisted-points check), ``limits`` (size bounds), ``numerics_rule`` (each point's box, step
+and cap in a study over b), ``jobs`` (what the rules and the CLI call:
 solve, classify, theory, merge), ``run_record`` (what a state file was computed with and what
 a config asks of it), ``provenance`` (each file checked against its record), ``resume``
 (finished points kept), ``owner`` (who holds a study), ``resources`` (cluster time and memory
