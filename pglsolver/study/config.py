@@ -35,7 +35,7 @@ from pglsolver.study.limits import (
     check_size,
     run_sizes,
 )
-from pglsolver.study.numerics_rule import check_rule, point_numerics, rule_enabled
+from pglsolver.study.numerics_rule import box_scale, point_numerics, rule_enabled
 from pglsolver.study.points import (
     AXES,
     FLOAT_AXES,
@@ -180,7 +180,7 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     _check_sizes(cfg)
     _check_points(cfg)
     _check_classifier(cfg["classifier"])
-    check_rule(cfg)
+    _check_rule(cfg)
     # cross-field checks (dt <= t_end, ...) through the same object a solve builds
     first = {name: axis_values(cfg, name)[0] for name in grid_axes(cfg)}
     try:
@@ -213,6 +213,29 @@ def _check_dt(cfg: Mapping[str, Any]) -> None:
         gammas += [float(g) for g in extra["gamma"]]
     num = cfg["numerics"]
     check_dt(num["stepper"], float(num["dt"]), max(gammas), field="numerics.dt")
+
+
+def _check_rule(cfg: Mapping[str, Any]) -> None:
+    """The numerics rule's inputs: b > 0 on every point, a finite-k onset at b_ref, and no
+    hysteresis sweep along b (consecutive points of such a sweep would have different boxes)."""
+    if not rule_enabled(cfg):
+        return
+    for b in axis_values(cfg, "b"):
+        if b <= 0:
+            raise ParameterError("grid.b", b, "the numerics rule needs b > 0")
+    box_scale(1.0, float(cfg["numerics_rule"]["b_ref"]), _omega_max(cfg))  # refuses a bad b_ref
+    hyst = cfg["hysteresis"]
+    if hyst["enabled"] and hyst["axis"] == "b":
+        raise ParameterError(
+            "numerics_rule.enabled", True,
+            "a hysteresis sweep along b cannot continue a state into another box; "
+            "sweep omega or gamma, or turn the rule off",
+        )  # fmt: skip
+
+
+def _omega_max(config: Mapping[str, Any]) -> float:
+    """The largest ω of the grid axis: the numerics rule scales each plane's box from it."""
+    return max(float(w) for w in axis_values(config, "omega"))
 
 
 def _check_classifier(overrides: Mapping[str, Any]) -> None:
@@ -327,7 +350,7 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
         d.update({k: v for k, v in config["convergence"].items() if k != "enabled"})
     d.update(config["initial"])
     if rule_enabled(config):  # L, dt and t_end of this point (pglsolver.study.numerics_rule)
-        d.update(point_numerics(config, point))
+        d.update(point_numerics(config, point, _omega_max(config)))
     if SWEEP in point and chain_previous(config, point) is not None:
         # a continued state gets the point's seeded noise: an unstable one leaves (issue 13)
         d["perturb"] = d["noise"]

@@ -33,9 +33,7 @@ import numpy as np
 
 from pglsolver.errors import ParameterError
 
-__all__ = [
-    "box_scale", "check_rule", "fastest_growth", "onset_k2", "point_numerics", "rule_enabled",
-]  # fmt: skip
+__all__ = ["box_scale", "fastest_growth", "onset_k2", "point_numerics", "rule_enabled"]
 
 
 def fastest_growth(omega: float, gamma: float, b: float) -> tuple[float, float]:
@@ -82,26 +80,18 @@ def rule_enabled(config: Mapping[str, Any]) -> bool:
     return bool(config.get("numerics_rule", {}).get("enabled"))
 
 
-def _omega_max(config: Mapping[str, Any]) -> float:
-    from pglsolver.study.config import axis_values
-    from pglsolver.study.points import extra_points
-
-    omegas = [float(w) for w in axis_values(config, "omega")]
-    extra = extra_points(config)
-    if len(extra):
-        omegas += [float(w) for w in extra["omega"]]
-    return max(omegas)
-
-
-def point_numerics(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, float]:
+def point_numerics(
+    config: Mapping[str, Any], point: Mapping[str, Any], omega_max: float
+) -> dict[str, float]:
     """The box (``L``, and ``Lx``/``Ly`` where the mesh sets them), ``dt`` and ``t_end`` of one
-    point under the study's ``numerics_rule`` (module docstring); its other numerics are the
-    study's."""
+    point under the study's ``numerics_rule`` (module docstring), ``omega_max`` the largest ω of
+    the study's grid axis (so that a refinement point beyond it does not change every box);
+    its other numerics are the study's."""
     from pglsolver.numerics.stability import max_stable_dt
 
     rule, mesh, num = config["numerics_rule"], config["mesh"], config["numerics"]
     omega, gamma, b = (float(point[k]) for k in ("omega", "gamma", "b"))
-    scale = box_scale(b, float(rule["b_ref"]), _omega_max(config))
+    scale = box_scale(b, float(rule["b_ref"]), omega_max)
     out = {k: scale * float(mesh[k]) for k in ("L", "Lx", "Ly") if mesh.get(k) is not None}
     out["dt"] = min(float(num["dt"]), max_stable_dt(num["stepper"], gamma))
     t_ref = float(num["t_end"])
@@ -115,23 +105,3 @@ def point_numerics(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[
     every = float(config["convergence"].get("label_every") or 10.0)
     out["t_end"] = float(min(cap_max, every * np.ceil(cap / every - 1e-9)))
     return out
-
-
-def check_rule(config: Mapping[str, Any]) -> None:
-    """The rule's inputs: b > 0 on every point, a finite-k onset at b_ref, and no hysteresis
-    sweep along b (consecutive points of such a sweep would have different boxes)."""
-    from pglsolver.study.config import axis_values
-
-    if not rule_enabled(config):
-        return
-    for b in axis_values(config, "b"):
-        if b <= 0:
-            raise ParameterError("grid.b", b, "the numerics rule needs b > 0")
-    box_scale(1.0, float(config["numerics_rule"]["b_ref"]), _omega_max(config))
-    hyst = config["hysteresis"]
-    if hyst["enabled"] and hyst["axis"] == "b":
-        raise ParameterError(
-            "numerics_rule.enabled", True,
-            "a hysteresis sweep along b cannot continue a state into another box; "
-            "sweep omega or gamma, or turn the rule off",
-        )  # fmt: skip

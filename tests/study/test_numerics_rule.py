@@ -86,7 +86,8 @@ def test_dt_is_the_study_dt_within_the_stability_limit():
     for p in grid(cfg).to_dict("records"):
         dt = run_params(cfg, p)["dt"]
         assert dt == pytest.approx(min(0.2, max_stable_dt("etdrk4", p["gamma"])))
-    assert point_numerics(cfg, {"omega": 1.0, "gamma": 5.0, "b": 4.0})["dt"] == pytest.approx(0.15)
+    dt = point_numerics(cfg, {"omega": 1.0, "gamma": 5.0, "b": 4.0}, 3.0)["dt"]
+    assert dt == pytest.approx(0.15)
 
 
 def test_cap_covers_four_growth_times_of_the_noise():
@@ -97,14 +98,14 @@ def test_cap_covers_four_growth_times_of_the_noise():
     # a larger box: t_ref (L/L_ref)^2, the time closed domains need to shrink; never below t_ref
     scale = box_scale(8.0, 4.0, 3.0)
     want = 10 * math.ceil(1000 * scale**2 / 10)
-    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 8.0})["t_end"] == want == 1830
-    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 2.0})["t_end"] == 1000.0
-    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 4.0})["t_end"] == 1000.0
-    assert point_numerics(cfg, {"omega": 1.5, "gamma": 0.8, "b": 4.0})["t_end"] == 1000.0
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 8.0}, 3.0)["t_end"] == want == 1830
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 2.0}, 3.0)["t_end"] == 1000.0
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 3.0, "b": 4.0}, 3.0)["t_end"] == 1000.0
+    assert point_numerics(cfg, {"omega": 1.5, "gamma": 0.8, "b": 4.0}, 3.0)["t_end"] == 1000.0
     g1 = float(theory.line1(3.0, 4.0))
     for dg, want in ((0.012, None), (1e-5, 2000.0)):
         sigma = fastest_growth(3.0, g1 + dg, 4.0)[1]
-        cap = point_numerics(cfg, {"omega": 3.0, "gamma": g1 + dg, "b": 4.0})["t_end"]
+        cap = point_numerics(cfg, {"omega": 3.0, "gamma": g1 + dg, "b": 4.0}, 3.0)["t_end"]
         if want is None:
             want = 10 * math.ceil(4 * math.log(1 / noise) / sigma / 10)
             assert 1000 < want < 2000
