@@ -127,12 +127,12 @@ def plot_atlas_files(
     ds = _load_cube(cube)
     lines = _theory_lines(theory)
     if lines is None:  # computed as the boundary table computes them
-        lines = {float(b): t for b, t in _computed_lines(ds).items()}
+        lines = _computed_lines(ds)
     table = pd.read_csv(boundaries) if boundaries else boundary_table(ds, lines)
     atlas.boundary_shift_figure(table, lines, shift_png, dpi=dpi)
     write_text_atomic(atlas.boundary_families(table, lines).to_csv(index=False), families_csv)
-    init = "noise" if "init" not in ds.dims or "noise" in ds["init"].values else None
-    init = init or str(ds["init"].values[0])
+    inits = [str(v) for v in ds["init"].values] if "init" in ds.dims else ["noise"]
+    init = "noise" if "noise" in inits else inits[0]
     atlas.collapse_figure(ds, collapse_png, init=init, dpi=dpi)
     theory_vars = atlas.collapse_overlap(ds, init=init)
     plain = atlas.collapse_overlap(ds, init=init, coordinates=atlas.plain_coordinates)
