@@ -26,9 +26,9 @@ import time
 from pathlib import Path
 
 import numpy as np
+from batch_split import BatchSplitStep
 
 from pglsolver.numerics._fft import RealFFT2
-from pglsolver.numerics.batch import BatchSplitStep
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
 from pglsolver.numerics.models.pgle import PGLE

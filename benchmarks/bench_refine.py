@@ -14,9 +14,9 @@ import numpy as np
 import pandas as pd
 
 from pglsolver.analysis.patterns import pattern_code
+from pglsolver.cube.refine import locate_boundaries, refine_points
 from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.points import AXES
-from pglsolver.study.refine import locate_boundaries, refine_points
 
 OM, GA = np.linspace(0, 3, 13), np.linspace(1, 4, 13)
 

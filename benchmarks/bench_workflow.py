@@ -62,7 +62,7 @@ def study(n_omega: int, n_gamma: int) -> dict:
 def plain_loop(cfg: dict, workdir: Path) -> float:
     """The same stages in one process; returns the wall time (imports included)."""
     t0 = time.perf_counter()
-    from pglsolver.cli.job import plot_study
+    from pglsolver.figures.jobs import plot_study
     from pglsolver.study.config import load_config, theory_omega
     from pglsolver.study.jobs import merge_study, theory_file
 
@@ -164,7 +164,7 @@ print(json.dumps({"import_s": t1 - t0, "merge_s": t2 - t1, "merge_cpu_s": c2 - c
 
 _OPEN = """
 import json, sys, time
-from pglsolver.study.cube import open_cube
+from pglsolver.cube.merge import open_cube
 t0 = time.perf_counter()
 import dask.array as da
 t1 = time.perf_counter()

@@ -3,7 +3,7 @@
 # The study part of this file is the coarse noise-start Fig. phase (used when the paper_b4 cube,
 # paper.phase_cube, has not been run); the paper: section lists the output folder, the page and
 # the sequences (runs with snapshot times, pglsolver.study.sequence). Theory figures need no
-# settings (pglsolver.study.paper.THEORY_PARAMS holds the paper's captions' parameters).
+# settings (pglsolver.paper.numbers.THEORY_PARAMS holds the paper's captions' parameters).
 study: paper
 grid:
   omega: {start: 0.5, stop: 3.0, num: 6}

@@ -27,7 +27,7 @@ NUMERICS_VERSION = "4"
 #: Lazy top-level names (PEP 562): ``import pglsolver`` stays light (a job imports only what
 #: its stage needs), ``pglsolver.run`` and friends import their module on first use.
 _LAZY = {
-    "open_cube": "pglsolver.study.cube",
+    "open_cube": "pglsolver.cube.read",
     "RunSpec": "pglsolver.numerics.params",
     "run": "pglsolver.numerics.solver",
     "decode_flags": "pglsolver.analysis.patterns",

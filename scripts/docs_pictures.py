@@ -54,8 +54,9 @@ def stamp(png: Path, cube: Path) -> None:
 def explorer_shot(cube: Path, out: Path, cell: str | None) -> dict:
     """The explorer page of ``cube`` (beside it), a screenshot with one point pinned, the
     page's size and its load time in headless Chromium (median of 3 loads)."""
-    from pglsolver.cli.job import write_explorer_file
-    from pglsolver.figures.headless import Browser
+    from headless import Browser
+
+    from pglsolver.figures.jobs import write_explorer_file
 
     page = cube.with_name("explorer.html")
     t0 = time.perf_counter()

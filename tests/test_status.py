@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 
+from pglsolver.cube.merge import status_attrs
 from pglsolver.io import (
     RECORD_STATUSES,
     SOLVED_STATUSES,
@@ -18,7 +19,6 @@ from pglsolver.io import (
     file_kind,
     write_atomic,
 )
-from pglsolver.study.cube import status_attrs
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "pglsolver"

@@ -36,8 +36,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 def run(args: argparse.Namespace) -> int:
     """Check the inputs, write the page, print its path and size."""
     from pglsolver.cli.checks import input_file, output_file
-    from pglsolver.cli.job import write_explorer_file
     from pglsolver.errors import ParameterError
+    from pglsolver.figures.jobs import write_explorer_file
 
     input_file(args.cube, "cube", "cube", "points")
     if not THUMB_RANGE[0] <= args.thumb <= THUMB_RANGE[1]:

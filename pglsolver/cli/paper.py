@@ -2,7 +2,7 @@
 ``python -m pglsolver.cli.paper STAGE ... --log LOG``.
 
 Stages: ``theory NAME`` (a theory figure, :func:`pglsolver.figures.paper_theory.theory_figure`),
-``drift`` (Fig. interf_speed's simulated points, :func:`pglsolver.study.paper.drift_points`),
+``drift`` (Fig. interf_speed's simulated points, :func:`pglsolver.paper.numbers.drift_points`),
 ``sequence`` (a run with snapshot times, its spec as JSON on stdin:
 :func:`pglsolver.study.sequence.run_sequence`), ``sequence-figures`` (its panels, series and
 numbers), ``phase`` (Fig. phase from a cube) and ``page`` (docs/paper.md from the numbers).
@@ -60,7 +60,7 @@ def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", star
 
     from pglsolver.figures.paper_theory import figure_meta
     from pglsolver.figures.sequence import sequence_figure, series_figure
-    from pglsolver.study.paper import sequence_numbers, write_numbers
+    from pglsolver.paper.numbers import sequence_numbers, write_numbers
 
     ds = xr.load_dataset(run)
     out = Path(out_dir)
@@ -76,12 +76,12 @@ def sequence_figures(run: str, name: str, out_dir: str, *, title: str = "", star
 def phase_figure(cube: str, theory: Sequence[str], out_dir: str, source: str, *,
                  dpi: int = 90) -> dict:  # fmt: skip
     """``phase.png`` (the study's phase diagram, its own provenance) and ``phase.json``."""
-    from pglsolver.cli.job import _load_cube, plot_study
-    from pglsolver.study.paper import phase_numbers, write_numbers
+    from pglsolver.figures.jobs import load_cube, plot_study
+    from pglsolver.paper.numbers import phase_numbers, write_numbers
 
     out = Path(out_dir)
     plot_study(cube, theory, out / "phase.png", dpi=dpi)
-    numbers = phase_numbers(_load_cube(cube), source)
+    numbers = phase_numbers(load_cube(cube), source)
     write_numbers(numbers, out / "phase.json")
     return numbers
 
@@ -101,7 +101,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             theory_figure(args.name, args.out_dir, dpi=args.dpi, config_hash=args.config_hash,
                           drift=args.drift)  # fmt: skip
         elif args.stage == "drift":
-            from pglsolver.study.paper import drift_points
+            from pglsolver.paper.numbers import drift_points
 
             drift_points(args.out)
         elif args.stage == "sequence":
@@ -119,8 +119,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         elif args.stage == "phase":
             phase_figure(args.cube, args.theory, args.out_dir, args.source, dpi=args.dpi)
         else:
-            from pglsolver.study.paper import read_notes
-            from pglsolver.study.paper_page import write_page
+            from pglsolver.paper.numbers import read_notes
+            from pglsolver.paper.page import write_page
 
             write_page(args.numbers_dir, args.out, read_notes(args.notes))
     return 0

@@ -78,9 +78,9 @@ def b_plane(cube: str | os.PathLike, b: float, out: Path) -> Path:
     import xarray as xr
 
     from pglsolver.cli.checks import finite
+    from pglsolver.cube.merge import cube_encoding
     from pglsolver.errors import ParameterError
     from pglsolver.io import write_atomic
-    from pglsolver.study.cube import cube_encoding
 
     finite("--b", b)
     with xr.open_dataset(cube, engine="netcdf4") as ds:
@@ -99,14 +99,14 @@ def _draw(args: argparse.Namespace, out: Path) -> int:
     import xarray as xr
     import yaml
 
-    from pglsolver.cli.job import (
+    from pglsolver.cube.boundaries import markdown_table, write_boundary_files
+    from pglsolver.figures import gallery
+    from pglsolver.figures.jobs import (
         plot_atlas_files,
         plot_drift_file,
         plot_hysteresis_file,
         plot_study,
     )
-    from pglsolver.figures import gallery
-    from pglsolver.study.boundaries import markdown_table, write_boundary_files
     from pglsolver.study.layout import StudyLayout
     from pglsolver.study.points import SWEEP
 

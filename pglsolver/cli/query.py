@@ -146,8 +146,9 @@ def _recorded_config(cube: str, text: str | None) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Print the matching points; exit code 1 (and a line on stderr) when none match."""
-    from pglsolver.study.cube import cube_axes, open_cube
-    from pglsolver.study.query import essentials, query, run_files
+    from pglsolver.cube.query import essentials, query, run_files
+    from pglsolver.cube.read import open_cube
+    from pglsolver.cube.shape import cube_axes
 
     sel = axis_selection(args)
     with open_cube(args.cube) as ds:

@@ -33,9 +33,9 @@ def add_parser(subparsers) -> None:
 
 def _run(args: argparse.Namespace) -> int:
     from pglsolver.cli.checks import output_file, size
-    from pglsolver.study.cube import open_cube
+    from pglsolver.cube.read import open_cube
+    from pglsolver.cube.refine import boundary_edges, refine_points
     from pglsolver.study.points import write_fragment
-    from pglsolver.study.refine import boundary_edges, refine_points
 
     if args.levels < 1:
         raise ParameterError("levels", args.levels, "must be >= 1")

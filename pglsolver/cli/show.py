@@ -145,13 +145,13 @@ def show_cube_point(
 
     from pglsolver.analysis.patterns import pattern_name
     from pglsolver.cli.checks import output_file
+    from pglsolver.cube.query import query
+    from pglsolver.cube.shape import figure_axes
     from pglsolver.errors import QueryError
     from pglsolver.figures.runview import run_figure
-    from pglsolver.figures.style import figure_axes
     from pglsolver.io import SOLVED_STATUSES, run_dataset
     from pglsolver.study.layout import StudyLayout
     from pglsolver.study.points import point_path
-    from pglsolver.study.query import query
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:
         df = query(ds, sel, nearest=nearest)

@@ -38,7 +38,7 @@ def add_superoscillon_parser(sub) -> None:
 
 
 def states_dataset(states: list[dict]) -> xr.Dataset:
-    """The states of :func:`pglsolver.study.paper.superoscillon_states` as a CF Dataset."""
+    """The states of :func:`pglsolver.paper.numbers.superoscillon_states` as a CF Dataset."""
     from pglsolver import __version__
 
     r = np.asarray(states[0]["r"])
@@ -65,7 +65,7 @@ def states_dataset(states: list[dict]) -> xr.Dataset:
 
 def run_superoscillon(args: argparse.Namespace) -> int:
     from pglsolver.io import write_atomic
-    from pglsolver.study.paper import superoscillon_states
+    from pglsolver.paper.numbers import superoscillon_states
     from pglsolver.theory import TheoryError
 
     for name in ("su_omega", "su_gamma", "su_b"):

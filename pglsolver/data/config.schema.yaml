@@ -296,7 +296,7 @@ properties:
     description: >-
       The paper's figures (config/paper.yaml, workflow/rules/paper.smk): output folder, page,
       the sequences (runs with snapshot times) and the cube of Fig. phase; checked by
-      pglsolver.study.paper.paper_settings. No default: a study without it has no paper target.
+      pglsolver.paper.numbers.paper_settings. No default: a study without it has no paper target.
     type: object
   plot:
     description: "Figures."

@@ -5,7 +5,7 @@ numerical boundary of every b as an error bar from ``gamma_lo`` to ``gamma_hi`` 
 family's theory lines at that b in the same colour) and :func:`collapse_figure` (one panel per
 b: every solved point at the theory variables (ω b, s) of :func:`theory_coordinates`, coloured
 by class, with s = s_c and s = 1). :func:`boundary_families` reduces a boundary table
-(:func:`pglsolver.study.boundaries.boundary_table`) to the families' first boundaries;
+(:func:`pglsolver.cube.boundaries.boundary_table`) to the families' first boundaries;
 :func:`collapse_overlap` says in one number per pair of b whether the classes collapse in (ω b, s).
 """
 
@@ -23,6 +23,7 @@ import xarray as xr
 from matplotlib.colors import LogNorm, Normalize
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.cube.boundaries import BOUNDARY_COLUMNS, lines_at
 from pglsolver.figures.style import (
     LINE_COLORS,
     LINE_NAMES,
@@ -35,7 +36,6 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.status import SOLVED_STATUSES, Status
-from pglsolver.study.boundaries import BOUNDARY_COLUMNS, lines_at
 from pglsolver.theory.linear import s_c
 
 __all__ = [
@@ -91,7 +91,7 @@ def boundary_families(
     """The first boundary (lowest ``gamma_lo``) of each family of :data:`FAMILIES` per (b, ω)
     and per every other axis of the table (init, seed, sweep, …).
 
-    ``table`` is a :func:`~pglsolver.study.boundaries.boundary_table`. A row may belong to two
+    ``table`` is a :func:`~pglsolver.cube.boundaries.boundary_table`. A row may belong to two
     families (super_oscillons → flat: ``to_flat`` and the ``leave`` edge of
     ``super_oscillons``). ``edge`` is "enter" (class_hi starts), for super_oscillons also
     "leave" (class_lo ends: the range's upper edge). ``gamma_theory`` is the family's first

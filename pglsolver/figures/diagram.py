@@ -2,7 +2,7 @@
 
 It takes the cube alone (plus, optionally, the theory lines per ``b``), so it can be redrawn
 without any solve (``snakemake phase_diagram`` or ``pgl plot cube.nc``). The plane is
-:func:`pglsolver.figures.style.plane_axes`: (ω, γ), or e.g. (K, ε) in a study over model
+:func:`pglsolver.cube.shape.plane_axes`: (ω, γ), or e.g. (K, ε) in a study over model
 parameters. Lines 1–7 are eq1's and drawn on the (ω, γ) plane of a pgle cube only; a density
 cube gets the density theory's lines instead (:func:`density_lines`: K = 1 rolls | squares,
 K = 9/5 squares subcritical, the onset ε = 0 or γ = γ_c), any other plane none. The study's
@@ -29,6 +29,8 @@ from matplotlib.colors import to_rgba
 from scipy.spatial import cKDTree
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.cube.read import point_form
+from pglsolver.cube.shape import is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
     BELOW_GRID_COLOR,
     FADE,
@@ -41,27 +43,21 @@ from pglsolver.figures.style import (
     PATTERN_COLORS,
     STATUS_HATCH,
     edges,
-    is_point_form,
-    is_sweep,
     legend_patterns,
     line_handle,
     line_number_bbox,
     mark_cells,
     mark_handles,
     panel_title,
-    panels,
     pattern_cmap,
     pattern_handles,
-    plane_axes,
     provenance,
     save,
-    select,
     study_suffix,
 )
 from pglsolver.figures.sweep import sweep_figure
 from pglsolver.io import STATUS_FLAGS, Status
 from pglsolver.numerics.models import model_class
-from pglsolver.study.cube import point_form
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
 from pglsolver.theory import density as density_theory
@@ -111,7 +107,7 @@ def phase_diagram(
 ) -> plt.Figure:
     """Classes of a cube (or point form) on its plane, theory lines over them.
 
-    The plane is :func:`~pglsolver.figures.style.plane_axes` ((ω, γ); (K, ε) in a density
+    The plane is :func:`~pglsolver.cube.shape.plane_axes` ((ω, γ); (K, ε) in a density
     study). On the (ω, γ) plane of a pgle cube the lines are 1–7: ``theory`` maps b to a Dataset
     with ``gamma(line, omega)`` (see :func:`pglsolver.theory.phase_lines`), None computes it. A
     density cube (attribute ``model``) gets :func:`density_lines` and never lines 1–7 (``theory``

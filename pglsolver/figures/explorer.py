@@ -2,7 +2,7 @@
 
 The page (:func:`explorer_html`, :func:`write_explorer`) draws the phase diagram of every panel
 of the cube (one per b, start and any other axis off the plane,
-:func:`pglsolver.figures.style.panels`) as cells coloured by class, with the theory lines over
+:func:`pglsolver.cube.shape.panels`) as cells coloured by class, with the theory lines over
 them on the (ω, γ) plane of a pgle cube. Hovering over a cell shows that point, clicking pins
 it: its final Re ψ (a small embedded PNG), class, confidence, status, stop reason, the time it
 reached, the rule that decided its class with the features it names
@@ -32,6 +32,8 @@ import xarray as xr
 import yaml
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS, pattern_name
+from pglsolver.cube.read import point_form
+from pglsolver.cube.shape import figure_axes, is_point_form, panels, plane_axes, select
 from pglsolver.figures.style import (
     FADE,
     LINE_COLORS,
@@ -41,16 +43,10 @@ from pglsolver.figures.style import (
     NOT_APPLICABLE_LABEL,
     PATTERN_COLORS,
     edges,
-    figure_axes,
-    is_point_form,
     panel_title,
-    panels,
-    plane_axes,
-    select,
     status_names,
 )
 from pglsolver.io import STATUS_FLAGS, Status, write_text_atomic
-from pglsolver.study.cube import point_form
 from pglsolver.study.layout import StudyLayout
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines

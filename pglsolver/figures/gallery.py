@@ -2,7 +2,7 @@
 
 Layout: a regular grid whose panels have at most :data:`MAX_COLUMNS` ω values keeps one block
 per panel with the tiles on the (ω, γ) grid (γ upwards; the plane of
-:func:`~pglsolver.figures.style.plane_axes`, e.g. (K, ε) in a density study), the blocks
+:func:`~pglsolver.cube.shape.plane_axes`, e.g. (K, ε) in a density study), the blocks
 stacked; any other study
 (refined points, 1-D sweeps, drift studies) lists its points in reading order,
 wrapped into rows of at most :data:`MAX_COLUMNS` tiles, each titled with its coordinates.
@@ -34,23 +34,18 @@ import pandas as pd
 import xarray as xr
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.cube.read import point_form
+from pglsolver.cube.shape import figure_axes, is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
     NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
-    figure_axes,
-    is_point_form,
-    is_sweep,
     panel_title,
-    panels,
-    plane_axes,
     provenance,
     save,
-    select,
     status_names,
     study_suffix,
 )
 from pglsolver.io import Status
-from pglsolver.study.cube import point_form
 
 #: Most tiles in one row.
 MAX_COLUMNS = 8
@@ -236,7 +231,7 @@ def _draw_tile(
 
 def _grid_tiles(ds: xr.Dataset, sels: list[Mapping[str, Any]]) -> list[tuple[str, list]]:
     """Per panel: (title, rows of (point, coords, ylabel, xlabel)) on the (ω, γ) grid (the
-    plane of :func:`~pglsolver.figures.style.plane_axes`: (K, ε) in a density study)."""
+    plane of :func:`~pglsolver.cube.shape.plane_axes`: (K, ε) in a density study)."""
     x, y = plane_axes(ds)
     om, ga = ds[x].values, ds[y].values
     sx, sy = _SYMBOLS.get(x, x), _SYMBOLS.get(y, y)

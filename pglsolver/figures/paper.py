@@ -8,7 +8,7 @@
 * :func:`phase_theory_figure`: Fig. phase's lines 1-7 alone;
 * :func:`profile_figure`, :func:`eigenfunction_figure`: Fig. sup_osc (a) and (b).
 
-The numbers are computed in :mod:`pglsolver.study.paper`; these functions only draw. Each
+The numbers are computed in :mod:`pglsolver.paper.numbers`; these functions only draw. Each
 returns its (closed) Figure, saved through :func:`pglsolver.figures.style.save`.
 """
 

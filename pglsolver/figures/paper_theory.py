@@ -2,10 +2,10 @@
 (:mod:`pglsolver.figures.paper`) and its numbers written beside it.
 
 :func:`theory_figure` makes ``<label>.png`` and ``<label>.json`` of a label of
-:data:`THEORY_FIGURES` at the captions' parameters (:data:`pglsolver.study.paper.THEORY_PARAMS`);
-docs/paper.md's tables are rendered from the numbers (:mod:`pglsolver.study.paper_page`). The
+:data:`THEORY_FIGURES` at the captions' parameters (:data:`pglsolver.paper.numbers.THEORY_PARAMS`);
+docs/paper.md's tables are rendered from the numbers (:mod:`pglsolver.paper.page`). The
 figure layer's half of the paper: the studies, sequences and numbers of the runs are
-:mod:`pglsolver.study.paper`'s.
+:mod:`pglsolver.paper.numbers`'s.
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ from pglsolver.figures.paper import (
     profile_figure,
 )
 from pglsolver.figures.style import provenance
-from pglsolver.study.paper import SPEC_K, THEORY_PARAMS, superoscillon_states, write_numbers
+from pglsolver.paper.numbers import SPEC_K, THEORY_PARAMS, superoscillon_states, write_numbers
 
 __all__ = ["THEORY_FIGURES", "figure_meta", "theory_figure"]
 
@@ -47,7 +47,7 @@ def theory_figure(name: str, out_dir: str | os.PathLike, *, dpi: int = 90,
                   drift: str | os.PathLike | None = None) -> dict[str, Any]:  # fmt: skip
     """Compute and draw the theory figure ``name`` (a key of :data:`THEORY_FIGURES`) into
     ``out_dir`` (``<name>.png``, ``sup_osc_a`` also ``sup_osc_b.png``) and write its numbers
-    (``<name>.json``); ``drift``: the file of :func:`pglsolver.study.paper.drift_points`
+    (``<name>.json``); ``drift``: the file of :func:`pglsolver.paper.numbers.drift_points`
     (Fig. interf_speed's numerical points). Returns the numbers."""
     if name not in THEORY_FIGURES:
         raise ParameterError("figure", name, f"must be one of {', '.join(THEORY_FIGURES)}")
@@ -117,7 +117,7 @@ def _adj(out: Path, dpi: int, meta) -> dict[str, Any]:
 
 def _interf_speed(out: Path, dpi: int, meta, drift=None) -> dict[str, Any]:
     """Fig. interf_speed (speed): v = q alpha sin(Phi - Phi0) at omega = 1, gamma = 2.5, and
-    the simulated velocities of :func:`pglsolver.study.paper.drift_points` (``drift``, a file)
+    the simulated velocities of :func:`pglsolver.paper.numbers.drift_points` (``drift``, a file)
     where given."""
     from pglsolver.theory.interface import drift as theory_drift
 

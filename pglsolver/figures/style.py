@@ -6,22 +6,20 @@ numbered 1–7 as in :func:`pglsolver.theory.phase_lines`.
 
 from __future__ import annotations
 
-import itertools
 import os
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
-import pandas as pd
 import xarray as xr
 import yaml
 from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.cube.shape import axis_values, figure_axes
 from pglsolver.io import STATUS_FLAGS, Status
-from pglsolver.study.points import ALL_AXES, DERIVED_AXES, MODEL_AXES, ONSET_AXIS, SWEEP
 
 #: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
 #: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
@@ -101,78 +99,6 @@ def edges(c: np.ndarray) -> np.ndarray:
         return np.array([c[0] - h, c[0] + h])
     mid = 0.5 * (c[1:] + c[:-1])
     return np.concatenate([[c[0]], mid, [c[-1]]])
-
-
-def axis_values(ds: xr.Dataset, a: str) -> np.ndarray:
-    """The values of axis ``a``: the dim's (a cube) or the distinct ones in order (point form)."""
-    v = ds[a].values
-    return pd.unique(v) if "point" in ds.dims else v
-
-
-def figure_axes(ds: xr.Dataset) -> list[str]:
-    """The point axes of a cube (its dims) or of a point form (its coordinates), in
-    :data:`~pglsolver.study.points.ALL_AXES` order, ``sweep`` last; the coordinate a derived
-    axis adds (``gamma`` of an ``epsilon`` axis) is none."""
-    names = ds.coords if "point" in ds.dims else ds.dims
-    derived = {v for k, v in DERIVED_AXES.items() if k in names}
-    return [a for a in (*ALL_AXES, SWEEP) if a in names and a not in derived]
-
-
-def plane_axes(ds: xr.Dataset) -> tuple[str, str]:
-    """The (x, y) axes of a figure's plane: (ω, γ), with ``epsilon`` in place of γ where the
-    cube has it, and the first model axis that varies (the density model's K, ...) in place of
-    ω where ω has one value or the model has no lines 1–7 over ω (attribute ``model``, see
-    :func:`~pglsolver.study.schema.has_eq1_lines`); the axes left out split panels."""
-    from pglsolver.study.schema import has_eq1_lines
-
-    axes = figure_axes(ds)
-    models = {a for m in MODEL_AXES.values() for a in m}
-    varying = [a for a in axes if a in models and len(axis_values(ds, a)) > 1]
-    over_omega = has_eq1_lines(ds.attrs.get("model")) and len(axis_values(ds, "omega")) > 1
-    x = varying[0] if varying and not over_omega else "omega"
-    return x, ONSET_AXIS if ONSET_AXIS in axes else "gamma"
-
-
-def panels(ds: xr.Dataset) -> list[dict[str, Any]]:
-    """One selection per panel: every b, and every value of another axis that varies (every
-    axis off the plane of :func:`plane_axes`).
-
-    Works on a cube and on its point form (dim ``point``, :func:`select` picks a panel).
-    """
-    plane = plane_axes(ds)
-    present = [a for a in figure_axes(ds) if a not in plane]
-    axes = [a for a in present if a == "b" or len(axis_values(ds, a)) > 1]
-    fixed = {a: axis_values(ds, a)[0] for a in present if a not in axes}
-    combos = itertools.product(*(axis_values(ds, a) for a in axes))
-    return [{**fixed, **dict(zip(axes, vals, strict=True))} for vals in combos]
-
-
-def select(ds: xr.Dataset, sel: Mapping[str, Any]) -> xr.Dataset:
-    """The part of a cube (``ds.sel``) or of a point form (the matching points) in ``sel``."""
-    if "point" not in ds.dims:
-        return ds.sel(sel)
-    keep = np.ones(ds.sizes["point"], bool)
-    for a, v in sel.items():
-        keep &= ds[a].values == v
-    return ds.isel(point=np.flatnonzero(keep))
-
-
-def is_point_form(ds: xr.Dataset) -> bool:
-    """Whether to draw ``ds`` as points, not grid cells: a point form (``points.nc``), or a
-    cube of a study with extra (refined) points — a union grid whose filler is not_run."""
-    if "point" in ds.dims:
-        return True
-    if "study_config" in ds.attrs:
-        cfg = yaml.safe_load(ds.attrs["study_config"]) or {}
-        return bool(cfg.get("points") or cfg.get("point_files"))
-    st = ds["status"].values  # no provenance: not_run cells beside solved ones = filler
-    return bool((st == Status.NOT_RUN.flag).any() and (st != Status.NOT_RUN.flag).any())
-
-
-def is_sweep(ds: xr.Dataset) -> bool:
-    """Whether the (ω, γ) plane of ``ds`` (:func:`plane_axes`) is a line or a point: a 1-D
-    sweep, a drift study."""
-    return min(len(axis_values(ds, a)) for a in plane_axes(ds)) < 2
 
 
 def mark_cells(

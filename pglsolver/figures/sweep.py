@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.cube.boundaries import lines_at
 from pglsolver.figures.style import (
     LINE_COLORS,
     LINE_NAMES,
@@ -40,7 +41,6 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.io import Status
-from pglsolver.study.boundaries import lines_at
 from pglsolver.study.points import AXES, SWEEP
 from pglsolver.theory.sampling import sampled_phase_lines
 

@@ -64,7 +64,7 @@ _STARTED = False
 
 def _log_startup() -> None:
     """Log, at the first run of a process, how long after its start the first step begins
-    (``resources --measure`` and ``benchmarks/bench_solver.py`` read it)."""
+    (``benchmarks/bench_resources.py`` and ``benchmarks/bench_solver.py`` read it)."""
     global _STARTED
     if not _STARTED:
         _STARTED = True

@@ -266,7 +266,7 @@ def merge_study(
 ) -> xr.Dataset:
     """Merge every point's state and label file of a study into the cube ``out``.
 
-    ``points_out``: also the point-indexed form (see :func:`pglsolver.study.cube.merge`). With
+    ``points_out``: also the point-indexed form (see :func:`pglsolver.cube.merge.merge`). With
     ``analysis.drift`` the drift files give ``v`` and ``v_stderr``. Before anything is written
     (:mod:`pglsolver.study.provenance`): every state file must have been computed with the
     config's settings and this ``numerics_version`` (else the merge is refused), and solved
@@ -277,8 +277,8 @@ def merge_study(
     """
     import yaml
 
+    from pglsolver.cube.merge import merge
     from pglsolver.study.config import MODEL_KEYS, grid
-    from pglsolver.study.cube import merge
     from pglsolver.study.layout import StudyLayout, UnlistedPointsError
     from pglsolver.study.provenance import check_states
 

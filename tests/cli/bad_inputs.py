@@ -188,9 +188,9 @@ CASES: list[Case] = [
          patch=("pglsolver.study.jobs.merge_study",
                 OSError(errno.EROFS, "Read-only file system", "cube.nc"))),
     Case("out-of-memory", "memory runs out", ("query", "{cube}"), "out of memory",
-         patch=("pglsolver.study.query.query", MemoryError())),
+         patch=("pglsolver.cube.query.query", MemoryError())),
     Case("hdf-error", "an HDF error while reading data", ("query", "{cube}"),
-         "corrupt or unreadable netCDF", patch=("pglsolver.study.query.query",
+         "corrupt or unreadable netCDF", patch=("pglsolver.cube.query.query",
                                                 RuntimeError("NetCDF: HDF error"))),
 ]  # fmt: skip
 

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from pglsolver.study.paper_page import FIGURE_ORDER, load_numbers, render_page
+from pglsolver.paper.page import FIGURE_ORDER, load_numbers, render_page
 from tests.docs.test_quoted_numbers import ROOT
 
 NUMBERS = load_numbers(ROOT / "docs/paper")
@@ -20,8 +20,8 @@ NUMBERS = load_numbers(ROOT / "docs/paper")
 
 def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
     """The page is the committed numbers and config/paper.yaml's notes, rendered again."""
+    from pglsolver.paper.numbers import paper_settings, read_notes
     from pglsolver.study.config import load_config
-    from pglsolver.study.paper import paper_settings, read_notes
 
     notes = read_notes(paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"])
     assert (ROOT / "docs/paper.md").read_text() == render_page(NUMBERS, notes)
@@ -87,7 +87,7 @@ def test_phase_lines_1_and_2_are_the_captions_formulas() -> None:
 def test_sup_osc_numbers_recomputed() -> None:
     """Fig. sup_osc: both stable states at γ = 1.8 again, A(0) and λ0 (docs/theory.md,
     erratum 12: the paper prints −0.0009 for the first, it is −0.00895)."""
-    from pglsolver.study.paper import superoscillon_states
+    from pglsolver.paper.numbers import superoscillon_states
 
     n = NUMBERS["sup_osc"]
     again = superoscillon_states(**n["params"])

@@ -10,8 +10,8 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.cli import plot as cli_plot
+from pglsolver.cube.boundaries import boundary_table, lines_at, write_boundaries
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.boundaries import boundary_table, lines_at, write_boundaries
 from pglsolver.theory.lines import phase_lines, write_phase_lines
 
 OMEGA = np.array([1.5, 2.0, 2.5])

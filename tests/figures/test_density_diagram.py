@@ -8,10 +8,10 @@ import pytest
 import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.cube.boundaries import boundary_table, markdown_table
+from pglsolver.cube.shape import panels, plane_axes
 from pglsolver.figures import gallery, phase_diagram
-from pglsolver.figures.style import panels, plane_axes
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.boundaries import boundary_table, markdown_table
 from pglsolver.theory.density import K_LINES, forcing_at
 
 K = [0.8, 1.2, 2.0]

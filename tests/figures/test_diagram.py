@@ -6,14 +6,9 @@ import xarray as xr
 from matplotlib.colors import to_hex, to_rgba
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.cube.shape import panels
 from pglsolver.figures import PATTERN_COLORS, gallery, hysteresis_plot, phase_diagram
-from pglsolver.figures.style import (
-    NOT_APPLICABLE_COLOR,
-    NOT_APPLICABLE_LABEL,
-    edges,
-    panels,
-    pattern_cmap,
-)
+from pglsolver.figures.style import NOT_APPLICABLE_COLOR, NOT_APPLICABLE_LABEL, edges, pattern_cmap
 from pglsolver.io import STATUS_FLAGS
 
 OMEGA = [0.5, 1.0, 2.0]
@@ -117,7 +112,7 @@ def test_not_applicable_cells_are_plain_light_grey(tmp_path, lines):
 
 def test_not_applicable_points_of_a_point_form(tmp_path, lines):
     """The Voronoi form: not_applicable points get light-grey cells, no marker of any kind."""
-    from pglsolver.study.cube import point_form
+    from pglsolver.cube.read import point_form
 
     ds = na_cube()
     pts = point_form(ds.assign_attrs(model="pgle"))

@@ -15,11 +15,11 @@ import numpy as np
 import pytest
 import xarray as xr
 import yaml
+from headless import Browser, find_chromium
 
 from pglsolver.analysis.patterns import pattern_name
 from pglsolver.cli import main
 from pglsolver.figures.explorer import _rdbu, thumbnail_png
-from pglsolver.figures.headless import Browser, find_chromium
 from pglsolver.io import STATUS_FLAGS
 from tests.cli.conftest import build_study
 

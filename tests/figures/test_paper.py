@@ -143,7 +143,7 @@ def test_theory_figures_are_the_captions_figures_and_study_draws_nothing():
     import ast
     from pathlib import Path
 
-    import pglsolver.study.paper as sp
+    import pglsolver.paper.numbers as sp
     from pglsolver.figures.paper_theory import THEORY_FIGURES
 
     assert set(THEORY_FIGURES) == set(sp.THEORY_PARAMS)

@@ -15,12 +15,12 @@ import pytest
 import xarray as xr
 
 from pglsolver import NUMERICS_VERSION
+from pglsolver.cube.query import query
+from pglsolver.cube.read import open_cube
 from pglsolver.errors import OutputPathError, ParameterError, QueryError, VersionError
 from pglsolver.io import STATE_FILE, remove_stale_temporaries, write_atomic, write_text_atomic
 from pglsolver.study.config import load_config, read_config, run_params
-from pglsolver.study.cube import open_cube
 from pglsolver.study.jobs import merge_study, solve_batch
-from pglsolver.study.query import query
 from tests.cli.conftest import BASE, solved_study  # noqa: F401  (the session fixture)
 
 

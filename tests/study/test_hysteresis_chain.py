@@ -3,9 +3,9 @@ record of each point's actual start (issue 13). The workflow run is tests/workfl
 
 import pytest
 
+from pglsolver.cube.merge import start_of
 from pglsolver.numerics.params import InitSpec, RunSpec
 from pglsolver.study.config import chain_previous, grid, load_config, solve_params
-from pglsolver.study.cube import start_of
 from pglsolver.study.points import point_path
 
 HYST: dict = {

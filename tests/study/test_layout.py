@@ -89,7 +89,7 @@ def test_the_workflow_spells_no_study_path():
     """The rules take every path of the study from the layout: no runs/, cube.nc, points.nc,
     theory/, figure or table name is spelled in their code (comments aside). The paper's own
     folder (``paper.out``, paper.smk's PAPER_OUT) is not a study's: its files are named by the
-    paper's figure labels (pglsolver.study.paper)."""
+    paper's figure labels (pglsolver.paper.numbers)."""
     spelled = re.compile(r"""/runs|runs/|cube\.nc|points\.nc|theory/|\.png|\.svg|\.html|"""
                          r"""boundaries\.""")  # fmt: skip
     found = []

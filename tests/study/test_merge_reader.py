@@ -12,6 +12,8 @@ import pytest
 import xarray as xr
 
 from pglsolver.analysis.patterns import pattern_code
+from pglsolver.cube import field_stream, point_reader
+from pglsolver.cube.read import open_cube, open_points
 from pglsolver.io import (
     LABEL_FILE,
     STATE_FILE,
@@ -20,9 +22,7 @@ from pglsolver.io import (
     nc_read,
     write_atomic,
 )
-from pglsolver.study import field_stream, point_reader
 from pglsolver.study.config import grid, load_config, run_params, study_dir
-from pglsolver.study.cube import open_cube, open_points
 from pglsolver.study.jobs import classify_point, merge_study, solve_point
 from pglsolver.study.points import point_paths
 

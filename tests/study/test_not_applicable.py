@@ -14,8 +14,8 @@ import pytest
 import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.cube.read import open_cube
 from pglsolver.io import STATE_FILE, STATUS_FLAGS, failure_record, file_kind, read_status
-from pglsolver.study.cube import open_cube
 from tests.cli.conftest import build_study
 
 #: 2 x 2 (omega, gamma) x 2 inits, N = 16, t = 0.5. s <= 1 at gamma = 1.0 (s = 0.87, 0): the
@@ -95,7 +95,7 @@ def test_the_cube_holds_not_applicable_points(study):
 
 def test_query_prints_the_status(study, capsys):
     from pglsolver.cli import main
-    from pglsolver.study.query import query
+    from pglsolver.cube.query import query
 
     with open_cube(study / "results/natiny/cube.nc") as ds:
         df = query(ds, status="not_applicable")
@@ -147,8 +147,8 @@ def test_retry_keeps_not_applicable_points(study, tmp_path, monkeypatch):
 def test_boundary_table_ignores_not_applicable_points(study):
     """The interface panel has one solved point per omega line (gamma = 2.5): no boundary; the
     noise panel's boundaries are those of its own solved points."""
-    from pglsolver.study.boundaries import boundary_table
-    from pglsolver.study.refine import boundary_edges
+    from pglsolver.cube.boundaries import boundary_table
+    from pglsolver.cube.refine import boundary_edges
 
     with open_cube(study / "results/natiny/cube.nc") as ds:
         ds = ds[["pattern", "status"]].load()

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from pglsolver.errors import ParameterError
-from pglsolver.study.paper import read_notes
-from pglsolver.study.paper_page import FIGURE_ORDER, render_page
+from pglsolver.paper.numbers import read_notes
+from pglsolver.paper.page import FIGURE_ORDER, render_page
 
 
 def test_notes_name_a_figure_and_are_text(tmp_path):

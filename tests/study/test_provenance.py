@@ -178,7 +178,7 @@ def test_sizes_that_exhaust_time_or_memory_are_refused_before_work(extra, expect
 
 def test_plot_warns_on_a_cube_of_another_numerics_version(study, tmp_path, caplog):
     """Issue 25:12: the README says `pgl plot` warns; the figure jobs do."""
-    from pglsolver.cli.job import plot_study
+    from pglsolver.figures.jobs import plot_study
 
     _, states = study
     cube = states[0].parents[8] / "cube.nc"
@@ -194,7 +194,7 @@ def test_refining_a_density_cube_says_what_to_do_instead():
     import numpy as np
     import xarray as xr
 
-    from pglsolver.study.refine import RefineError, refine_points
+    from pglsolver.cube.refine import RefineError, refine_points
 
     dims = ("omega", "epsilon", "b", "K", "init", "seed")
     shape = (1, 2, 1, 3, 1, 1)

@@ -7,11 +7,11 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import flag_attrs, pattern_code
 from pglsolver.cli import main
+from pglsolver.cube.read import open_cube
+from pglsolver.cube.refine import boundary_edges, locate_boundaries, refine_points
 from pglsolver.errors import ParameterError
 from pglsolver.io import STATUS_FLAGS, write_atomic
-from pglsolver.study.cube import open_cube
 from pglsolver.study.points import AXES, canonical, read_fragment, write_fragment
-from pglsolver.study.refine import boundary_edges, locate_boundaries, refine_points
 
 FLAT, STRIPES, HEX = pattern_code("flat"), pattern_code("stripes"), pattern_code("hexagons")
 OMEGA = np.linspace(0.0, 3.0, 7)  # h = 0.5

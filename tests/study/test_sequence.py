@@ -7,7 +7,7 @@ import pytest
 
 from pglsolver import RunSpec, run
 from pglsolver.errors import ParameterError
-from pglsolver.study.paper import paper_settings
+from pglsolver.paper.numbers import paper_settings
 from pglsolver.study.sequence import run_sequence, sequence_spec
 
 RUN = {"model": "pgle", "omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 30.0, "N": 32, "dt": 0.1,

@@ -13,8 +13,8 @@ import sys
 import numpy as np
 import pytest
 
+from pglsolver.cube.read import open_cube
 from pglsolver.study.config import grid, load_config, run_params
-from pglsolver.study.cube import open_cube
 from pglsolver.study.resources import study_solve_resources
 
 from .conftest import ROOT, run_snakemake, write_config
@@ -144,8 +144,8 @@ def test_workflow_draws_the_atlas_figures(atlas_study):
     the collapse table has one row per pair of b."""
     import pandas as pd
 
+    from pglsolver.cube.boundaries import read_theory_files
     from pglsolver.figures.atlas import boundary_families
-    from pglsolver.study.boundaries import read_theory_files
 
     root = atlas_study / "results" / "atlas_tiny"
     for name in ("atlas_boundaries.png", "atlas_collapse.png"):

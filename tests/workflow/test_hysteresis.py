@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pglsolver.figures.style import panels
+from pglsolver.cube.shape import panels
 from pglsolver.io import STATE_FILE
 from pglsolver.numerics.grid import Domain, Grid
 from pglsolver.numerics.initial import smooth_noise

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import xarray as xr
 
-from pglsolver.study.paper_page import FIGURE_ORDER, render_page
+from pglsolver.paper.page import FIGURE_ORDER, render_page
 from tests.workflow.conftest import TINY, job_counts, run_snakemake, stage_jobs, write_config
 
 SEQ = {"run": {"model": "pgle", "omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 30.0, "N": 32,

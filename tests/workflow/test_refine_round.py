@@ -12,10 +12,10 @@ import pandas as pd
 import pytest
 import xarray as xr
 
+from pglsolver.cube.read import open_points, point_form
+from pglsolver.cube.refine import boundary_edges, refine_points
 from pglsolver.study.config import grid, load_config
-from pglsolver.study.cube import open_points, point_form
 from pglsolver.study.points import AXES, read_fragment, write_fragment
-from pglsolver.study.refine import boundary_edges, refine_points
 
 from .conftest import job_counts, run_snakemake, stage_jobs, write_config
 

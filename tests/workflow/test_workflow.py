@@ -13,11 +13,11 @@ import xarray as xr
 import pglsolver
 from pglsolver.analysis.classify import classify_file
 from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_name
+from pglsolver.cube.query import query
 from pglsolver.errors import QueryError
 from pglsolver.io import LABEL_FILE, STATE_FILE, STATUS_FLAGS
 from pglsolver.study.config import grid, load_config
 from pglsolver.study.points import AXES, point_path
-from pglsolver.study.query import query
 
 from .conftest import (
     FAILING_POINT,

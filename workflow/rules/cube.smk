@@ -1,5 +1,5 @@
 # Merge every point's state and label file (and drift file) into the result cube
-# (pglsolver.study.cube.merge): dims omega, gamma, b, q, Phi, init, seed (and sweep in a hysteresis
+# (pglsolver.cube.merge.merge): dims omega, gamma, b, q, Phi, init, seed (and sweep in a hysteresis
 # study); failed points stay in it, marked failed. points.nc: the same data indexed by point
 # (dim `point`, the axes as coordinates), the form for irregular (refined) grids. The job gets
 # the validated study config as JSON on stdin (params.config): the cube records it

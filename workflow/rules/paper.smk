@@ -1,4 +1,4 @@
-# The paper regenerated (docs/paper.md; pglsolver.study.paper, pglsolver.study.sequence), only in
+# The paper regenerated (docs/paper.md; pglsolver.paper.numbers, pglsolver.study.sequence), only in
 # a config with a paper: section (config/paper.yaml):
 #   snakemake --cores 2 --configfile config/paper.yaml
 # writes into paper.out, each file named by the paper's label:
@@ -11,10 +11,10 @@
 #                    <label>_series.png, <label>.json
 #   phase.png        from paper.phase_cube when that cube exists (the paper_b4 study), else from
 #                    this config's own coarse study (its cube, rule merge)
-#   paper.page       docs/paper.md, rendered from the <label>.json files (pglsolver.study.paper_page)
+#   paper.page       docs/paper.md, rendered from the <label>.json files (pglsolver.paper.page)
 # With a paper: section these are rule all's targets (PAPER_TARGETS; also: snakemake paper).
 from pglsolver.figures.style import config_hash as _config_hash
-from pglsolver.study.paper import paper_settings
+from pglsolver.paper.numbers import paper_settings
 
 PAPER = paper_settings(config)
 PAPER_TARGETS = []
@@ -89,7 +89,7 @@ if PAPER:
             " --dpi {params.dpi} --config-hash {params.config_hash} --log {log:q}"
 
     # Fig. interf_speed's numerical points: straight interfaces under q exp(i Phi), their
-    # velocities (pglsolver.study.paper.drift_points), and the figure with the theory line.
+    # velocities (pglsolver.paper.numbers.drift_points), and the figure with the theory line.
     rule paper_drift:
         output:
             f"{STUDY}/paper_drift.nc",
@@ -209,7 +209,7 @@ if PAPER:
             " --log {log:q}"
 
     # docs/paper.md from the numbers of every figure and the notes file paper.notes (what each
-    # picture shows, written after looking at it; pglsolver.study.paper_page).
+    # picture shows, written after looking at it; pglsolver.paper.page).
     rule paper_page:
         input:
             numbers=PAPER_NUMBERS,

@@ -1,6 +1,6 @@
 # Phase diagram (classes on the omega-gamma plane with theory lines 1-7), gallery of the final
 # Re psi, and the boundary table (each class change along gamma against the nearest theory
-# line, pglsolver.study.boundaries: boundaries.csv, boundaries.md), drawn from the cube alone
+# line, pglsolver.cube.boundaries: boundaries.csv, boundaries.md), drawn from the cube alone
 # (pglsolver.figures.diagram), and explorer.html, the self-contained page that shows every
 # point's field, label, status and `pgl run` line (pglsolver.figures.explorer, `pgl explore`):
 # `snakemake phase_diagram`. A density study: classes over its

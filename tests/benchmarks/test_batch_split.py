@@ -7,9 +7,9 @@ FFT plan, a division instead of a reciprocal), so they agree to 1e-12 relative.
 
 import numpy as np
 import pytest
+from batch_split import BatchSplitStep, advance_batch
 
 from pglsolver.errors import ParameterError
-from pglsolver.numerics.batch import BatchSplitStep, advance_batch
 from pglsolver.numerics.grid import Domain, Grid
 from pglsolver.numerics.models.pgle import PGLE, PGLEParams
 from pglsolver.numerics.params import RunSpec

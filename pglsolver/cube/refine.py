@@ -1,6 +1,6 @@
 """Adaptive refinement of a study at pattern-class boundaries in (omega, gamma).
 
-A result cube (:mod:`pglsolver.study.cube`) classifies every solved point. :func:`boundary_edges`
+A result cube (:mod:`pglsolver.cube.merge`) classifies every solved point. :func:`boundary_edges`
 walks each grid line of the cube — omega varying at fixed (gamma, b, q, Phi, init, seed), and
 gamma varying at fixed (omega, b, q, Phi, init, seed) — and pairs consecutive *solved* points
 (status ok or not_converged) whose pattern classes differ. :func:`refine_points` puts new points
@@ -131,7 +131,7 @@ def refine_points(cube: xr.Dataset, levels: int = 1) -> pd.DataFrame:
     Parameters
     ----------
     cube
-        A result cube (``pglsolver.study.cube.open_cube``), full grid or a union of refined rounds.
+        A result cube (``pglsolver.cube.read.open_cube``), full grid or a union of refined rounds.
     levels
         Each boundary edge [lo, hi] gets the ``2^levels − 1`` interior points
         ``lo + k (hi − lo) / 2^levels``.

@@ -1,7 +1,7 @@
 """The boundary table: every numerical class boundary along γ against the nearest theory line.
 
 On every line of constant ω (and b, q, Φ, init, seed, and sweep in a hysteresis cube) the
-solved points are walked upward in γ (:func:`pglsolver.study.refine.boundary_edges`: consecutive
+solved points are walked upward in γ (:func:`pglsolver.cube.refine.boundary_edges`: consecutive
 solved points, no edge across a failed or a not_applicable one: a point whose start does not
 exist, s ≤ 1, is no class and bounds none). At each change of class the table gives the γ of
 the last point of one class (``gamma_lo``) and of the first point of the next (``gamma_hi``),
@@ -20,9 +20,9 @@ import pandas as pd
 import xarray as xr
 
 from pglsolver.analysis.patterns import pattern_name
+from pglsolver.cube.refine import boundary_edges
 from pglsolver.io import write_text_atomic
 from pglsolver.study.points import AXES, SWEEP
-from pglsolver.study.refine import boundary_edges
 from pglsolver.theory.sampling import sampled_phase_lines
 
 __all__ = [

@@ -17,8 +17,8 @@ first ``FIELD_MEMORY_BYTES`` of fields are kept from that read, the others are r
 their state files while the cube is written (``points.nc`` then takes them from the cube), so
 the merge's memory stays bounded on a study of any size.
 
-Its parts: the point reader (:mod:`pglsolver.study.point_reader`), the fields' block-wise
-dask streaming (:mod:`pglsolver.study.field_stream`); here the cube's format (its variables,
+Its parts: the point reader (:mod:`pglsolver.cube.point_reader`), the fields' block-wise
+dask streaming (:mod:`pglsolver.cube.field_stream`); here the cube's format (its variables,
 CF encoding, point form) and opening. The provenance checks and the queries live apart.
 """
 
@@ -36,22 +36,20 @@ import xarray as xr
 
 from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code
-from pglsolver.errors import QueryError
+from pglsolver.cube.field_stream import field_sources, field_vars, first_fields
+from pglsolver.cube.point_reader import FIELDS, RUN_NUMERICS, read_points
+from pglsolver.cube.point_reader import start_of as start_of
+from pglsolver.cube.shape import cube_axes
 from pglsolver.io import (
     DRIFT_ATTRS,
     STATUS_FLAGS,
     Status,
     clean_attrs,
-    expect_kind,
     flag_variable_attrs,
     history_line,
     write_atomic,
 )
-from pglsolver.study.field_stream import field_sources, field_vars, first_fields
-from pglsolver.study.point_reader import FIELDS, RUN_NUMERICS, read_points
-from pglsolver.study.point_reader import start_of as start_of
 from pglsolver.study.points import (
-    ALL_AXES,
     DERIVED_AXES,
     SWEEP,
     SWEEPS,
@@ -107,14 +105,6 @@ _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
         "it; empty where not run",
     },
 }
-
-
-def cube_axes(ds: xr.Dataset | pd.DataFrame) -> list[str]:
-    """The point dims of a cube (or the columns of a point table that become them):
-    those of :data:`~.points.ALL_AXES` it has (:data:`AXES`, or with ``epsilon`` and model
-    axes), plus ``sweep`` last in a hysteresis cube."""
-    names = ds.columns if isinstance(ds, pd.DataFrame) else ds.dims
-    return [a for a in (*ALL_AXES, SWEEP) if a in names]
 
 
 def _cf_units(units: str) -> str:
@@ -259,7 +249,7 @@ def _cube_attrs(flat: xr.Dataset, attrs: Mapping[str, Any] | None) -> dict[str, 
             # a setting that varies over the points is a coordinate (zeta of a K axis), no attribute
             **{k: v for k, v in (attrs or {}).items() if k not in flat.coords},
             "numerics_version": version,
-            "history": history_line("pglsolver.study.cube.merge"),
+            "history": history_line("pglsolver.cube.merge.merge"),
         }
     )
 
@@ -335,31 +325,6 @@ def merge(
     return ds
 
 
-def point_form(cube: xr.Dataset, *, solved_only: bool = False) -> xr.Dataset:
-    """A cube as a list of points: dim ``point``, the axes (omega, gamma, …) as coordinates.
-
-    Every cell of the cube becomes a point (an irregular grid's filler cells are ``not_run``);
-    ``solved_only`` keeps the points with a state file (status other than ``not_run``). The
-    study's own point list, without filler cells, is ``points.nc`` (:func:`open_points`).
-    """
-    axes = cube_axes(cube)
-    flat = cube.stack(point=axes).reset_index("point")
-    flat = flat.assign_coords(point=np.arange(flat.sizes["point"], dtype=np.int32))
-    if solved_only:
-        flat = flat.isel(point=np.flatnonzero(flat["status"].values != Status.NOT_RUN.flag))
-    return flat
-
-
-def open_points(path: str | os.PathLike) -> xr.Dataset:
-    """Open ``points.nc`` (written by :func:`merge` with ``points_out``), loaded."""
-    path = Path(path)
-    if not path.is_file():
-        raise QueryError(f"{path}: no such points file")
-    expect_kind(path, "points", "points")
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        return ds.load()
-
-
 def cube_encoding(ds: xr.Dataset, *, chunked: bool = True) -> dict[str, dict[str, Any]]:
     """netCDF encodings: zlib, no _FillValue on flags and coordinates; ``chunked``: one chunk
     per field and the grid in one chunk (a cube; ``points.nc`` is written unchunked)."""
@@ -385,18 +350,3 @@ def cube_encoding(ds: xr.Dataset, *, chunked: bool = True) -> dict[str, dict[str
     return enc
 
 
-def open_cube(path: str | os.PathLike) -> xr.Dataset:
-    """Open a cube lazily: every data variable is a dask array chunked as on disk.
-
-    Refuses a file that is not a cube (a run file, a corrupt file: ParameterError) and warns
-    when its ``numerics_version`` differs from this pglsolver's (:func:`check_version`).
-    """
-    path = Path(path)
-    if not path.is_file():
-        raise QueryError(f"{path}: no such cube file")
-    expect_kind(path, "cube", "cube")
-    ds = xr.open_dataset(path, engine="netcdf4", chunks={})
-    from pglsolver.study.provenance import check_version
-
-    check_version(ds.attrs, str(path))
-    return ds

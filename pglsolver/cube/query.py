@@ -15,9 +15,9 @@ import pandas as pd
 import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_name
+from pglsolver.cube.shape import cube_axes
 from pglsolver.errors import QueryError
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.cube import cube_axes
 from pglsolver.study.points import FLOAT_AXES
 
 __all__ = ["ESSENTIALS", "QueryError", "essentials", "query", "run_files", "select"]

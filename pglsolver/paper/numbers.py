@@ -6,10 +6,10 @@ Every figure is named by the paper's label. The theory figures are computed from
 sequences (runs with snapshot times, :mod:`pglsolver.study.sequence`) and Fig. phase (from a
 study's cube) are the workflow's studies (workflow/rules/paper.smk). Each figure writes
 ``<label>.png`` and ``<label>.json``, the numbers its table on docs/paper.md is rendered from
-(:mod:`pglsolver.study.paper_page`; :func:`sequence_numbers`, :func:`phase_numbers`).
+(:mod:`pglsolver.paper.page`; :func:`sequence_numbers`, :func:`phase_numbers`).
 
 The parameters are the paper's captions'; the paper's value of each quantity, where it prints
-one, is in :mod:`pglsolver.study.paper_page`.
+one, is in :mod:`pglsolver.paper.page`.
 """
 
 from __future__ import annotations
@@ -244,7 +244,7 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     config has none). Each sequence's run is checked as a RunSpec with its snapshot times
     (:func:`pglsolver.study.sequence.sequence_spec`); an error names the key path
     (``paper.sequences.interf_fig.run.gamma=...``)."""
-    from pglsolver.study.paper_page import FIGURE_ORDER
+    from pglsolver.paper.page import FIGURE_ORDER
     from pglsolver.study.sequence import sequence_spec
 
     if "paper" not in config:
@@ -274,7 +274,7 @@ def read_notes(path: str | os.PathLike | None) -> dict[str, str]:
     """The notes file of the page (YAML: figure label -> what its picture shows, written after
     looking at it); {} for None. An unknown label or a non-text note is refused, naming it."""
     from pglsolver.io import read_yaml_mapping
-    from pglsolver.study.paper_page import FIGURE_ORDER
+    from pglsolver.paper.page import FIGURE_ORDER
 
     if path is None:
         return {}

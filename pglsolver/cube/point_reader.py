@@ -4,7 +4,7 @@ Each point's few attributes and scalars are read with netCDF4 directly
 (:func:`~pglsolver.io.nc_read`, decoded as xarray decodes them: a few ms a point where two
 xarray opens took ~20); its final fields are kept while the first :data:`FIELD_MEMORY_BYTES`
 last, else the record names the state file to read them from again
-(:mod:`pglsolver.study.field_stream`). The cube is :mod:`pglsolver.study.cube`.
+(:mod:`pglsolver.cube.field_stream`). The cube is :mod:`pglsolver.cube.merge`.
 """
 
 from __future__ import annotations

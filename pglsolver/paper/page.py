@@ -230,7 +230,7 @@ RENDER: dict[str, Callable[[Mapping], tuple[list, str]]] = {
 HEADER = """# The paper, regenerated
 
 <!-- written by `snakemake --cores 2 --configfile config/paper.yaml`
-     (pglsolver.study.paper_page); do not edit: the docs test renders it again from
+     (pglsolver.paper.page); do not edit: the docs test renders it again from
      docs/paper/*.json -->
 
 Every numerical figure of Blair, Aranson et al. from one command,

@@ -1,12 +1,11 @@
-"""``resources.measure`` from repeated fresh-interpreter solves (the jobs are faked here)."""
+"""``bench_resources.measure`` from repeated fresh-interpreter solves (the jobs are faked here)."""
 
 from __future__ import annotations
 
 import itertools
 
+import bench_resources as resources
 import pytest
-
-from pglsolver.study import resources
 
 
 def _fake(pairs):

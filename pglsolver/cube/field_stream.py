@@ -17,7 +17,7 @@ import netCDF4
 import numpy as np
 from xarray.backends.locks import HDF5_LOCK, NETCDFC_LOCK, combine_locks
 
-from pglsolver.study.point_reader import FIELDS, read_fields
+from pglsolver.cube.point_reader import FIELDS, read_fields
 
 #: netCDF4 (the C library) is not thread-safe: a field block reads under xarray's own lock.
 _NC_LOCK = combine_locks([NETCDFC_LOCK, HDF5_LOCK])

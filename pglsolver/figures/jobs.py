@@ -1,0 +1,177 @@
+"""The figure jobs: what the workflow's plot stages and ``pgl plot`` draw from a cube.
+
+Each opens its cube (and the study's theory files) without dask and calls
+:mod:`pglsolver.figures`: the phase diagram, gallery, boundary table and explorer page of a
+study (:func:`study_figures`), the hysteresis, drift and atlas figures.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+from collections.abc import Sequence
+
+from pglsolver._lazy import lazy_import
+
+xr = lazy_import("xarray")  # imported on first use: a job opens its cube without dask
+
+
+def _load(cube: str | os.PathLike) -> xr.Dataset:
+    """A cube (or theory file) in memory, opened without dask (a job runs without it)."""
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        return ds.load()
+
+
+def load_cube(cube: str | os.PathLike) -> xr.Dataset:
+    """:func:`_load` of a cube, with a warning when its numerics_version is not this
+    pglsolver's (:func:`pglsolver.study.provenance.check_version`)."""
+    from pglsolver.study.provenance import check_version
+
+    ds = _load(cube)
+    check_version(ds.attrs, str(cube))
+    return ds
+
+
+def theory_lines(theory: Sequence[str | os.PathLike] | None) -> dict[float, xr.Dataset] | None:
+    """The study's theory files by b (None: none given, the figure computes its lines)."""
+    if not theory:
+        return None
+    lines = {}
+    for p in theory:
+        t = _load(p)
+        lines[float(t.attrs["b"])] = t
+    return lines
+
+
+def plot_hysteresis_file(
+    cube: str | os.PathLike,
+    out: str | os.PathLike,
+    axis: str = "gamma",
+    dpi: int = 150,
+    theory: Sequence[str | os.PathLike] | None = None,
+) -> None:
+    """hysteresis.png of a hysteresis cube (:func:`pglsolver.figures.hysteresis_plot`), its
+    theory lines from the study's theory files where given."""
+    from pglsolver.figures import hysteresis_plot
+
+    hysteresis_plot(load_cube(cube), out, axis=axis, dpi=dpi, theory=theory_lines(theory))
+
+
+def plot_atlas_files(
+    cube: str | os.PathLike,
+    boundaries: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None,
+    shift_png: str | os.PathLike,
+    families_csv: str | os.PathLike,
+    collapse_png: str | os.PathLike,
+    overlap_csv: str | os.PathLike,
+    dpi: int = 150,
+) -> None:
+    """The figures of a study over b (:mod:`pglsolver.figures.atlas`) from its cube and its
+    boundary table: each boundary family against its theory line by b (figure and table) and
+    the classes in the theory's variables (ω b, s) (figure, and the agreement per pair of b,
+    next to the same measure in (ω, γ))."""
+    import pandas as pd
+
+    from pglsolver.cube.boundaries import boundary_table
+    from pglsolver.figures import atlas
+    from pglsolver.io import write_text_atomic
+
+    ds = load_cube(cube)
+    lines = theory_lines(theory)
+    if lines is None:  # computed as the boundary table computes them
+        lines = _computed_lines(ds)
+    table = pd.read_csv(boundaries) if boundaries else boundary_table(ds, lines)
+    atlas.boundary_shift_figure(table, lines, shift_png, dpi=dpi)
+    write_text_atomic(atlas.boundary_families(table, lines).to_csv(index=False), families_csv)
+    inits = [str(v) for v in ds["init"].values] if "init" in ds.dims else ["noise"]
+    init = "noise" if "noise" in inits else inits[0]
+    atlas.collapse_figure(ds, collapse_png, init=init, dpi=dpi)
+    theory_vars = atlas.collapse_overlap(ds, init=init)
+    plain = atlas.collapse_overlap(ds, init=init, coordinates=atlas.plain_coordinates)
+    both = theory_vars.merge(plain, on=["b1", "b2"], suffixes=("", "_omega_gamma"))
+    write_text_atomic(both.to_csv(index=False), overlap_csv)
+
+
+def _computed_lines(ds: xr.Dataset) -> dict[float, xr.Dataset]:
+    """Lines 1–7 at the cube's ω for each of its b (no theory files given)."""
+    from pglsolver.theory.sampling import sampled_phase_lines
+
+    omega = ds["omega"].values.astype(float)
+    return {float(b): sampled_phase_lines(omega, float(b)) for b in ds["b"].values}
+
+
+def plot_drift_file(cube: str | os.PathLike, out: str | os.PathLike, dpi: int = 150) -> None:
+    """drift.png of a drift study (:func:`pglsolver.figures.drift_figure`)."""
+    from pglsolver.figures import drift_figure
+
+    drift_figure(load_cube(cube), out, dpi=dpi)
+
+
+def plot_study(
+    cube: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None,
+    phase_png: str | os.PathLike,
+    phase_svg: str | os.PathLike | None = None,
+    gallery_png: str | os.PathLike | None = None,
+    dpi: int = 150,
+) -> None:
+    """Draw the phase diagram (PNG and SVG) and the gallery of a cube."""
+    from pglsolver.figures import gallery, phase_diagram
+
+    ds = load_cube(cube)
+    outs = [p for p in (phase_png, phase_svg) if p is not None]
+    phase_diagram(ds, outs, theory=theory_lines(theory), dpi=dpi)
+    if gallery_png is not None:
+        gallery(ds, gallery_png, dpi=dpi)
+
+
+def write_explorer_file(
+    cube: str | os.PathLike,
+    out: str | os.PathLike,
+    theory: Sequence[str | os.PathLike] | None = None,
+    thumb: int | None = None,
+) -> None:
+    """The explorer page of a cube (:func:`pglsolver.figures.explorer.write_explorer`), each
+    point with the `pgl run` line of the cube's study config (none without one); its theory
+    lines from ``theory`` files, else from the study's ``theory/b~*.nc`` beside the cube."""
+    import yaml
+
+    from pglsolver.cli.query import run_command
+    from pglsolver.figures.explorer import THUMB, write_explorer
+    from pglsolver.study.config import load_config
+
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        text = ds.attrs.get("study_config")
+    command = None
+    if text:
+        cfg = load_config(yaml.safe_load(text))
+        command = functools.partial(run_command, cfg)
+    if theory is None:
+        from pglsolver.study.layout import StudyLayout
+
+        theory = StudyLayout.of_cube(cube).theory_files()
+    write_explorer(cube, out, command=command, thumb=thumb or THUMB,
+                   theory=theory_lines(theory))  # fmt: skip
+
+
+def study_figures(
+    cube: str | os.PathLike,
+    theory: Sequence[str | os.PathLike],
+    *,
+    png: str | os.PathLike,
+    svg: str | os.PathLike,
+    gallery: str | os.PathLike,
+    boundaries_csv: str | os.PathLike,
+    boundaries_md: str | os.PathLike,
+    explorer: str | os.PathLike,
+    dpi: int = 150,
+) -> None:
+    """Everything rule phase_diagram makes from a cube: :func:`plot_study`'s phase diagram
+    and gallery, the boundary table (:func:`pglsolver.cube.boundaries.write_boundary_files`)
+    and the explorer page (:func:`write_explorer_file`)."""
+    from pglsolver.cube.boundaries import write_boundary_files
+
+    plot_study(cube, theory, png, svg, gallery, dpi=dpi)
+    write_boundary_files(cube, theory, boundaries_csv, boundaries_md)
+    write_explorer_file(cube, explorer, theory)
