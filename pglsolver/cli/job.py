@@ -38,6 +38,7 @@ from pglsolver.figures.jobs import (
     study_figures,
 )
 from pglsolver.study import jobs
+from pglsolver.timing import JobClock
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
@@ -45,8 +46,10 @@ log = logging.getLogger(__name__)
 
 
 @contextlib.contextmanager
-def log_to(path: str | os.PathLike) -> Iterator[logging.Logger]:
-    """Send pglsolver's log records (and an uncaught exception's traceback) to ``path``."""
+def log_to(path: str | os.PathLike, stage: str = "") -> Iterator[logging.Logger]:
+    """Send pglsolver's log records (and an uncaught exception's traceback) to ``path``; at
+    the end a line with the job's CPU and start-up (:data:`pglsolver.timing.JOB_LINE`)."""
+    clock = JobClock(stage or "job")
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     handler = logging.FileHandler(path, mode="w")
     handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(levelname)s: %(message)s"))
@@ -61,6 +64,7 @@ def log_to(path: str | os.PathLike) -> Iterator[logging.Logger]:
         log.exception("job failed")
         raise
     finally:
+        log.info(clock.line())
         root.removeHandler(handler)
         handler.close()
 
@@ -166,7 +170,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one job stage with its log in ``--log``; returns the exit code."""
     args = build_parser().parse_args(argv)
-    with log_to(args.log):
+    with log_to(args.log, args.stage):
         STAGES[args.stage].run(args)
     return 0
 

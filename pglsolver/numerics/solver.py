@@ -40,23 +40,11 @@ from pglsolver.numerics.trackers import (
     Tracker,
 )
 from pglsolver.status import Status
+from pglsolver.timing import process_age
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
 log = logging.getLogger(__name__)
-
-
-def process_age() -> float | None:
-    """Seconds since this process started (Linux ``/proc``, 10 ms resolution; None elsewhere):
-    the start-up a run's first step waits for, logged once per process."""
-    try:
-        with open("/proc/self/stat") as f:
-            ticks = float(f.read().rsplit(")", 1)[1].split()[19])  # field 22, starttime
-        with open("/proc/uptime") as f:
-            uptime = float(f.read().split()[0])
-        return uptime - ticks / os.sysconf("SC_CLK_TCK")
-    except (OSError, ValueError, IndexError):
-        return None
 
 
 _STARTED = False

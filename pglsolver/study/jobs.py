@@ -14,6 +14,7 @@ stage needs (seconds saved per thousand jobs).
 from __future__ import annotations
 
 import logging
+import math
 import os
 import time
 from collections.abc import Mapping, Sequence
@@ -40,6 +41,7 @@ from pglsolver.io import (
     remove_stale_temporaries,
     write_atomic,
 )
+from pglsolver.timing import point_line
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
@@ -119,6 +121,10 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     else:
         info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
         log.info("solve %s: t_reached=%s wall_time=%s", *info.values())
+        wall = float(ds.attrs.get("wall_time", math.nan))
+        write = time.perf_counter() - t0 - wall  # the run file's write (and its dataset)
+        log.info(point_line(out, wall, float(ds.attrs.get("label_wall_time", 0.0)), write,
+                            math.nan))  # fmt: skip
         return info
     write_atomic(failure_record(params, err, wall, status=status), out)
     return {"status": status, "t_reached": float("nan"), "wall_time": wall,
