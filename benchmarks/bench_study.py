@@ -2,6 +2,7 @@
 
     python benchmarks/bench_study.py config/paper_b4.yaml --cores 2
     python benchmarks/bench_study.py CONFIG --cores 2 --json out.json --md out.md
+    python benchmarks/bench_study.py CONFIG -- --scheduler greedy      # more snakemake arguments
 
 runs ``snakemake --cores C --configfile CONFIG`` from an empty results folder
 (``results/bench_study/<tag>/``, the config's ``results:`` set there) and prints, from
@@ -188,8 +189,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--md", type=Path, default=None)
     ap.add_argument("--title", default=None)
     ap.add_argument("--keep", action="store_true", help="keep the study folder")
-    ap.add_argument("snakemake_args", nargs="*", help="after --: more snakemake arguments")
-    args = ap.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    extra = argv[argv.index("--") + 1 :] if "--" in argv else []
+    args = ap.parse_args(argv[: len(argv) - len(extra) - bool(extra)])
+    args.snakemake_args = extra
     cfg = yaml.safe_load(Path(args.config).read_text())
     tag = args.tag or cfg.get("study", "default")
     results = Path("results") / "bench_study" / tag
