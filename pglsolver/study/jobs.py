@@ -122,9 +122,8 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
         info = {k: ds.attrs.get(k) for k in ("status", "t_reached", "wall_time")}
         log.info("solve %s: t_reached=%s wall_time=%s", *info.values())
         wall = float(ds.attrs.get("wall_time", math.nan))
-        write = time.perf_counter() - t0 - wall  # the run file's write (and its dataset)
-        log.info(point_line(out, wall, float(ds.attrs.get("label_wall_time", 0.0)), write,
-                            math.nan))  # fmt: skip
+        info["label_wall_time"] = float(ds.attrs.get("label_wall_time", 0.0))
+        info["write_time"] = time.perf_counter() - t0 - wall  # the run file and its dataset
         return info
     write_atomic(failure_record(params, err, wall, status=status), out)
     return {"status": status, "t_reached": float("nan"), "wall_time": wall,
@@ -150,33 +149,62 @@ def _check_chained_start(params: Mapping[str, Any]) -> None:
 
 
 def solve_batch(
-    runs: Sequence[Mapping[str, Any]], outs: Sequence[str | os.PathLike]
+    runs: Sequence[Mapping[str, Any]],
+    outs: Sequence[str | os.PathLike],
+    labels: Sequence[str | os.PathLike] | None = None,
+    settings: Mapping[str, Any] | None = None,
+    drifts: Sequence[str | os.PathLike] | None = None,
 ) -> list[dict[str, Any]]:
-    """:func:`solve_point` for each (params, out) pair in one process (imports made once).
+    """:func:`solve_point` for each (params, out) pair in one process (imports made once), and
+    with ``labels`` each point's label file right after its solve (:func:`classify_point`,
+    the classifier ``settings``), with ``drifts`` its drift file (:func:`drift_point`).
 
     Each point is written as soon as it is solved and kept; a rerun of the batch (interrupted,
-    grown, or with a stale point) links the points whose kept solve matches their parameters
-    back instead of solving them again (:mod:`pglsolver.study.resume`).
+    grown, regrouped, with a stale point or other classifier settings) links the points whose
+    kept solve matches their parameters back instead of solving them again, and their kept
+    labels where the classifier and its settings are the same (:mod:`pglsolver.study.resume`).
+    Each point's times go to the log (:data:`pglsolver.timing.POINT_LINE`).
     """
     from pglsolver.study import resume
 
-    if len(runs) != len(outs):
-        raise ValueError(f"{len(runs)} parameter sets for {len(outs)} outputs")
+    for name, files in (("state", outs), ("label", labels), ("drift", drifts)):
+        if files is not None and len(files) != len(runs):
+            raise ValueError(f"{len(runs)} parameter sets for {len(files)} {name} files")
     from pglsolver.io import write_text_atomic
     from pglsolver.study.provenance import RECHECK_FILE, RECHECK_KEY
 
+    full = None
+    if labels is not None:
+        import json
+
+        from pglsolver.analysis.settings import ClassifierSettings
+
+        full = json.loads(ClassifierSettings(**dict(settings or {})).as_json())
     infos = []
-    for params, out in zip(runs, outs, strict=True):
+    for i, (params, out) in enumerate(zip(runs, outs, strict=True)):
         params = dict(params)
         mark = params.pop(RECHECK_KEY, None)  # not a run parameter: the plan's recheck mark
         if mark is not None:  # kept, so the plan gives the same mark once the point is right
             write_text_atomic(str(mark), Path(out).with_name(RECHECK_FILE))
         if resume.reuse(out, params):
-            infos.append(read_status(out))
-            continue
-        log.info("batch: solving %s", out)
-        infos.append(solve_point(params, out))
-        resume.keep(out, params)
+            info = read_status(out)
+        else:
+            log.info("batch: solving %s", out)
+            info = solve_point(params, out)
+            resume.keep(out, params)
+        classify_s = math.nan
+        if labels is not None:
+            t = time.perf_counter()
+            if not resume.reuse_label(labels[i], params, full):
+                classify_point(out, labels[i], settings)
+                resume.keep_label(labels[i], params, full)
+            classify_s = time.perf_counter() - t
+        if drifts is not None:
+            drift_point(out, drifts[i])
+        if "write_time" in info:  # solved here, not reused
+            log.info(point_line(out, float(info["wall_time"]), info["label_wall_time"],
+                                info["write_time"], classify_s))  # fmt: skip
+        infos.append(info)
     return infos
 
 

@@ -98,3 +98,83 @@ def release(out: str | os.PathLike) -> None:
     for old in out.parent.glob(f"{_PREFIX}*{out.suffix}"):
         with contextlib.suppress(FileNotFoundError):
             old.unlink()
+
+
+_LABEL_PREFIX = ".labelled."
+
+
+def labelled_path(
+    out: str | os.PathLike, params: Mapping[str, Any], settings: Mapping[str, Any]
+) -> Path:
+    """``.labelled.<key>.nc`` next to the label file ``out``: the kept label of the solve of
+    ``params`` decided with the classifier ``settings`` (all of them, defaults included) and
+    this :data:`~pglsolver.analysis.settings.CLASSIFIER_VERSION`."""
+    import hashlib
+    import json
+
+    from pglsolver.analysis.settings import CLASSIFIER_VERSION
+    from pglsolver.study.provenance import params_record, record_key
+
+    text = json.dumps(dict(settings), sort_keys=True) + f"|{CLASSIFIER_VERSION}"
+    which = hashlib.sha1(text.encode()).hexdigest()[:8]
+    out = Path(out)
+    return out.with_name(f"{_LABEL_PREFIX}{record_key(params_record(params))}.{which}{out.suffix}")
+
+
+def _label_of(path: Path, settings: Mapping[str, Any]) -> bool:
+    """Whether ``path`` is a readable label file decided with ``settings`` and this classifier."""
+    import json
+
+    from pglsolver.analysis.settings import CLASSIFIER_VERSION
+    from pglsolver.io import read_header
+    from pglsolver.study.provenance import audit_label
+
+    if not path.is_file() or audit_label(path) is not None:
+        return False
+    _, attrs, _ = read_header(path)
+    try:
+        same = json.loads(str(attrs.get("classifier_settings", "null"))) == dict(settings)
+    except ValueError:
+        return False
+    return same and str(attrs.get("classifier_version")) == CLASSIFIER_VERSION
+
+
+def reuse_label(
+    out: str | os.PathLike, params: Mapping[str, Any], settings: Mapping[str, Any]
+) -> bool:
+    """Link the kept label of the solve of ``params`` with ``settings`` back as ``out``;
+    False when there is none (the point is classified again)."""
+    kept, out = labelled_path(out, params, settings), Path(out)
+    if not _label_of(kept, settings):
+        return False
+    if out.exists():
+        if out.samefile(kept):
+            return True
+        out.unlink()
+    os.link(kept, out)
+    log.info("reused the finished label %s (not classified again)", kept)
+    return True
+
+
+def keep_label(
+    out: str | os.PathLike, params: Mapping[str, Any], settings: Mapping[str, Any]
+) -> bool:
+    """Hard-link a finished label file ``out`` as its kept copy (kept labels of other solves
+    or settings removed); False when it cannot be kept."""
+    out = Path(out)
+    kept = labelled_path(out, params, settings)
+    for old in out.parent.glob(f"{_LABEL_PREFIX}*{out.suffix}"):
+        if old != kept:
+            with contextlib.suppress(OSError):
+                old.unlink()
+    if not _label_of(out, settings):
+        return False
+    if kept.exists() and kept.samefile(out):
+        return True
+    try:
+        kept.unlink(missing_ok=True)
+        os.link(out, kept)
+    except OSError as exc:
+        log.debug("cannot keep %s: %s", out, exc)
+        return False
+    return True
