@@ -13,7 +13,8 @@ import time
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from pglsolver.analysis.classify import classify
-from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Transform, synthetic
+from pglsolver.analysis.patterns import class_names
+from pglsolver.analysis.synthetic import Transform, synthetic
 
 
 def main() -> None:
@@ -21,7 +22,7 @@ def main() -> None:
     p.add_argument("--repeat", type=int, default=15)
     p.add_argument("-n", type=int, default=256)
     a = p.parse_args()
-    fields = [synthetic(k, Transform(n=a.n, noise=0.05), seed=1) for k in SYNTHETIC_CLASSES]
+    fields = [synthetic(k, Transform(n=a.n, noise=0.05), seed=1) for k in class_names()]
     times = []
     for _ in range(a.repeat):
         for psi, box in fields:

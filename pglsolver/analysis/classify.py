@@ -18,7 +18,7 @@ import xarray as xr
 
 from pglsolver.analysis.amplitude import amplitude_features
 from pglsolver.analysis.features import FEATURE_INFO, extract_features
-from pglsolver.analysis.patterns import PATTERNS, flag_attrs, pattern_code
+from pglsolver.analysis.patterns import PATTERN_FLAGS, flag_attrs, pattern_code
 from pglsolver.analysis.rules import ClassifierSettings, Label, decide
 from pglsolver.analysis.settings import CLASSIFIER_VERSION
 from pglsolver.io import (
@@ -182,7 +182,7 @@ def label_dataset(
                 "label_reason": label.reason,
                 "classifier_version": CLASSIFIER_VERSION,
                 "classifier_settings": (settings or ClassifierSettings()).as_json(),
-                "label_patterns": " ".join(PATTERNS),
+                "label_patterns": " ".join(PATTERN_FLAGS),
                 **{f"run_{k}" if k in ("source",) else k: v for k, v in run_attrs.items()},
             }
         ),

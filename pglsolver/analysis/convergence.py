@@ -73,7 +73,7 @@ from pglsolver.analysis.classify import (
     theta_from_attrs,
 )
 from pglsolver.analysis.features import FEATURE_INFO
-from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
+from pglsolver.analysis.patterns import PATTERN_CLASSES, flag_attrs, pattern_code, pattern_name
 from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
@@ -98,11 +98,20 @@ SETTLE_FEATURES: dict[str, str] = {
     "frac_minor": "absolute",
     "k_dom": "relative",
 }
-#: Classes whose other features describe decaying noise, not a pattern: only these are compared.
-NOISE_CLASSES: dict[str, tuple[str, ...]] = {
-    "none": ("mean_abs2",),
-    "flat": ("mean_abs2", "a_sat", "plateau_fraction", "frac_minor"),
-}
+
+
+def compared_features(name: str) -> tuple[str, ...]:
+    """The features of :data:`SETTLE_FEATURES` the stop compares for class ``name``: its
+    declared :attr:`~pglsolver.analysis.patterns.PatternClass.settle` (none and flat compare
+    fewer: their other features are decaying noise), all of them for a class that declares
+    none; ValueError naming the class for a feature that is not one of them."""
+    settle = PATTERN_CLASSES[name].settle
+    if settle is None:
+        return tuple(SETTLE_FEATURES)
+    unknown = [f for f in settle if f not in SETTLE_FEATURES]
+    if unknown:
+        raise ValueError(f"{name}: settle={settle!r}: {unknown} not in {list(SETTLE_FEATURES)}")
+    return settle
 
 
 def _has_flat_states(p: Any) -> bool:
@@ -223,7 +232,7 @@ class LabelStability(OnDiagnostics):
 
     Settled at time t: the observations over [t − W, t] (the earliest at or before t − W) have
     one class, and their confidence and :data:`SETTLE_FEATURES` (those of
-    :data:`NOISE_CLASSES` for ``none`` and ``flat``) stayed within ``label_tol``, and the
+    :func:`compared_features` for the class) stayed within ``label_tol``, and the
     minority phase is not shrinking at a rate that would empty it before the run's end.
     ``settings``: the classifier's (default ``ClassifierSettings()``; the study's overrides
     apply to the final label of the classify stage, not to this stop).
@@ -297,7 +306,7 @@ class LabelStability(OnDiagnostics):
         codes = set(data["label_pattern"][win])
         same = len(codes) == 1
         same = same and _spread_ok(data["label_confidence"][win], "absolute", self.tol)
-        names = NOISE_CLASSES.get(pattern_name(codes.pop()), tuple(SETTLE_FEATURES))
+        names = compared_features(pattern_name(codes.pop()))
         for name in names:
             values, kind = data[f"label_{name}"][win], SETTLE_FEATURES[name]
             same = same and _spread_ok(values, kind, self.tol, self.slack.get(name, 0.0))
@@ -367,10 +376,10 @@ def trackers_for(spec: RunSpec, settings: ClassifierSettings | None = None) -> l
 __all__ = [
     "INTERFACE_K_MAX",
     "LABEL_DIM",
-    "NOISE_CLASSES",
     "SETTLE_FEATURES",
     "InterfaceRate",
     "LabelStability",
+    "compared_features",
     "interface_rate",
     "linear_rate",
     "settle_window",

@@ -9,27 +9,13 @@ field.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.analysis.patterns import class_names, pattern_code
 from pglsolver.analysis.spectrum import gradient_periodic
-
-#: Classes that synthetic members are made for (not_run is no pattern).
-SYNTHETIC_CLASSES: tuple[str, ...] = (
-    "none",
-    "flat",
-    "stripes",
-    "hexagons",
-    "squares",
-    "interface",
-    "decorated_interface",
-    "labyrinth",
-    "super_oscillons",
-    "mixed",
-)
 
 
 @dataclass(frozen=True)
@@ -115,104 +101,184 @@ def _distance(f: np.ndarray, L: float) -> np.ndarray:
     return f / np.maximum(g, 1e-6 * g.max())
 
 
+@dataclass
+class Draw:
+    """The mesh and the draws every synthetic pattern starts from, in this order.
+
+    ``X``, ``Y``: the mesh after the transform's shift and mirror; ``L``: the box side;
+    ``amp``: the amplitude, the scale of the transform's noise too (the generator of a
+    near-zero field lowers it); ``k0``: a wavenumber (wavelength 7–12); ``R``: the rotation of
+    the wavevectors; ``phases``: three phases. ``rng`` draws the pattern's further parameters;
+    ``t`` and ``seed`` are the transform and the pattern's seed.
+    """
+
+    rng: np.random.Generator
+    t: Transform
+    seed: int
+    X: np.ndarray
+    Y: np.ndarray
+    L: float
+    amp: float
+    k0: float
+    R: np.ndarray
+    phases: np.ndarray
+
+
+#: A generator: ``(A, B)`` of ψ = e^{iθ0}(A + iB) from the draws (B None: 0.1 A).
+SyntheticGenerator = Callable[[Draw], tuple[np.ndarray, "np.ndarray | None"]]
+#: Class name -> the generator of its synthetic fields (:func:`synthetic_pattern`).
+SYNTHETIC_PATTERNS: dict[str, SyntheticGenerator] = {}
+
+
+def synthetic_pattern(name: str) -> Callable[[SyntheticGenerator], SyntheticGenerator]:
+    """Decorator: the function makes the synthetic fields of the registered class ``name``
+    (:data:`SYNTHETIC_PATTERNS`; ValueError for a class that is not registered)."""
+    pattern_code(name)
+
+    def add(fn: SyntheticGenerator) -> SyntheticGenerator:
+        SYNTHETIC_PATTERNS[name] = fn
+        return fn
+
+    return add
+
+
+@synthetic_pattern("none")
+def _none(d: Draw) -> tuple[np.ndarray, None]:
+    d.amp = 1e-3
+    return np.zeros_like(d.X), None
+
+
+@synthetic_pattern("flat")
+def _flat(d: Draw) -> tuple[np.ndarray, None]:
+    return d.amp * np.ones_like(d.X), None
+
+
+@synthetic_pattern("stripes")
+def _stripes(d: Draw) -> tuple[np.ndarray, None]:
+    k = _lattice(d.R @ [d.k0, 0.0], d.L)
+    sat = d.rng.uniform(0.2, 2.0)
+    c = _waves(d.X, d.Y, [k], d.phases[:1])[0]
+    if d.rng.uniform() < 0.5:
+        return d.amp * np.tanh(sat * c) / np.tanh(sat), None  # stripes about psi = 0
+    return d.amp * (1 + d.rng.uniform(0.2, 0.5) * c), None  # stripes on a flat state
+
+
+def _hexagonal(d: Draw) -> tuple[list[np.ndarray], list[float]]:
+    """The three wavevectors of a hexagonal lattice (on the box's lattice) and their phases."""
+    k1 = _lattice(d.R @ [d.k0, 0.0], d.L)
+    k2 = _lattice(d.R @ [d.k0 * np.cos(2 * np.pi / 3), d.k0 * np.sin(2 * np.pi / 3)], d.L)
+    ph = d.phases
+    return [k1, k2, -k1 - k2], [ph[0], ph[1], -ph[0] - ph[1]]
+
+
+@synthetic_pattern("hexagons")
+def _hexagons(d: Draw) -> tuple[np.ndarray, None]:
+    ks, ph = _hexagonal(d)
+    up = 1.0 if d.rng.uniform() < 0.5 else -1.0
+    return d.amp * (1 + up * d.rng.uniform(0.12, 0.3) * sum(_waves(d.X, d.Y, ks, ph))), None
+
+
+@synthetic_pattern("squares")
+def _squares(d: Draw) -> tuple[np.ndarray, None]:
+    k1 = _lattice(d.R @ [d.k0, 0.0], d.L)
+    k2 = np.array([-k1[1], k1[0]])
+    return d.amp * 0.5 * sum(_waves(d.X, d.Y, [k1, k2], d.phases[:2])), None
+
+
+def _walls(d: Draw, decorated: bool) -> tuple[np.ndarray, None]:
+    """Domains of the two phases: an (undulating) interface pair across the box or a round
+    domain; ``decorated``: saturated, steep undulations."""
+    X, Y = _quarter_turns(d.X, d.Y, d.t)
+    L, rng = d.L, d.rng
+    w = rng.uniform(1.0, 2.0)
+    variant = 0 if decorated else int(rng.integers(0, 3))
+    if variant == 2:  # a round domain of the other phase
+        r0 = rng.uniform(0.15, 0.3) * L
+        dx = (X - L / 2 + L / 2) % L - L / 2
+        dy = (Y - L / 2 + L / 2) % L - L / 2
+        return d.amp * np.tanh((np.hypot(dx, dy) - r0) / w), None
+    # two interfaces across the box, straight, bent or undulating
+    if decorated:
+        m = int(rng.integers(max(2, round(L / 25)), max(3, round(L / 10)) + 1))
+        u = rng.uniform(0.2, 0.4) * L / m  # saturated, steep undulations
+    else:
+        m, u = 1, (0.0 if variant == 0 else rng.uniform(0.02, 0.06) * L)
+    f = np.cos(2 * np.pi * (X - u * np.sin(2 * np.pi * m * Y / L + d.phases[0])) / L
+               + d.phases[1])  # fmt: skip
+    return d.amp * np.tanh(_distance(f, L) / w), None
+
+
+@synthetic_pattern("interface")
+def _interface(d: Draw) -> tuple[np.ndarray, None]:
+    return _walls(d, decorated=False)
+
+
+@synthetic_pattern("decorated_interface")
+def _decorated_interface(d: Draw) -> tuple[np.ndarray, None]:
+    return _walls(d, decorated=True)
+
+
+@synthetic_pattern("labyrinth")
+def _labyrinth(d: Draw) -> tuple[np.ndarray, None]:
+    X, Y = _quarter_turns(d.X, d.Y, d.t)
+    lam = d.rng.uniform(10.0, 18.0)
+    g = _random_field(X, Y, 2 * np.pi / lam, np.random.default_rng(d.seed + 1000), d.L)
+    return d.amp * np.tanh(g / (d.rng.uniform(0.25, 1.0) * g.std())), None
+
+
+@synthetic_pattern("super_oscillons")
+def _super_oscillons(d: Draw) -> tuple[np.ndarray, np.ndarray]:
+    X, Y = _quarter_turns(d.X, d.Y, d.t)
+    L, rng, amp = d.L, d.rng, d.amp
+    nspot = int(rng.integers(1, 5))
+    rs = rng.uniform(2.5, 4.0)
+    A = amp * np.ones_like(X)
+    B = np.zeros_like(X)
+    centres: list[tuple[float, float]] = []
+    while len(centres) < nspot:
+        c = rng.uniform(0, L, 2)
+        if all(np.hypot(*(((c - q) + L / 2) % L - L / 2)) > 6 * rs for q in centres):
+            centres.append((c[0], c[1]))
+    for cx, cy in centres:
+        dx = (X - cx + L / 2) % L - L / 2
+        dy = (Y - cy + L / 2) % L - L / 2
+        r = np.hypot(dx, dy)
+        A += amp * (-2.0 * np.exp(-((r / rs) ** 2)) + 0.25 * np.exp(-((r / (2.5 * rs)) ** 2))
+                    * np.cos(1.2 * r / rs))  # fmt: skip
+        B += 0.3 * amp * np.exp(-((r / rs) ** 2))
+    return A, B
+
+
+@synthetic_pattern("mixed")
+def _mixed(d: Draw) -> tuple[np.ndarray, None]:
+    ks, ph = _hexagonal(d)
+    a1 = d.rng.uniform(0.15, 0.3)
+    hexa = a1 * sum(_waves(d.X, d.Y, ks, ph))
+    stri = 2 * a1 * _waves(d.X, d.Y, ks[:1], ph[:1])[0]
+    Xq, _ = _quarter_turns(d.X, d.Y, d.t)
+    win = 0.5 * (1 + np.tanh(np.cos(2 * np.pi * Xq / d.L) / 0.15))
+    return d.amp * (1 + win * hexa + (1 - win) * stri), None
+
+
 def synthetic(kind: str, t: Transform | None = None, seed: int = 0) -> tuple[np.ndarray, tuple]:
     """A synthetic field of class ``kind`` under transform ``t``; returns (ψ, box).
 
     ``seed`` draws the pattern's own parameters (wavelength, amplitudes, orientation, ...); the
     transform acts on top, so members with one seed and different transforms are copies of one
-    pattern.
+    pattern. The class's generator (:data:`SYNTHETIC_PATTERNS`) makes the field from the
+    :class:`Draw`.
     """
+    if kind not in SYNTHETIC_PATTERNS:
+        raise ValueError(f"kind={kind!r}: no synthetic pattern of that class")
     t = t or Transform()
     rng = np.random.default_rng(seed)
-    L = t.length
     X, Y = _coords(t)
     amp = rng.uniform(0.6, 1.4)
     theta0 = rng.uniform(-0.6, 0.6)
-    lam = rng.uniform(7.0, 12.0)
-    k0 = 2 * np.pi / lam
-    base = rng.uniform(0, 2 * np.pi)
-    R = _rot(base + t.angle)
-    phases = rng.uniform(0, 2 * np.pi, 3)
-    B = None
-    if kind == "none":
-        A = np.zeros_like(X)
-        amp = 1e-3
-    elif kind == "flat":
-        A = amp * np.ones_like(X)
-    elif kind == "stripes":
-        k = _lattice(R @ [k0, 0.0], L)
-        sat = rng.uniform(0.2, 2.0)
-        c = _waves(X, Y, [k], phases[:1])[0]
-        if rng.uniform() < 0.5:
-            A = amp * np.tanh(sat * c) / np.tanh(sat)  # stripes about psi = 0
-        else:
-            A = amp * (1 + rng.uniform(0.2, 0.5) * c)  # stripes on a flat state
-    elif kind in ("hexagons", "squares"):
-        if kind == "hexagons":
-            k1 = _lattice(R @ [k0, 0.0], L)
-            k2 = _lattice(R @ [k0 * np.cos(2 * np.pi / 3), k0 * np.sin(2 * np.pi / 3)], L)
-            ks = [k1, k2, -k1 - k2]
-            ph = [phases[0], phases[1], -phases[0] - phases[1]]
-            up = 1.0 if rng.uniform() < 0.5 else -1.0
-            A = amp * (1 + up * rng.uniform(0.12, 0.3) * sum(_waves(X, Y, ks, ph)))
-        else:
-            k1 = _lattice(R @ [k0, 0.0], L)
-            k2 = np.array([-k1[1], k1[0]])
-            A = amp * 0.5 * sum(_waves(X, Y, [k1, k2], phases[:2]))
-    elif kind in ("interface", "decorated_interface"):
-        X, Y = _quarter_turns(X, Y, t)
-        w = rng.uniform(1.0, 2.0)
-        variant = int(rng.integers(0, 3)) if kind == "interface" else 0
-        if variant == 2:  # a round domain of the other phase
-            r0 = rng.uniform(0.15, 0.3) * L
-            dx = (X - L / 2 + L / 2) % L - L / 2
-            dy = (Y - L / 2 + L / 2) % L - L / 2
-            A = amp * np.tanh((np.hypot(dx, dy) - r0) / w)
-        else:  # two interfaces across the box, straight, bent or undulating
-            if kind == "decorated_interface":
-                m = int(rng.integers(max(2, round(L / 25)), max(3, round(L / 10)) + 1))
-                u = rng.uniform(0.2, 0.4) * L / m  # saturated, steep undulations
-            else:
-                m, u = 1, (0.0 if variant == 0 else rng.uniform(0.02, 0.06) * L)
-            f = np.cos(2 * np.pi * (X - u * np.sin(2 * np.pi * m * Y / L + phases[0])) / L
-                       + phases[1])  # fmt: skip
-            A = amp * np.tanh(_distance(f, L) / w)
-    elif kind == "labyrinth":
-        X, Y = _quarter_turns(X, Y, t)
-        lam = rng.uniform(10.0, 18.0)
-        g = _random_field(X, Y, 2 * np.pi / lam, np.random.default_rng(seed + 1000), L)
-        A = amp * np.tanh(g / (rng.uniform(0.25, 1.0) * g.std()))
-    elif kind == "super_oscillons":
-        X, Y = _quarter_turns(X, Y, t)
-        nspot = int(rng.integers(1, 5))
-        rs = rng.uniform(2.5, 4.0)
-        A = amp * np.ones_like(X)
-        B = np.zeros_like(X)
-        centres: list[tuple[float, float]] = []
-        while len(centres) < nspot:
-            c = rng.uniform(0, L, 2)
-            if all(np.hypot(*(((c - q) + L / 2) % L - L / 2)) > 6 * rs for q in centres):
-                centres.append((c[0], c[1]))
-        for cx, cy in centres:
-            dx = (X - cx + L / 2) % L - L / 2
-            dy = (Y - cy + L / 2) % L - L / 2
-            r = np.hypot(dx, dy)
-            A += amp * (-2.0 * np.exp(-((r / rs) ** 2)) + 0.25 * np.exp(-((r / (2.5 * rs)) ** 2))
-                        * np.cos(1.2 * r / rs))  # fmt: skip
-            B += 0.3 * amp * np.exp(-((r / rs) ** 2))
-    elif kind == "mixed":
-        k1 = _lattice(R @ [k0, 0.0], L)
-        k2 = _lattice(R @ [k0 * np.cos(2 * np.pi / 3), k0 * np.sin(2 * np.pi / 3)], L)
-        ks = [k1, k2, -k1 - k2]
-        ph = [phases[0], phases[1], -phases[0] - phases[1]]
-        a1 = rng.uniform(0.15, 0.3)
-        hexa = a1 * sum(_waves(X, Y, ks, ph))
-        stri = 2 * a1 * _waves(X, Y, [k1], ph[:1])[0]
-        Xq, _ = _quarter_turns(X, Y, t)
-        win = 0.5 * (1 + np.tanh(np.cos(2 * np.pi * Xq / L) / 0.15))
-        A = amp * (1 + win * hexa + (1 - win) * stri)
-    else:
-        raise ValueError(f"kind={kind!r}: no synthetic pattern of that class")
+    k0 = 2 * np.pi / rng.uniform(7.0, 12.0)
+    R = _rot(rng.uniform(0, 2 * np.pi) + t.angle)
+    d = Draw(rng, t, seed, X, Y, t.length, amp, k0, R, rng.uniform(0, 2 * np.pi, 3))
+    A, B = SYNTHETIC_PATTERNS[kind](d)
     if B is None:
         B = 0.1 * A
     psi = np.exp(1j * theta0) * (A + 1j * B)
@@ -220,10 +286,10 @@ def synthetic(kind: str, t: Transform | None = None, seed: int = 0) -> tuple[np.
         psi = -psi
     if t.noise:
         nrng = np.random.default_rng(seed + 7919 * (1 + int(t.noise * 1e3)))
-        psi = psi + t.noise * amp * (
+        psi = psi + t.noise * d.amp * (
             nrng.standard_normal(psi.shape) + 1j * nrng.standard_normal(psi.shape)
         )
-    return psi, (L, L)
+    return psi, (t.length, t.length)
 
 
 def random_transform(rng: np.random.Generator) -> Transform:
@@ -244,26 +310,18 @@ def random_transform(rng: np.random.Generator) -> Transform:
 
 
 def synthetic_members(
-    n_per_class: int, seed: int = 0, classes: tuple[str, ...] = SYNTHETIC_CLASSES
+    n_per_class: int, seed: int = 0, classes: tuple[str, ...] | None = None
 ) -> Iterator[Member]:
-    """``n_per_class`` synthetic members of every class with random transforms.
+    """``n_per_class`` synthetic members of each of ``classes`` (default: every pattern class,
+    :func:`~pglsolver.analysis.patterns.class_names`) with random transforms.
 
     Seeds of different ``seed`` values do not overlap, so ``seed=0`` (tuning) and ``seed=1``
     (held out) are independent sets of patterns.
     """
     rng = np.random.default_rng(10_000 + seed)
-    for ci, kind in enumerate(classes):
+    for ci, kind in enumerate(class_names() if classes is None else classes):
         for j in range(n_per_class):
             s = 1_000_000 * (seed + 1) + 1000 * ci + j
             t = random_transform(rng)
             psi, box = synthetic(kind, t, seed=s)
             yield Member(f"syn_{kind}_{seed}_{j}", kind, psi, box, "synthetic", {"seed": s})
-
-
-def _assert_flags() -> None:
-    missing = set(SYNTHETIC_CLASSES) - set(PATTERN_FLAGS)
-    if missing:  # pragma: no cover
-        raise RuntimeError(f"classes {missing} are not in PATTERN_FLAGS")
-
-
-_assert_flags()

@@ -18,8 +18,8 @@ import numpy as np
 import xarray as xr
 
 from pglsolver.analysis.classify import ClassifierSettings, Label, classify, theory_point
-from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
-from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Member, synthetic_members
+from pglsolver.analysis.patterns import class_names, flag_attrs, flag_table, pattern_code
+from pglsolver.analysis.synthetic import Member, synthetic_members
 from pglsolver.analysis.validation_runs import catalogue, split
 from pglsolver.io import CONVENTIONS, history_line, read_psi, write_atomic
 from pglsolver.numerics.models import DEFAULT_MODEL
@@ -116,11 +116,12 @@ def solver_members(path: str | Path = DATA_PATH) -> list[Member]:
     with xr.open_dataset(path) as ds:
         ds = ds.load()
     keys = [k for k in (*_NUM_KEYS, *_STR_KEYS, "region", "part", "group") if k in ds]
+    names = flag_table(ds.label.attrs, f"{path}: label")  # the file's own table
     out = []
     for i in range(ds.sizes["member"]):
         psi = ds.psi_re.values[i] + 1j * ds.psi_im.values[i]
         attrs = {k: ds[k].values[i].item() for k in keys}
-        label = pattern_name(int(ds.label.values[i]))
+        label = names[int(ds.label.values[i])]
         box = (float(ds.Lx.values[i]), float(ds.Ly.values[i]))
         out.append(Member(str(ds.name.values[i]), label, psi, box, "solver", attrs))
     return out
@@ -235,8 +236,8 @@ class Evaluation:
 
 
 def evaluate(members: list[Member], settings: ClassifierSettings | None = None) -> Evaluation:
-    """Classify every member and compare with its label."""
-    classes = list(SYNTHETIC_CLASSES)
+    """Classify every member and compare with its label (a row and a column per class)."""
+    classes = list(class_names())
     mat = np.zeros((len(classes), len(classes)), int)
     wrong, conf = [], []
     for m in members:

@@ -127,7 +127,7 @@ def _scalar_vars(recs: list[dict[str, Any]], drift: bool) -> dict[str, Any]:
     def col(key: str, dtype: Any = None) -> np.ndarray:
         return np.array([r[key] for r in recs], dtype=dtype)
 
-    pattern = np.array([pattern_code(r["pattern"]) for r in recs], np.int8)
+    pattern = np.array([r["pattern"] for r in recs], np.int8)  # the label files' codes
     status = np.array([STATUS_FLAGS[r["status"]] for r in recs], np.int8)
     data: dict[str, Any] = {
         "pattern": ("point", pattern, flag_attrs()),

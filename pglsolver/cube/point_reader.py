@@ -18,7 +18,7 @@ import netCDF4
 import numpy as np
 import pandas as pd
 
-from pglsolver.analysis.patterns import NOT_RUN, pattern_name
+from pglsolver.analysis.patterns import NOT_RUN, pattern_code, registry_code
 from pglsolver.errors import ParameterError, RunFileError
 from pglsolver.io import (
     DRIFT_FILE,
@@ -89,18 +89,33 @@ def read_fields(nc: netCDF4.Dataset, index: tuple, shape: tuple[int, ...]) -> np
     return psi
 
 
+def label_code(lab: netCDF4.Dataset, path: Path) -> int:
+    """The int8 pattern code of an open label file, as the registry codes its class: copied
+    through where the file's ``flag_values``/``flag_meanings`` agree with
+    :data:`~pglsolver.analysis.patterns.PATTERN_FLAGS`, re-coded by class name where the file
+    was written with another table; RunFileError naming the file otherwise."""
+    var = lab["pattern"]
+    code = int(nc_read(var, attrs=False)[0])
+    attrs = {k: var.getncattr(k) for k in ("flag_values", "flag_meanings") if k in var.ncattrs()}
+    try:
+        return registry_code(code, attrs, f"{path}: pattern")
+    except ValueError as e:
+        raise RunFileError(str(e)) from None
+
+
 def _read_point(
     state: Path, label: Path, fields: bool, seen: _Seen | None = None
 ) -> dict[str, Any]:
-    """One point's record: status and times of its state file, class and features of its
-    label file, and (``fields``) its final psi as float32 (``psi``: the array while ``seen``
-    holds under :data:`FIELD_MEMORY_BYTES`, else the state file to read it from; the first
-    point with fields also gives ``xy`` and ``shape``). ``feature_attrs`` holds the attributes
-    of the features ``seen`` has not met yet (the cube takes the first ones)."""
+    """One point's record: status and times of its state file, class code
+    (:func:`label_code`) and features of its label file, and (``fields``) its final psi as
+    float32 (``psi``: the array while ``seen`` holds under :data:`FIELD_MEMORY_BYTES`, else the
+    state file to read it from; the first point with fields also gives ``xy`` and ``shape``).
+    ``feature_attrs`` holds the attributes of the features ``seen`` has not met yet (the cube
+    takes the first ones)."""
     seen = _Seen() if seen is None else seen
     rec: dict[str, Any] = {
         **run_status({"status": Status.NOT_RUN.value}),
-        "pattern": NOT_RUN,
+        "pattern": pattern_code(NOT_RUN),
         "confidence": np.nan,
         "features": {},
         "feature_attrs": {},
@@ -136,7 +151,7 @@ def _read_point(
         rec["status"] = Status.FAILED.value
     if rec["status"] not in RECORD_STATUSES and label.is_file():  # a record's label: not_run
         with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
-            rec["pattern"] = pattern_name(int(nc_read(lab["pattern"], attrs=False)[0]))
+            rec["pattern"] = label_code(lab, label)
             rec["confidence"] = float(nc_read(lab["confidence"], attrs=False)[0])
             for name, var in lab.variables.items():
                 if name not in _NOT_FEATURES and var.ndim == 0:

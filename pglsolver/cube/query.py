@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_name
+from pglsolver.analysis.patterns import PATTERN_FLAGS, flag_names
 from pglsolver.cube.shape import cube_axes
 from pglsolver.errors import QueryError
 from pglsolver.io import STATUS_FLAGS
@@ -86,14 +86,14 @@ def query(
     axes = cube_axes(sub)
     scalars = [n for n, v in sub.data_vars.items() if set(v.dims) <= set(axes)]
     df = sub[scalars].to_dataframe().reset_index()
-    df["pattern"] = [pattern_name(c) for c in df["pattern"]]
+    names = flag_names(sub["pattern"].attrs)  # the cube's own table
+    df["pattern"] = [names.get(int(c), "?") for c in df["pattern"]]
     inv = {v: k for k, v in STATUS_FLAGS.items()}
     df["status"] = [inv[int(c)] for c in df["status"]]
     if pattern is not None:
-        if pattern not in PATTERN_FLAGS:
-            raise QueryError(
-                f"pattern={pattern!r}: unknown class; one of {', '.join(PATTERN_FLAGS)}"
-            )
+        known = dict.fromkeys([*PATTERN_FLAGS, *names.values()])
+        if pattern not in known:
+            raise QueryError(f"pattern={pattern!r}: unknown class; one of {', '.join(known)}")
         df = df[df["pattern"] == pattern]
     if status is not None:
         if status not in STATUS_FLAGS:

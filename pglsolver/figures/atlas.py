@@ -14,6 +14,7 @@ from __future__ import annotations
 import itertools
 import os
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -22,13 +23,12 @@ import pandas as pd
 import xarray as xr
 from matplotlib.colors import LogNorm, Normalize
 
-from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.analysis.patterns import CLASS_FAMILIES, class_names, pattern_classes
 from pglsolver.cube.boundaries import BOUNDARY_COLUMNS, lines_at
 from pglsolver.figures.style import (
     LINE_COLORS,
     LINE_NAMES,
     LINE_STYLES,
-    PATTERN_COLORS,
     line_handle,
     pattern_handles,
     provenance,
@@ -40,6 +40,7 @@ from pglsolver.theory.linear import s_c
 
 __all__ = [
     "FAMILIES",
+    "BoundaryFamily",
     "boundary_families",
     "boundary_shift_figure",
     "collapse_figure",
@@ -48,32 +49,60 @@ __all__ = [
     "theory_coordinates",
 ]
 
-#: Boundary family -> (description, the theory lines 1–7 it is compared with; the first is
-#: ``gamma_theory`` of :func:`boundary_families`).
-FAMILIES: dict[str, tuple[str, tuple[int, ...]]] = {
-    "onset": ("none → pattern", (1,)),
-    "stripes_to_labyrinth": ("stripes/hexagons/squares → labyrinth/mixed", (3, 6)),
-    "to_flat": ("pattern → flat/interface", (7,)),
-    "super_oscillons": ("super-oscillons enter / leave", (7,)),
-}
-_ANY = frozenset(PATTERN_FLAGS) - {NOT_RUN}
-_ORDERED = frozenset({"stripes", "hexagons", "squares"})
-_SO = frozenset({"super_oscillons"})
-#: family -> edge -> (classes below, classes above) of its boundary rows.
-_EDGES: dict[str, dict[str, tuple[frozenset[str], frozenset[str]]]] = {
-    "onset": {"enter": (frozenset({"none"}), _ANY - {"none"})},
-    "stripes_to_labyrinth": {"enter": (_ORDERED, frozenset({"labyrinth", "mixed"}))},
-    "to_flat": {
-        "enter": (
-            _ORDERED | {"labyrinth", "mixed", "super_oscillons", "decorated_interface"},
-            frozenset({"flat", "interface"}),
-        )
-    },
-    "super_oscillons": {"enter": (_ANY - _SO, _SO), "leave": (_SO, _ANY - _SO)},
-}
+_ALL = frozenset(CLASS_FAMILIES)
+_PATTERN = _ALL - {"none", "flat"}  # a pattern: neither psi = 0 nor the bare flat states
+_Edge = tuple[frozenset[str], frozenset[str]]
+
+
+@dataclass(frozen=True)
+class BoundaryFamily:
+    """A kind of class boundary: the theory lines 1–7 it is compared with (the first is
+    ``gamma_theory`` of :func:`boundary_families`) and, per edge ("enter"; "leave" for a range
+    of classes), the class families (:data:`~pglsolver.analysis.patterns.CLASS_FAMILIES`) below
+    and above it. A class is in the families its declaration names."""
+
+    lines: tuple[int, ...]
+    edges: Mapping[str, _Edge]
+
+    def classes(self) -> dict[str, _Edge]:
+        """Edge -> (registered classes below, above)."""
+        return {e: (_names(lo), _names(hi)) for e, (lo, hi) in self.edges.items()}
+
+    def title(self) -> str:
+        """The family in words: classes below → above ("pattern": all but ψ = 0 and the
+        flat states), or the classes that enter and leave."""
+        lo, hi = self.edges["enter"]
+        if "leave" in self.edges:
+            return "/".join(n.replace("_", "-") for n in class_names(*sorted(hi))) + (
+                " enter / leave")  # fmt: skip
+        return f"{_words(lo)} → {_words(hi)}"
+
+
+def _names(families: frozenset[str]) -> frozenset[str]:
+    return frozenset(class_names(*sorted(families)))
+
+
+def _words(families: frozenset[str]) -> str:
+    if families in (_ALL - {"none"}, _PATTERN):
+        return "pattern"
+    return "/".join(class_names(*sorted(families)))
+
+
+def _one(family: str) -> frozenset[str]:
+    return frozenset({family})
+
+
+#: The boundary families of the atlas, by name.
+FAMILIES: dict[str, BoundaryFamily] = {
+    "onset": BoundaryFamily((1,), {"enter": (_one("none"), _ALL - {"none"})}),
+    "stripes_to_labyrinth": BoundaryFamily((3, 6),
+                                           {"enter": (_one("ordered"), _one("disordered"))}),
+    "to_flat": BoundaryFamily((7,), {"enter": (_PATTERN, _one("flat"))}),
+    "super_oscillons": BoundaryFamily((7,), {"enter": (_ALL - {"localised"}, _one("localised")),
+                                             "leave": (_one("localised"), _ALL - {"localised"})}),
+}  # fmt: skip
 _EDGE_MARKERS = {"enter": "o", "leave": "v"}
 _SOLVED = [Status(s).flag for s in SOLVED_STATUSES]
-_CODE_COLORS = {v: PATTERN_COLORS[k] for k, v in PATTERN_FLAGS.items()}
 
 
 _Theory = Mapping[float, xr.Dataset]
@@ -82,7 +111,7 @@ _Theory = Mapping[float, xr.Dataset]
 def _theory_gamma(theory: _Theory | None, b: float, fam: str, om: float) -> float:
     """γ of the family's first line at (ω, b); NaN without that b or line."""
     t = (theory or {}).get(float(b))
-    return np.nan if t is None else lines_at(t, float(om)).get(FAMILIES[fam][1][0], np.nan)
+    return np.nan if t is None else lines_at(t, float(om)).get(FAMILIES[fam].lines[0], np.nan)
 
 
 def boundary_families(
@@ -103,7 +132,7 @@ def boundary_families(
     parts = [
         table.loc[table["class_lo"].isin(lo) & table["class_hi"].isin(hi),
                   [*keys, "omega", "gamma_lo", "gamma_hi"]].assign(family=fam, edge=edge)
-        for fam, edges in _EDGES.items() for edge, (lo, hi) in edges.items()
+        for fam, f in FAMILIES.items() for edge, (lo, hi) in f.classes().items()
     ]  # fmt: skip
     df = pd.concat(parts, ignore_index=True).sort_values("gamma_lo", kind="stable")
     df = df.groupby([*keys, "omega", "family", "edge"], sort=False, dropna=False).head(1)
@@ -145,7 +174,8 @@ def boundary_shift_figure(
     colors = _b_colors(bs) if bs.size else {}
     fig, axs = plt.subplots(2, 2, figsize=(11.5, 8.4), sharex=True, sharey=True,
                             constrained_layout=True)  # fmt: skip
-    for ax, (name, (desc, lines)) in zip(axs.flat, FAMILIES.items(), strict=True):
+    for ax, (name, family) in zip(axs.flat, FAMILIES.items(), strict=True):
+        lines = family.lines
         for b, c in colors.items():
             t = theory.get(b)
             for k, ls in zip(lines, ("-", "--"), strict=False):
@@ -158,7 +188,7 @@ def boundary_shift_figure(
                 ax.errorbar(rows["omega"], mid, yerr=[mid - lo, hi - mid], fmt=_EDGE_MARKERS[edge],
                             color=c, ms=4, capsize=2, lw=1, label=f"b = {b:g}{tag}")  # fmt: skip
         nums = ", ".join(str(k) for k in lines)
-        ax.set_title(f"{desc} vs line{'s' * (len(lines) > 1)} {nums}", fontsize=10)
+        ax.set_title(f"{family.title()} vs line{'s' * (len(lines) > 1)} {nums}", fontsize=10)
     for ax in axs[1]:
         ax.set_xlabel(r"detuning $\omega$")
     for ax in axs[:, 0]:
@@ -206,6 +236,7 @@ def collapse_figure(
     :func:`theory_coordinates`, coloured by class, with line 3 s = s_c(ω, b) (sc) over the
     cube's ω range and line 2 s = 1 (eq2a). Saved atomically to ``out``; returns its path."""
     pts = _solved_points(cube, init)
+    colors = {c.flag: c.color for c in pattern_classes()}
     bs = np.unique(np.asarray(cube["b"].values, dtype=float))
     om = np.linspace(float(cube["omega"].min()), float(cube["omega"].max()), 201)
     ncol = min(bs.size, 5)
@@ -214,7 +245,7 @@ def collapse_figure(
                             sharex=True, sharey=True, constrained_layout=True)  # fmt: skip
     for ax, b in zip(axs.flat, bs, strict=False):
         p = pts[pts["b"] == b]
-        ax.scatter(p["x"], p["s"], s=14, c=[_CODE_COLORS[int(v)] for v in p["pattern"]],
+        ax.scatter(p["x"], p["s"], s=14, c=[colors[int(v)] for v in p["pattern"]],
                    edgecolors="0.4", linewidths=0.3, zorder=3)  # fmt: skip
         ax.plot(om * b, s_c(om, b), color=LINE_COLORS[3], ls=LINE_STYLES[3], lw=1.4)
         ax.axhline(1.0, color=LINE_COLORS[2], ls=LINE_STYLES[2], lw=1.4)

@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.analysis.patterns import NOT_RUN, pattern_classes
 from pglsolver.cube.read import point_form
 from pglsolver.cube.shape import figure_axes, is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
@@ -66,7 +66,6 @@ _TILE = 1.3
 TILE_FONT = 7.0
 #: Frame of a tile drawn on its own colour scale.
 OWN_SCALE_COLOR = "#ff7f0e"
-_NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
 #: How an axis is written in a tile's title.
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
             "rho0": "ρ0"}  # fmt: skip
@@ -77,7 +76,8 @@ _NO_STATE = (Status.NOT_RUN.flag, Status.FAILED.flag, Status.NOT_APPLICABLE.flag
 def _tile_title(p: xr.Dataset, coords: str) -> str:
     """``[coords]\\nclass\\nconf status`` of one point (short lines, readable at a tile's
     width)."""
-    name = _NAMES.get(int(p["pattern"]), "?").replace("_", " ")
+    legends = {c.flag: c.legend for c in pattern_classes()}
+    name = legends.get(int(p["pattern"]), "?")
     conf = float(p["confidence"]) if "confidence" in p else float("nan")
     status = str(status_names(np.asarray(int(p["status"]))))
     c = f"{conf:.2f}" if np.isfinite(conf) else "–"

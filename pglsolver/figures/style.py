@@ -1,7 +1,8 @@
 """What every figure shares: class colours, theory-line styles, panels of a cube, titles.
 
-The pattern colours follow :data:`pglsolver.analysis.patterns.PATTERN_FLAGS`; the lines are
-numbered 1–7 as in :func:`pglsolver.theory.phase_lines`.
+The pattern colours and legend texts are the classes' own
+(:data:`pglsolver.analysis.patterns.PATTERN_CLASSES`; :data:`PATTERN_COLORS` is re-exported
+here); the lines are numbered 1–7 as in :func:`pglsolver.theory.phase_lines`.
 """
 
 from __future__ import annotations
@@ -17,26 +18,10 @@ import yaml
 from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
-from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.analysis.patterns import PATTERN_CLASSES, PATTERN_COLORS, PATTERN_FLAGS
 from pglsolver.cube.shape import axis_values, figure_axes
 from pglsolver.io import STATUS_FLAGS, Status
 
-#: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
-#: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
-#: tab10's red, brown and purple; "none" white and not_run light grey stand apart.
-PATTERN_COLORS: dict[str, str] = {
-    NOT_RUN: "#d9d9d9",  # light grey
-    "none": "#ffffff",  # white
-    "flat": "#56b4e9",  # sky blue
-    "stripes": "#e69f00",  # orange
-    "hexagons": "#009e73",  # bluish green
-    "squares": "#cc79a7",  # reddish purple
-    "interface": "#0072b2",  # blue
-    "decorated_interface": "#f0e442",  # yellow
-    "labyrinth": "#8c564b",  # brown
-    "super_oscillons": "#d62728",  # red
-    "mixed": "#6a3d9a",  # dark purple
-}
 #: Line style, colour and legend name of theory line k = 1..7.
 LINE_STYLES: dict[int, Any] = {
     1: "-",
@@ -200,9 +185,9 @@ def pattern_cmap() -> tuple[ListedColormap, BoundaryNorm]:
 def pattern_handles(present: set[int]) -> list[Patch]:
     """Legend patches of the pattern classes whose codes are in ``present``."""
     return [
-        Patch(facecolor=PATTERN_COLORS[n], edgecolor="0.5", label=n.replace("_", " "))
-        for n, c in PATTERN_FLAGS.items()
-        if c in present
+        Patch(facecolor=c.color, edgecolor="0.5", label=c.legend)
+        for c in PATTERN_CLASSES.values()
+        if c.flag in present
     ]
 
 

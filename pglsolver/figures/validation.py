@@ -10,7 +10,8 @@ import numpy as np
 from pglsolver.analysis.amplitude import flat_amplitude
 from pglsolver.analysis.classify import theory_point
 from pglsolver.analysis.features import estimate_theta, phase_locked
-from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Member, synthetic_members
+from pglsolver.analysis.patterns import class_names
+from pglsolver.analysis.synthetic import Member, synthetic_members
 from pglsolver.analysis.validation import classify_member, solver_members
 from pglsolver.figures.style import provenance, save
 
@@ -54,7 +55,7 @@ def gallery(path: str | Path, members: list[Member] | None = None, ncols: int = 
     """
     if members is None:
         members = solver_members()
-        for kind in SYNTHETIC_CLASSES:
+        for kind in class_names():
             members.extend(list(synthetic_members(1, seed=1, classes=(kind,))))
     nrows = int(np.ceil(len(members) / ncols))
     pw, ph = PANEL_INCHES

@@ -14,8 +14,8 @@ from pglsolver.analysis.classify import (
     label_dataset,
     theory_point,
 )
-from pglsolver.analysis.patterns import PATTERN_FLAGS
-from pglsolver.analysis.synthetic import SYNTHETIC_CLASSES, Transform, synthetic
+from pglsolver.analysis.patterns import PATTERN_FLAGS, class_names
+from pglsolver.analysis.synthetic import SYNTHETIC_PATTERNS, Transform, synthetic
 from pglsolver.cli import main
 from pglsolver.errors import RunFileError
 from pglsolver.io import CONVENTIONS, grid_coords
@@ -32,7 +32,12 @@ TRANSFORMS = [
 ]
 
 
-@pytest.mark.parametrize("kind", SYNTHETIC_CLASSES)
+def test_every_class_has_a_synthetic_pattern():
+    """The classifier's tests need an example of every class the classifier can give."""
+    assert set(SYNTHETIC_PATTERNS) == set(class_names())
+
+
+@pytest.mark.parametrize("kind", class_names())
 def test_label_invariant_under_translation_mirror_sign_noise_mesh(kind):
     labels = []
     for t in TRANSFORMS:
