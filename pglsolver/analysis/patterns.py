@@ -32,8 +32,8 @@ NOT_RUN = Status.NOT_RUN.value
 #: Family -> what its classes are. The atlas's boundary families
 #: (:data:`pglsolver.figures.atlas.FAMILIES`) are edges between families.
 CLASS_FAMILIES: dict[str, str] = {
-    "none": "no pattern: psi has decayed to 0",
-    "flat": "the flat states psi+- without a pattern: one phase, or domains with smooth walls",
+    "zero": "no pattern: psi has decayed to 0",
+    "flat_states": "the flat states psi+- unpatterned: one phase, or domains with smooth walls",
     "ordered": "a periodic pattern with orientational order (rolls, cells)",
     "disordered": "a pattern without orientational order (labyrinthine domains, rolls and cells)",
     "decorated": "domains of the flat states whose walls carry a pattern",
@@ -113,14 +113,14 @@ _FLAT = ("mean_abs2", "a_sat", "plateau_fraction", "frac_minor")
 for _pc in (
     PatternClass(NOT_RUN, Status.NOT_RUN.flag, "#d9d9d9", None,
                  "no (successful) solve: the point's status says why"),
-    PatternClass("none", 0, "#ffffff", "none", "psi decayed: mean |psi|^2 below none_abs2",
+    PatternClass("none", 0, "#ffffff", "zero", "psi decayed: mean |psi|^2 below none_abs2",
                  settle=_NOISE),
-    PatternClass("flat", 1, "#56b4e9", "flat", "one flat state psi+ or psi-, unmodulated",
+    PatternClass("flat", 1, "#56b4e9", "flat_states", "one flat state psi+ or psi-, unmodulated",
                  settle=_FLAT),
     PatternClass("stripes", 2, "#e69f00", "ordered", "rolls: locally parallel waves"),
     PatternClass("hexagons", 3, "#009e73", "ordered", "hexagonal cells (psi6 >= psi4)"),
     PatternClass("squares", 4, "#cc79a7", "ordered", "square cells (psi4 > psi6)"),
-    PatternClass("interface", 5, "#0072b2", "flat",
+    PatternClass("interface", 5, "#0072b2", "flat_states",
                  "wide domains of psi+ and psi- with smooth walls"),
     PatternClass("decorated_interface", 6, "#f0e442", "decorated",
                  "wide domains of psi+ and psi-, their walls undulating"),

@@ -98,7 +98,7 @@ def label_code(lab: netCDF4.Dataset, path: Path) -> int:
     code = int(nc_read(var, attrs=False)[0])
     attrs = {k: var.getncattr(k) for k in ("flag_values", "flag_meanings") if k in var.ncattrs()}
     try:
-        return registry_code(code, attrs, f"{path}: pattern")
+        return registry_code(code, attrs, str(path))
     except ValueError as e:
         raise RunFileError(str(e)) from None
 

@@ -50,7 +50,7 @@ __all__ = [
 ]
 
 _ALL = frozenset(CLASS_FAMILIES)
-_PATTERN = _ALL - {"none", "flat"}  # a pattern: neither psi = 0 nor the bare flat states
+_PATTERN = _ALL - {"zero", "flat_states"}  # a pattern: neither psi = 0 nor the flat states
 _Edge = tuple[frozenset[str], frozenset[str]]
 
 
@@ -83,7 +83,7 @@ def _names(families: frozenset[str]) -> frozenset[str]:
 
 
 def _words(families: frozenset[str]) -> str:
-    if families in (_ALL - {"none"}, _PATTERN):
+    if families in (_ALL - {"zero"}, _PATTERN):
         return "pattern"
     return "/".join(class_names(*sorted(families)))
 
@@ -94,10 +94,10 @@ def _one(family: str) -> frozenset[str]:
 
 #: The boundary families of the atlas, by name.
 FAMILIES: dict[str, BoundaryFamily] = {
-    "onset": BoundaryFamily((1,), {"enter": (_one("none"), _ALL - {"none"})}),
+    "onset": BoundaryFamily((1,), {"enter": (_one("zero"), _ALL - {"zero"})}),
     "stripes_to_labyrinth": BoundaryFamily((3, 6),
                                            {"enter": (_one("ordered"), _one("disordered"))}),
-    "to_flat": BoundaryFamily((7,), {"enter": (_PATTERN, _one("flat"))}),
+    "to_flat": BoundaryFamily((7,), {"enter": (_PATTERN, _one("flat_states"))}),
     "super_oscillons": BoundaryFamily((7,), {"enter": (_ALL - {"localised"}, _one("localised")),
                                              "leave": (_one("localised"), _ALL - {"localised"})}),
 }  # fmt: skip

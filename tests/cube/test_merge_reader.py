@@ -4,6 +4,7 @@ of every point's files gives, whatever share of the fields it keeps in memory, a
 
 from __future__ import annotations
 
+import re
 import shutil
 
 import netCDF4
@@ -11,9 +12,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from pglsolver.analysis.patterns import pattern_code
+from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_code
 from pglsolver.cube import field_stream, point_reader
 from pglsolver.cube.read import open_cube, open_points
+from pglsolver.errors import RunFileError
 from pglsolver.io import (
     LABEL_FILE,
     STATE_FILE,
@@ -159,6 +161,41 @@ def test_field_budgets_change_nothing_in_the_files(solved, tmp_path, monkeypatch
             ds.attrs.pop("history")
         xr.testing.assert_identical(a, b)
         assert list(a.variables) == list(b.variables)
+
+
+def _relabel(label, table: dict[int, str], code: int) -> None:
+    """Rewrite a label file's pattern as ``code`` of the flag table ``table``."""
+    with netCDF4.Dataset(label, "a") as nc:
+        var = nc["pattern"]
+        var.setncattr("flag_values", np.array(list(table), np.int8))
+        var.setncattr("flag_meanings", " ".join(table.values()))
+        var[...] = np.int8(code)
+
+
+def test_a_label_file_of_another_flag_table_is_decoded_by_its_own(solved, tmp_path,
+                                                                   monkeypatch):  # fmt: skip
+    """The merge copies a label file's code through where its flag table is the registry's; a
+    file written with another table (its class and stripes traded codes) gives the same cube,
+    and one whose class the registry does not know is refused, naming the file."""
+    cfg, fresh = _merged(solved, tmp_path / "a", monkeypatch)
+    fresh = fresh.load()
+    runs = study_dir(cfg) / "runs"
+    label = next(p for p in sorted(runs.glob("**/" + LABEL_FILE))
+                 if int(xr.open_dataset(p)["pattern"]) != pattern_code("not_run"))  # fmt: skip
+    with netCDF4.Dataset(label) as nc:
+        code = int(nc["pattern"][...])
+    table = dict(zip(PATTERN_FLAGS.values(), PATTERN_FLAGS, strict=True))
+    name, other = table[code], "labyrinth" if table[code] == "stripes" else "stripes"
+    table[code], table[pattern_code(other)] = other, name
+    _relabel(label, table, pattern_code(other))
+    base = study_dir(cfg)
+    again = merge_study(cfg, base / "cube.nc", points_out=base / "points.nc").load()
+    xr.testing.assert_identical(again["pattern"], fresh["pattern"])
+    table[pattern_code(other)] = "spirals"
+    _relabel(label, table, pattern_code(other))
+    want = f"{label}: pattern code {pattern_code(other)} means 'spirals', not a registered class"
+    with pytest.raises(RunFileError, match=re.escape(want)):
+        merge_study(cfg, base / "cube.nc", points_out=base / "points.nc")
 
 
 def test_only_the_memory_budget_of_fields_is_held(solved, tmp_path, monkeypatch):
