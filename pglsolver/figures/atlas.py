@@ -59,7 +59,7 @@ class BoundaryFamily:
     """A kind of class boundary: the theory lines 1–7 it is compared with (the first is
     ``gamma_theory`` of :func:`boundary_families`) and, per edge ("enter"; "leave" for a range
     of classes), the class families (:data:`~pglsolver.analysis.patterns.CLASS_FAMILIES`) below
-    and above it. A class is in the families its declaration names."""
+    and above it. A class is in the family its declaration names."""
 
     lines: tuple[int, ...]
     edges: Mapping[str, _Edge]

@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from pglsolver.analysis.patterns import pattern_name
+from pglsolver.analysis.patterns import PATTERN_CLASSES, pattern_name
 from pglsolver.figures.style import PATTERN_COLORS, provenance, save
 
 __all__ = ["MAX_SNAPSHOTS", "run_figure"]
@@ -175,7 +175,7 @@ def _series(sf: Any, ds: xr.Dataset) -> None:
         ax.step(lt, y, where="post", color="0.6", lw=0.8, zorder=1)
         ax.scatter(lt, y, s=12 + 40 * np.nan_to_num(conf), zorder=3, edgecolor="0.3", lw=0.5,
                    c=[PATTERN_COLORS[pattern_name(c)] for c in codes])  # fmt: skip
-        ax.set_yticks(range(len(names)), [n.replace("_", " ") for n in names], fontsize=8)
+        ax.set_yticks(range(len(names)), [PATTERN_CLASSES[n].legend for n in names], fontsize=8)
         ax.set_ylim(-0.6, len(names) - 0.4)
         ax.set_title("in-run labels (size: confidence)", fontsize=10)
     else:
