@@ -125,12 +125,13 @@ for _pc in (
     PatternClass("decorated_interface", 6, "#f0e442", "decorated",
                  "wide domains of psi+ and psi-, their walls undulating"),
     PatternClass("labyrinth", 7, "#8c564b", "disordered",
-                 "domains of psi+ and psi- narrower than their walls' bends"),
+                 "narrow domains of psi+ and psi-: few still plateaus"),
     PatternClass("super_oscillons", 8, "#d62728", "localised",
                  "localised spots on one phase, beside an interface or on psi = 0"),
     PatternClass("mixed", 9, "#6a3d9a", "disordered", "rolls and cells side by side"),
 ):  # fmt: skip
     register(_pc)
+del _pc
 
 
 class _Column(Mapping[str, Any]):
