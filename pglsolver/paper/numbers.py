@@ -1,15 +1,11 @@
-"""The paper regenerated: the parameters of its figures, the runs behind them and their numbers.
+"""The numbers of the paper's runs: the sequences, Fig. phase's cube, Fig. interf_speed's
+simulated points and the super-oscillons of Fig. sup_osc, and the config's ``paper`` section.
 
-Every figure is named by the paper's label. The theory figures are computed from
-:mod:`pglsolver.theory` alone at :data:`THEORY_PARAMS` and drawn by
-:mod:`pglsolver.figures.paper_theory` (the figure layer: this module draws nothing); the
-sequences (runs with snapshot times, :mod:`pglsolver.study.sequence`) and Fig. phase (from a
-study's cube) are the workflow's studies (workflow/rules/paper.smk). Each figure writes
-``<label>.png`` and ``<label>.json``, the numbers its table on docs/paper.md is rendered from
-(:mod:`pglsolver.paper.page`; :func:`sequence_numbers`, :func:`phase_numbers`).
-
-The parameters are the paper's captions'; the paper's value of each quantity, where it prints
-one, is in :mod:`pglsolver.paper.page`.
+The figures are declared in :mod:`pglsolver.paper.registry`; :func:`sequence` and :func:`phase`
+are the compute steps of the sequence figures and of Fig. phase (the theory figures' are
+:mod:`pglsolver.paper.theory`'s). Each figure's numbers are written as ``<label>.json``
+(:func:`write_numbers`), what its table on docs/paper.md is rendered from
+(:mod:`pglsolver.paper.page`). This module draws nothing.
 """
 
 from __future__ import annotations
@@ -25,26 +21,18 @@ import xarray as xr
 
 from pglsolver.errors import ParameterError
 from pglsolver.numerics.models import is_eq1
+from pglsolver.paper.figure import Computed
+from pglsolver.paper.layout import DEFAULT_OUT, DEFAULT_PAGE
 
 __all__ = [
-    "THEORY_PARAMS",
+    "paper_settings",
+    "phase",
     "phase_numbers",
+    "read_notes",
+    "sequence",
     "sequence_numbers",
     "write_numbers",
 ]
-
-#: The parameters of the paper's theory figures (its captions).
-THEORY_PARAMS: dict[str, Any] = {
-    "int_num": {"omega": 1.0, "gamma": 2.0, "b": 4.0},
-    "int_spec": [{"omega": 1.3, "gamma": 2.0, "b": 4.0, "style": "-"},
-                 {"omega": 1.0, "gamma": 2.0, "b": 4.0, "style": "--"}],
-    "adj": {"omega": 1.3, "gamma": 2.0, "b": 4.0},
-    "interf_speed": {"omega": 1.0, "gamma": 2.5, "b": 4.0, "q_inset": 0.01, "Phi_main": 0.0,
-                     "q_max": 0.025},
-    "phase_theory": {"b": 4.0, "omega": [0.0, 3.0, 121], "line7_points": 25,
-                     "at_omega": [1.0, 2.0]},
-    "sup_osc": {"omega": 1.0, "gamma": 1.8, "b": 4.0},
-}
 
 #: The numerical points of Fig. interf_speed: straight interfaces under q e^{i Phi} (eq_11), the
 #: box and numerics of config/drift.yaml; v against q at Phi = 0, and against Phi at q = 0.01.
@@ -53,10 +41,6 @@ DRIFT_RUN: dict[str, Any] = {"model": "pgle", "omega": 1.0, "gamma": 2.5, "b": 4
                              "t_end": 240.0, "init": "interface", "noise": 0.0, "seed": 1}
 DRIFT_Q = (0.005, 0.01, 0.015, 0.02)
 DRIFT_PHI = tuple(k * np.pi / 3 for k in range(-2, 4))
-
-#: Wavenumbers of Fig. int_spec.
-SPEC_K = np.linspace(0.0, 1.0, 51)
-
 
 def write_numbers(numbers: Mapping[str, Any], path: str | os.PathLike) -> Path:
     """``numbers`` as sorted, indented JSON at ``path`` (atomically)."""
@@ -123,10 +107,19 @@ def superoscillon_states(omega: float = 1.0, gamma: float = 1.8, b: float = 4.0)
     return sorted(out, key=lambda d: -abs(d["A0"]))
 
 
-def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, Any]:
+def sequence(params: Mapping[str, Any], inputs: Mapping[str, Any]) -> Computed:
+    """A sequence figure's numbers (:func:`sequence_numbers`) from its run file
+    ``inputs["run"]``; ``params``: the config's sequence (its ``title`` and ``start``)."""
+    ds = xr.load_dataset(inputs["run"])
+    start = params.get("start", "")
+    return Computed(sequence_numbers(ds, start), (ds, params.get("title", ""), start))
+
+
+def sequence_numbers(ds: xr.Dataset, start: str = "") -> dict[str, Any]:
     """The numbers of a sequence's run file: per snapshot time the label, wall length and
     minority fraction of the nearest series sample (and the classifier's label of the
-    snapshot itself), the run's parameters, t_reached and wall time."""
+    snapshot itself), the run's parameters, t_reached and wall time; ``start``: how the run
+    started, in words."""
     from pglsolver.analysis.classify import classify
     from pglsolver.analysis.patterns import pattern_name
 
@@ -152,7 +145,7 @@ def sequence_numbers(ds: xr.Dataset, name: str, start: str = "") -> dict[str, An
     pgle = is_eq1(a.get("model")) and float(a.get("eps", 0.0)) == 0.0
     if pgle and a.get("init") == "interface":
         growth = interface_growth(*(float(a[k]) for k in ("omega", "gamma", "b")))
-    return {"figure": name, "start": start, "params": params, "snapshots": rows,
+    return {"start": start, "params": params, "snapshots": rows,
             "interface_growth": growth,
             "t_reached": float(a["t_reached"]), "wall_time": float(a["wall_time"]),
             "final_label": rows[-1]["label"],
@@ -183,6 +176,17 @@ def _plain(v: Any) -> Any:
     return v
 
 
+def phase(params: Mapping[str, Any], inputs: Mapping[str, Any]) -> Computed:
+    """Fig. phase's numbers (:func:`phase_numbers`) from the cube ``inputs["cube"]``, drawn
+    with its theory files ``inputs["theory"]``; ``params["source"]``: where the cube came
+    from, in words."""
+    from pglsolver.cube.read import open_cube
+
+    with open_cube(inputs["cube"]) as ds:
+        numbers = phase_numbers(ds, params["source"])
+    return Computed(numbers, (inputs["cube"], list(inputs.get("theory", []))))
+
+
 def phase_numbers(ds: xr.Dataset, source: str) -> dict[str, Any]:
     """Class counts (per start) of a Fig. phase cube and where it came from."""
     from pglsolver import decode_flags
@@ -202,8 +206,8 @@ def phase_numbers(ds: xr.Dataset, source: str) -> dict[str, Any]:
 
 #: Keys of a config's ``paper`` section (key: (type, default; None: required)).
 PAPER_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
-    "out": (str, "docs/paper"),
-    "page": (str, "docs/paper.md"),
+    "out": (str, DEFAULT_OUT),
+    "page": (str, DEFAULT_PAGE),
     "dpi": (int, 90),
     "phase_cube": ((str, type(None)), None),
     "phase_theory": (list, []),
@@ -244,7 +248,7 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     config has none). Each sequence's run is checked as a RunSpec with its snapshot times
     (:func:`pglsolver.study.sequence.sequence_spec`); an error names the key path
     (``paper.sequences.interf_fig.run.gamma=...``)."""
-    from pglsolver.paper.page import FIGURE_ORDER
+    from pglsolver.paper.registry import FIGURES
     from pglsolver.study.sequence import sequence_spec
 
     if "paper" not in config:
@@ -255,8 +259,10 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     seqs = {}
     for name, seq in cfg["sequences"].items():
         where = f"paper.sequences.{name}"
-        if name not in FIGURE_ORDER or name in THEORY_PARAMS or name == "phase":
-            raise ParameterError(where, name, "is not a sequence figure of the paper")
+        if name not in FIGURES or not FIGURES[name].configured:
+            seqs_known = ", ".join(k for k, f in FIGURES.items() if f.configured)
+            raise ParameterError(where, name, f"is not a sequence figure of the paper (one of "
+                                 f"{seqs_known})")  # fmt: skip
         if not isinstance(seq, Mapping):
             raise ParameterError(where, seq, "must be a mapping")
         s = _check(seq, SEQUENCE_KEYS, where)
@@ -274,13 +280,13 @@ def read_notes(path: str | os.PathLike | None) -> dict[str, str]:
     """The notes file of the page (YAML: figure label -> what its picture shows, written after
     looking at it); {} for None. An unknown label or a non-text note is refused, naming it."""
     from pglsolver.io import read_yaml_mapping
-    from pglsolver.paper.page import FIGURE_ORDER
+    from pglsolver.paper.registry import FIGURES
 
     if path is None:
         return {}
     notes = read_yaml_mapping(path, "paper.notes")
     for name, text in notes.items():
-        if name not in FIGURE_ORDER:
+        if name not in FIGURES:
             raise ParameterError(f"paper.notes.{name}", text, "is not a figure of the paper")
         if not isinstance(text, str):
             raise ParameterError(f"paper.notes.{name}", text, "must be a string")

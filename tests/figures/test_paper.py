@@ -134,20 +134,3 @@ def test_series_figure_shows_label_length_fraction_and_marks_snapshots(tmp_path)
     assert frac.get_xlim() == (0.0, 40.0)
     marks = [ln.get_xdata()[0] for ln in frac.get_lines()[1:]]
     assert marks == [10.0, 30.0]
-
-
-def test_theory_figures_are_the_captions_figures_and_study_draws_nothing():
-    """Every theory figure (figures.paper_theory) has the caption's parameters in
-    study.paper.THEORY_PARAMS and vice versa; study.paper imports no figure module (the
-    layers: figures above study)."""
-    import ast
-    from pathlib import Path
-
-    import pglsolver.paper.numbers as sp
-    from pglsolver.figures.paper_theory import THEORY_FIGURES
-
-    assert set(THEORY_FIGURES) == set(sp.THEORY_PARAMS)
-    tree = ast.parse(Path(sp.__file__).read_text())
-    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-    imported |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
-    assert not [m for m in imported if m and m.startswith(("pglsolver.figures", "matplotlib"))]

@@ -87,16 +87,15 @@ def test_merge_and_workflow_share_the_check():
 
 def test_the_workflow_spells_no_study_path():
     """The rules take every path of the study from the layout: no runs/, cube.nc, points.nc,
-    theory/, figure or table name is spelled in their code (comments aside). The paper's own
-    folder (``paper.out``, paper.smk's PAPER_OUT) is not a study's: its files are named by the
-    paper's figure labels (pglsolver.paper.numbers)."""
+    theory/, figure or table name is spelled in their code (comments aside); the paper's files
+    are pglsolver.paper.layout.PaperLayout's (tests/paper/test_registry.py)."""
     spelled = re.compile(r"""/runs|runs/|cube\.nc|points\.nc|theory/|\.png|\.svg|\.html|"""
                          r"""boundaries\.""")  # fmt: skip
     found = []
     for f in [ROOT / "Snakefile", *sorted((ROOT / "workflow/rules").glob("*.smk"))]:
         for i, line in enumerate(f.read_text().splitlines(), 1):
             code = line.split("#", 1)[0]
-            if "{LOGS}" not in code and "{PAPER_OUT}" not in code and spelled.search(code):
+            if "{LOGS}" not in code and spelled.search(code):
                 found.append(f"{f.name}:{i}: {code.strip()}")
     assert found == []
 

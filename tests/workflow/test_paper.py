@@ -25,7 +25,7 @@ def test_a_sequence_runs_once_and_gives_its_panels_series_and_numbers(tmp_path):
     proc = run_snakemake(tmp_path, conf, *outs)
     counts = job_counts(proc.stdout)
     assert counts.get("paper_sequence") == 1
-    assert counts.get("paper_sequence_figures") == 1
+    assert counts.get("paper_figure_interf_fig") == 1
     assert stage_jobs(counts, "solve") == 0  # no study point was needed
     ds = xr.load_dataset(tmp_path / "results/tiny/sequences/interf_fig.nc")
     np.testing.assert_allclose(ds["t_snap"].values, [2.0, 5.0])
