@@ -2,8 +2,9 @@
 #   snakemake --cores 2 --configfile config/paper.yaml
 # The study part of this file is the coarse noise-start Fig. phase (used when the paper_b4 cube,
 # paper.phase_cube, has not been run); the paper: section lists the output folder, the page and
-# the sequences (runs with snapshot times, pglsolver.study.sequence). Theory figures need no
-# settings (pglsolver.paper.numbers.THEORY_PARAMS holds the paper's captions' parameters).
+# the sequences (runs with snapshot times, pglsolver.study.sequence): each is a sequence figure
+# of pglsolver.paper.registry, which declares every figure (the theory figures with the
+# paper's captions' parameters: they need no settings here).
 study: paper
 grid:
   omega: {start: 0.5, stop: 3.0, num: 6}

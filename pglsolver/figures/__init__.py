@@ -7,8 +7,8 @@ studies: line plots with a class band), ``gallery``, ``hysteresis``, ``drift`` (
 velocities, eq2_1 fits), ``interface`` (``pgl theory interface --plot``), ``superoscillon``
 (profiles and branch), ``runview`` (``pgl show``), ``explorer`` (+ explorer.html: every cell's
 field, label and run line) and ``headless`` (its Chromium screenshots), ``validation`` (the
-classifier's gallery), ``paper`` (the paper's panels), ``paper_theory`` (its theory figures
-computed and drawn, with their numbers), ``sequence`` (a run's snapshots and series).
+classifier's gallery), ``paper`` (the paper's panels, drawn by pglsolver.paper.draw),
+``sequence`` (a run's snapshots and series).
 ``atlas`` (a study over b: boundary families against lines 1–7, the collapse in (ω b, s)).
 docs/figures.md.
 """

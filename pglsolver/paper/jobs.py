@@ -87,7 +87,7 @@ def figure_jobs(paper: Mapping[str, Any], layout: PaperLayout, cube: str,
         if fig.simulate is not None:
             inputs["simulation"] = str(layout.simulation(fig.label))
         jobs.append(FigureJob(fig, inputs, params, [str(p) for p in layout.pictures(fig.pictures)],
-                              str(layout.numbers(fig.label)), str(layout.log(fig.label))))
+                              str(layout.numbers(fig.label)), str(layout.figure_log(fig.label))))
     return jobs
 
 

@@ -9,7 +9,8 @@
     <results>/<study>/                the study's folder (pglsolver.study.layout.StudyLayout)
         sequences/<label>.nc          sequence_run(label): a sequence figure's run
         paper_<label>.nc              simulation(label): a figure's own simulation
-        logs/paper/<name>.log         log(name)
+        logs/paper/                   figure_log(label), simulation_log(label),
+                                      sequence_log(label), page_log
 """
 
 from __future__ import annotations
@@ -88,6 +89,22 @@ class PaperLayout:
         """``<study>/paper_<label>.nc``: the simulation figure ``label`` is computed from."""
         return self._study().root / f"paper_{label}.nc"
 
-    def log(self, name: str) -> Path:
-        """``<study>/logs/paper/<name>.log``: the log of one paper job."""
+    def _log(self, name: str) -> Path:
         return self._study().logs / LOGS / f"{name}.log"
+
+    def figure_log(self, label: str) -> Path:
+        """``<study>/logs/paper/<label>.log``: the log of figure ``label``'s job."""
+        return self._log(label)
+
+    def simulation_log(self, label: str) -> Path:
+        """``<study>/logs/paper/<label>_simulation.log``: the log of its simulation."""
+        return self._log(f"{label}_simulation")
+
+    def sequence_log(self, label: str) -> Path:
+        """``<study>/logs/paper/sequence_<label>.log``: the log of a sequence's run."""
+        return self._log(f"sequence_{label}")
+
+    @property
+    def page_log(self) -> Path:
+        """``<study>/logs/paper/page.log``: the log of the page's job."""
+        return self._log("page")

@@ -1,10 +1,11 @@
 """docs/paper.md, rendered from the numbers the paper workflow wrote (``<label>.json``).
 
-For each figure: the paper's caption, the picture, a table of what the paper states against
-what pglsolver gives (every number in the right-hand column comes from the JSON files, none is
-typed here), and the erratum where the paper is wrong (docs/theory.md has the derivations, the
-tests named there pin them). :func:`render_page` is pure: the docs test renders the page again
-from the committed numbers and compares.
+For each figure of :mod:`pglsolver.paper.registry`, in its order: the paper's caption, the
+pictures, a table of what the paper states against what pglsolver gives (the figure's render
+step, :mod:`pglsolver.paper.tables`: every number in the right-hand column comes from the JSON
+files, none is typed here), the erratum where the paper is wrong and the note on the picture.
+:func:`render_page` is pure: the docs test renders the page again from the committed numbers
+and compares.
 """
 
 from __future__ import annotations

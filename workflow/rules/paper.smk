@@ -70,7 +70,7 @@ if PAPER:
                 output:
                     _job.inputs["simulation"],
                 log:
-                    str(PAPER_LAYOUT.log(f"{_job.label}_simulation")),
+                    str(PAPER_LAYOUT.simulation_log(_job.label)),
                 params:
                     label=_job.label,
                     numerics_version=pglsolver.NUMERICS_VERSION,
@@ -92,7 +92,7 @@ if PAPER:
         output:
             str(PAPER_LAYOUT.sequence_run("{seq}")),
         log:
-            str(PAPER_LAYOUT.log("sequence_{seq}")),
+            str(PAPER_LAYOUT.sequence_log("{seq}")),
         params:
             spec=lambda w: json.dumps(
                 {k: PAPER_SEQ[w.seq][k] for k in ("run", "times", "series_every")},
@@ -117,7 +117,7 @@ if PAPER:
         output:
             str(PAPER_LAYOUT.page),
         log:
-            str(PAPER_LAYOUT.log("page")),
+            str(PAPER_LAYOUT.page_log),
         params:
             out=str(PAPER_LAYOUT.out),
             notes=lambda w, input: f"--notes {input.notes[0]}" if input.notes else "",
