@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NamedTuple
 
-__all__ = ["KINDS", "Computed", "PaperFigure", "Row"]
+__all__ = ["KINDS", "Computed", "PaperFigure", "Row", "check_pictures"]
 
 #: What a figure is made from (its ``kind``):
 KINDS: dict[str, str] = {
@@ -70,13 +70,6 @@ class PaperFigure:
     def configured(self) -> bool:
         """Whether the config chooses its parameters (a sequence: ``paper.sequences``)."""
         return self.kind == "sequence"
-
-    def needs(self) -> tuple[str, ...]:
-        """The names of the input files its compute step reads (see :attr:`compute`)."""
-        own = ("simulation",) if self.simulate is not None else ()
-        return {"theory": own, "sequence": ("run", *own), "study": ("cube", "theory", *own)}[
-            self.kind
-        ]
 
 
 def check_pictures(figures: Sequence[PaperFigure]) -> None:
