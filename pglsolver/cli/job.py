@@ -2,18 +2,17 @@
 
 Every rule of the workflow runs one stage of :data:`STAGES` in ``shell:`` (one adapter style;
 no ``script:``, which would cost each of the many per-batch jobs the import of Snakemake, about
-0.2 s). A stage calls :mod:`pglsolver.study.jobs` or a figure job; the figure jobs
-(:func:`plot_study`, ...) live here, above :mod:`pglsolver.figures` in the layers, and
-``pgl plot`` uses them too.
+0.2 s). A stage calls :mod:`pglsolver.study.jobs` or a figure job of the study's kinds
+(:mod:`pglsolver.study.kinds`, drawn by :mod:`pglsolver.figures.jobs`, as ``pgl plot`` does).
 """
 
 from __future__ import annotations
 
 import sys
 
-if __name__ == "__main__" and sys.argv[1:2] not in (["merge"], ["plot-study"]):
+if __name__ == "__main__" and sys.argv[1:2] not in (["merge"], ["figure"]):
     # Only in a job's own process (never when imported), and not in the once-per-study merge
-    # and plot jobs, which stream the cube's fields with dask. A per-point job's arrays are small
+    # and figure jobs, which stream the cube's fields with dask. A per-point job's arrays are small
     # and in memory, yet xarray's duck-array probe on the first DataArray imports dask if it can,
     # about 0.5 s per job. ``None`` in sys.modules makes ``import dask`` raise ImportError, so
     # xarray treats dask as not installed. This must run before xarray is first imported,
@@ -31,12 +30,6 @@ from pathlib import Path
 from typing import Any
 
 from pglsolver._lazy import lazy_import
-from pglsolver.figures.jobs import (
-    plot_atlas_files,
-    plot_drift_file,
-    plot_hysteresis_file,
-    study_figures,
-)
 from pglsolver.study import jobs
 from pglsolver.timing import JobClock
 
@@ -69,12 +62,6 @@ def log_to(path: str | os.PathLike, stage: str = "") -> Iterator[logging.Logger]
         handler.close()
 
 
-#: The outputs of :func:`study_figures` (options of the plot-study stage, ``_`` as ``-``).
-_STUDY_FIGURES = ("png", "svg", "gallery", "boundaries_csv", "boundaries_md", "explorer")
-#: The outputs of :func:`plot_atlas_files` (options of the plot-atlas stage).
-_ATLAS_FIGURES = ("shift_png", "families_csv", "collapse_png", "overlap_csv")
-
-
 @dataclass(frozen=True)
 class Stage:
     """A job stage: its help, its arguments (besides ``--log``: ``(names, keywords)`` of
@@ -85,9 +72,31 @@ class Stage:
     run: Callable[[argparse.Namespace], object]
 
 
-_STATE_OUT = ((("state",), {}), (("out",), {}))
-_SETTINGS = (("--settings",), {"default": "{}", "help": "classifier overrides"})
-_PLOT = ((("cube",), {}), (("out",), {}), (("--dpi",), {"type": int, "default": 150}))
+def _pairs(items: Sequence[str] | None, option: str) -> dict[str, str]:
+    """``KEY=PATH`` arguments as a mapping (a malformed one is refused naming it)."""
+    out = {}
+    for item in items or ():
+        key, sep, path = item.partition("=")
+        if not sep or not key or not path:
+            raise SystemExit(f"{option} {item!r}: expected KEY=PATH")
+        out[key] = path
+    return out
+
+
+def draw_figure(args: argparse.Namespace) -> None:
+    """The figure job ``args.name`` of the study kinds (:mod:`pglsolver.study.kinds`)."""
+    from pglsolver.study.kinds import KINDS
+
+    jobs = {f.name: f for k in KINDS for f in k.figures}
+    if args.name not in jobs:
+        raise SystemExit(f"figure {args.name!r}: not a figure job; one of {', '.join(jobs)}")
+    job = jobs[args.name]
+    outputs = _pairs(args.out, "--out")
+    if set(outputs) != set(job.outputs):
+        raise SystemExit(f"figure {job.name}: --out needs {', '.join(job.outputs)}")
+    job.function()(args.cube, args.theory, outputs, inputs=_pairs(args.inputs, "--in"),
+                   dpi=args.dpi)  # fmt: skip
+
 
 #: The stages of ``python -m pglsolver.cli.job``: name -> :class:`Stage`. The rules run these.
 STAGES: dict[str, Stage] = {
@@ -98,39 +107,13 @@ STAGES: dict[str, Stage] = {
         lambda a: jobs.solve_point(json.loads(a.params), a.out),
     ),
     "solve-batch": Stage(
-        "solve several points (a JSON list of RunSpec mappings on stdin)",
-        ((("--out",), {"nargs": "+", "required": True, "help": "one state file per point"}),),
-        lambda a: jobs.solve_batch(json.loads(sys.stdin.read()), a.out),
-    ),
-    "classify": Stage(
-        "classify one state file",
-        (*_STATE_OUT, _SETTINGS),
-        lambda a: jobs.classify_point(a.state, a.out, json.loads(a.settings)),
-    ),
-    "drift": Stage("drift of one run", _STATE_OUT, lambda a: jobs.drift_point(a.state, a.out)),
-    "classify-batch": Stage(
-        "classify several state files",
-        ((("--states",), {"nargs": "+", "required": True}),
-         (("--out",), {"nargs": "+", "required": True}), _SETTINGS),
-        lambda a: jobs.classify_batch(a.states, a.out, json.loads(a.settings)),
-    ),
-    "plot-hysteresis": Stage(
-        "hysteresis.png of a cube",
-        (*_PLOT, (("--axis",), {"default": "gamma"}),
-         (("--theory",), {"nargs": "*", "default": None, "help": "theory files (b~<b>.nc)"})),
-        lambda a: plot_hysteresis_file(a.cube, a.out, a.axis, a.dpi, a.theory),
-    ),
-    "plot-drift": Stage(
-        "drift.png of a cube", _PLOT, lambda a: plot_drift_file(a.cube, a.out, dpi=a.dpi)
-    ),
-    "plot-atlas": Stage(
-        "the figures of a study over b: boundaries by b against the lines, the (ω b, s) collapse",
-        ((("cube",), {}), (("--boundaries",), {"required": True}),
-         (("--theory",), {"nargs": "*", "default": None}),
-         *((("--" + k.replace("_", "-"),), {"required": True}) for k in _ATLAS_FIGURES),
-         (("--dpi",), {"type": int, "default": 150})),
-        lambda a: plot_atlas_files(a.cube, a.boundaries, a.theory,
-                                   **{k: getattr(a, k) for k in _ATLAS_FIGURES}, dpi=a.dpi),
+        "solve several points (a JSON list of RunSpec mappings on stdin), each labelled next",
+        ((("--out",), {"nargs": "+", "required": True, "help": "one state file per point"}),
+         (("--labels",), {"nargs": "+", "default": None, "help": "one label file per point"}),
+         (("--settings",), {"default": "{}", "help": "classifier overrides (JSON)"}),
+         (("--drift",), {"nargs": "+", "default": None, "help": "one drift file per point"})),
+        lambda a: jobs.solve_batch(json.loads(sys.stdin.read()), a.out, a.labels,
+                                   json.loads(a.settings), a.drift),
     ),
     "merge": Stage(
         "merge a study's point files into cube.nc and points.nc (the study config on stdin)",
@@ -144,13 +127,13 @@ STAGES: dict[str, Stage] = {
          (("--line7-points",), {"type": int, "default": 9})),
         lambda a: jobs.theory_file(a.omega, a.b, a.out, a.line7_points),
     ),
-    "plot-study": Stage(
-        "phase diagram, gallery, boundary table and explorer page of a cube",
-        ((("cube",), {}), (("--theory",), {"nargs": "*", "default": []}),
-         *((("--" + k.replace("_", "-"),), {"required": True}) for k in _STUDY_FIGURES),
+    "figure": Stage(
+        "one figure job of the study's kinds (pglsolver.study.kinds) from a cube",
+        ((("name",), {}), (("cube",), {}), (("--theory",), {"nargs": "*", "default": []}),
+         (("--out",), {"action": "append", "required": True, "help": "KEY=PATH of an output"}),
+         (("--in",), {"dest": "inputs", "action": "append", "help": "KEY=PATH it reads"}),
          (("--dpi",), {"type": int, "default": 150})),
-        lambda a: study_figures(a.cube, a.theory, **{k: getattr(a, k) for k in _STUDY_FIGURES},
-                                dpi=a.dpi),
+        draw_figure,
     ),
 }  # fmt: skip
 
@@ -170,7 +153,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run one job stage with its log in ``--log``; returns the exit code."""
     args = build_parser().parse_args(argv)
-    with log_to(args.log, args.stage):
+    stage = f"figure-{args.name}" if args.stage == "figure" else args.stage
+    with log_to(args.log, stage):
         STAGES[args.stage].run(args)
     return 0
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import functools
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from pglsolver._lazy import lazy_import
 
@@ -175,3 +175,76 @@ def study_figures(
     plot_study(cube, theory, png, svg, gallery, dpi=dpi)
     write_boundary_files(cube, theory, boundaries_csv, boundaries_md)
     write_explorer_file(cube, explorer, theory)
+
+
+# --- the figure jobs of the study kinds (pglsolver.study.kinds): one signature for all ------
+# f(cube, theory, outputs, *, inputs, dpi): the cube file, the study's theory files (none: the
+# lines are computed), the files to write by the job's output keys, the files it reads besides.
+
+Paths = Mapping[str, str | os.PathLike]
+
+
+def _load_scalars(cube: str | os.PathLike) -> xr.Dataset:
+    """:func:`load_cube` without the fields (what a figure of the classes needs)."""
+    from pglsolver.study.provenance import check_version
+
+    with xr.open_dataset(cube, engine="netcdf4", drop_variables=["psi_re", "psi_im"]) as ds:
+        ds = ds.load()
+    check_version(ds.attrs, str(cube))
+    return ds
+
+
+def phase_diagram_files(cube: str | os.PathLike, theory: Sequence[str | os.PathLike],
+                        outputs: Paths, *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """phase_diagram.png and .svg (:func:`pglsolver.figures.phase_diagram`)."""
+    from pglsolver.figures import phase_diagram
+
+    phase_diagram(_load_scalars(cube), [outputs["png"], outputs["svg"]],
+                  theory=theory_lines(theory), dpi=dpi)  # fmt: skip
+
+
+def gallery_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], outputs: Paths,
+                 *, inputs: Paths | None = None, dpi: int = 150, scale: str = "auto") -> None:
+    """gallery.png, the final fields (:func:`pglsolver.figures.gallery`)."""
+    from pglsolver.figures import gallery
+
+    gallery(load_cube(cube), outputs["png"], dpi=dpi, scale=scale)
+
+
+def boundary_files(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], outputs: Paths,
+                   *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """boundaries.csv and .md (:func:`pglsolver.cube.boundaries.write_boundary_files`)."""
+    from pglsolver.cube.boundaries import write_boundary_files
+
+    write_boundary_files(cube, theory, outputs["csv"], outputs["md"])
+
+
+def explorer_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], outputs: Paths,
+                  *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """explorer.html (:func:`write_explorer_file`)."""
+    write_explorer_file(cube, outputs["html"], theory)
+
+
+def hysteresis_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike],
+                    outputs: Paths, *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """hysteresis.png, along the axis the cube's study config sweeps."""
+    import yaml
+
+    with xr.open_dataset(cube, engine="netcdf4") as ds:
+        cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
+    axis = (cfg.get("hysteresis") or {}).get("axis", "gamma")
+    plot_hysteresis_file(cube, outputs["png"], axis=axis, dpi=dpi, theory=theory)
+
+
+def drift_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], outputs: Paths,
+               *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """drift.png (:func:`plot_drift_file`)."""
+    plot_drift_file(cube, outputs["png"], dpi=dpi)
+
+
+def atlas_files(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], outputs: Paths,
+                *, inputs: Paths | None = None, dpi: int = 150) -> None:
+    """The figures and tables of a study over b (:func:`plot_atlas_files`), from the
+    boundary table ``inputs["boundaries.csv"]`` (computed when not given)."""
+    boundaries = (inputs or {}).get("boundaries.csv")
+    plot_atlas_files(cube, boundaries, theory, **outputs, dpi=dpi)

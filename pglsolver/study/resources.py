@@ -126,6 +126,17 @@ def solve_resources(
     }
 
 
+def run_seconds(run: Mapping[str, Any]) -> float:
+    """The modelled wall seconds of one run's steps (no start-up, no safety factor):
+    ``ceil(t_end / dt)`` steps of ``t_0 + c N² log₂N`` (N the geometric mean of Nx, Ny).
+    A run that stops early costs less; the model budgets its cap."""
+    sides = [run.get(k) or run.get("N") for k in ("Nx", "Ny")]
+    N = math.sqrt(float(sides[0]) * float(sides[1]))
+    cost = COSTS.get(run.get("stepper", DEFAULT_STEPPER), COSTS[DEFAULT_STEPPER])
+    steps = math.ceil(float(run["t_end"]) / float(run["dt"]) - 1e-9)
+    return steps * (STEP_OVERHEAD_S + cost.seconds_per_point_log * N * N * math.log2(N))
+
+
 def study_solve_resources(
     config: Mapping[str, Any], points: int = 1, runs: Sequence[Mapping[str, Any]] | None = None
 ) -> dict[str, int]:

@@ -1,7 +1,10 @@
 # Common helpers: validate the config (pglsolver.study.config, the same code the CLI and tests
 # use), expand the grid into points and their paths (pglsolver.study.points: Paramspace), cut
-# them into batches, name the study's files and hold the one resources table of the rules.
+# them into batches of about equal cost (pglsolver.study.batches), ask the study's kinds
+# (pglsolver.study.kinds) for its per-point files and figure jobs, name the study's files and
+# hold the one resources table of the rules.
 import copy
+import shlex
 import json
 import os
 import sys
@@ -43,7 +46,9 @@ from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
 from pglsolver.study.layout import StudyLayout, UnlistedPointsError
 from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
 from snakemake.exceptions import WorkflowError
-from pglsolver.study.resources import study_solve_resources
+from pglsolver.study.batches import balanced
+from pglsolver.study.kinds import config_kinds, figure_jobs, point_files as kind_point_files
+from pglsolver.study.resources import run_seconds, study_solve_resources
 from pglsolver.study.numerics_rule import rule_enabled
 from pglsolver.study.schema import has_eq1_lines
 
@@ -109,28 +114,31 @@ LOGS = str(LAYOUT.logs)
 B_VALUES = axis_values(config, "b")
 CUBE = str(LAYOUT.cube)
 POINTS = str(LAYOUT.points)
-HYSTERESIS = config["hysteresis"]["enabled"]
 RULE = rule_enabled(config)  # per-point L, dt, t_end (pglsolver.study.numerics_rule)
-DRIFT = config["analysis"]["drift"]
-FIGURES = [str(LAYOUT.phase_diagram_png), str(LAYOUT.phase_diagram_svg), str(LAYOUT.gallery)]
-EXTRA_FIGURES = [str(LAYOUT.hysteresis_figure)] * HYSTERESIS + [str(LAYOUT.drift_figure)] * DRIFT
-# a study over b of eq1 (config/atlas.yaml): its boundaries by b and the (omega b, s) collapse
-ATLAS = len(B_VALUES) > 1 and has_eq1_lines(config["model"]["name"]) and "gamma" in config["grid"]
-ATLAS_FILES = {k: str(v) for k, v in LAYOUT.atlas_files.items()}
-EXTRA_FIGURES += list(ATLAS_FILES.values()) * ATLAS
+# What the study's kinds add to the grid (pglsolver.study.kinds): a chain (hysteresis: points
+# solved one after the other), files per point (drift.nc) and figure jobs (one rule each,
+# plot.smk), the plain grid's phase diagram, gallery, boundary table and explorer first.
+KINDS = config_kinds(config)
+CHAINED = any(k.chained for k in KINDS)
+EXTRA_POINT_FILES = kind_point_files(KINDS)
+FIGURE_JOBS = figure_jobs(KINDS)
+FIGURE_FILES = {f.name: {k: str(LAYOUT.root / v) for k, v in f.outputs.items()} for f in FIGURE_JOBS}
+FIGURES = [p for files in FIGURE_FILES.values() for p in files.values()]
 THEORY_PATTERN = str(LAYOUT.theory_file("{b}"))
 THEORY = expand(THEORY_PATTERN, b=B_VALUES)
 
-# The points in grid order with their run directories, cut into batches of resources.batch_size
-# (a hysteresis sweep chains its points one after the other: batches of 1). Each batch is one
-# solve and one classify job (workflow/rules/solve.smk, classify.smk); a batch of 1 is one job
-# per point and stage.
+# The points in grid order with their run directories and run parameters, cut into batches of
+# about resources.batch_size points and equal predicted cost (pglsolver.study.batches: most
+# expensive first, each to the least loaded batch; a hysteresis chain solves its points one
+# after the other: batches of 1). Each batch is one job (workflow/rules/solve.smk) that solves
+# and labels its points; a batch of 1 is one job per point.
 RECORDS = GRID.to_dict("records")
 RUN_DIRS = [str(LAYOUT.run_dir(p)) for p in point_paths(GRID)]
-BATCH_SIZE = 1 if HYSTERESIS else config["resources"]["batch_size"]
-BATCHES = [range(i, min(i + BATCH_SIZE, len(RECORDS))) for i in range(0, len(RECORDS), BATCH_SIZE)]
-# solve and classify jobs of a batch form a group: on a cluster `--group-components
-# points=50` submits 50 batches' jobs as one cluster job (docs/cluster.md)
+RUNS = [solve_params(config, r) for r in RECORDS]
+BATCH_SIZE = 1 if CHAINED else config["resources"]["batch_size"]
+BATCHES = balanced([run_seconds(r) for r in RUNS], BATCH_SIZE)
+# on a cluster `--group-components points=50` submits 50 batch jobs as one cluster job
+# (docs/cluster.md)
 GROUP = "points"
 
 # The resources of every rule but solve (classify, drift, theory, merge and the plots).
@@ -189,7 +197,7 @@ def batch_runs(batch):
     point whose files do not match (RECHECK)."""
     runs = []
     for i in batch:
-        run = solve_params(config, RECORDS[i])
+        run = dict(RUNS[i])
         if i in RECHECK:
             run[RECHECK_KEY] = RECHECK[i]
         runs.append(run)
@@ -216,7 +224,7 @@ onerror:
 def solve_resources(batch):
     """mem_mb and runtime of the job solving the points `batch` (indices): the config's, else
     derived; with a numerics rule, from the batch's own runs (their dt and caps differ)."""
-    runs = [solve_params(config, RECORDS[i]) for i in batch] if RULE else None
+    runs = [RUNS[i] for i in batch] if RULE else None
     res = study_solve_resources(config, points=len(batch), runs=runs)
     given = config["resources"]["solve"]
     if given.get("mem_mb") is not None:

@@ -8,7 +8,7 @@ rule merge:
     input:
         states=point_files(STATE_FILE),
         labels=point_files(LABEL_FILE),
-        drift=point_files(DRIFT_FILE) if DRIFT else [],
+        drift=point_files(DRIFT_FILE) if DRIFT_FILE in EXTRA_POINT_FILES else [],
     output:
         cube=CUBE,
         points=POINTS,
@@ -17,7 +17,6 @@ rule merge:
     params:
         # the whole config, in its order (the cube's study_config): changing it remakes the cube
         config=STUDY_CONFIG_JSON,
-        drift=DRIFT,
     threads: OTHER_THREADS
     resources:
         **OTHER_RESOURCES,

@@ -1,6 +1,7 @@
 # Theory lines 1-7 of the phase diagram (pglsolver.theory.phase_lines), once per value of b,
 # over the study's omega range. They are eq1's: a study of another model (density) asks for
-# none (THEORY_FILES empty); its phase diagram draws that model's lines from the cube.
+# none (THEORY_FILES empty); its phase diagram draws that model's lines from the cube. Run
+# first (priority): they are ready while the points are solved, not after the last one.
 from pglsolver.study.schema import has_eq1_lines
 
 THEORY_FILES = THEORY if has_eq1_lines(config["model"]["name"]) else []
@@ -15,6 +16,7 @@ rule theory:
         omega=theory_omega(config).tolist(),
         line7_points=config["theory"]["line7_points"],
     threads: OTHER_THREADS
+    priority: 10
     resources:
         **OTHER_RESOURCES,
     conda:
