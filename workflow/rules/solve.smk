@@ -28,11 +28,6 @@ _SOLVE = dict(
 )
 
 
-def _drift(files):
-    """The drift files among the point files of a batch (none outside a drift study)."""
-    return files if DRIFT_FILE in EXTRA_POINT_FILES else []
-
-
 if BATCH_SIZE == 1:
 
     rule solve:
@@ -41,7 +36,7 @@ if BATCH_SIZE == 1:
         output:
             states=f"{RUN}/{STATE_FILE}",
             labels=f"{RUN}/{LABEL_FILE}",
-            drift=_drift([f"{RUN}/{DRIFT_FILE}"]),
+            drift=[f"{RUN}/{DRIFT_FILE}"] if DRIFT_FILE in EXTRA_POINT_FILES else [],
         log:
             f"{LOGS}/solve/{POINT}.log",
         params:
@@ -73,7 +68,7 @@ else:
             output:
                 states=_states,
                 labels=batch_files(_batch, LABEL_FILE),
-                drift=_drift(batch_files(_batch, DRIFT_FILE)),
+                drift=batch_files(_batch, DRIFT_FILE) if DRIFT_FILE in EXTRA_POINT_FILES else [],
             log:
                 f"{LOGS}/solve/batch_{_i}.log",
             params:
