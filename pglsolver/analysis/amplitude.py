@@ -68,21 +68,50 @@ def amplitude_features(
     ``still_plateau_a`` also when b is unknown.
     """
     st = settings or ClassifierSettings()
-    nan = float("nan")
-    out = dict.fromkeys(AMPLITUDE_INFO, nan)
+    out = swing_and_plateaus(psi, omega, gamma, settings=st)
+    if b is not None and out["plateau_a"] == out["plateau_a"]:  # not NaN: a flat state exists
+        out["still_plateau_a"] = still_plateaus(psi, box, omega, gamma, b, settings=st)
+    return out
+
+
+def _phase_locked(psi: np.ndarray, omega: float, gamma: float) -> tuple[float, np.ndarray | None]:
+    """(a, A = Re(ψ e^{-iθ})) against the flat state (eq2a); A is None where s ≤ 1."""
+    a, theta = flat_amplitude(float(omega), float(gamma))
+    if a <= 0:
+        return a, None
+    return a, (np.asarray(psi, complex) * np.exp(-1j * theta)).real
+
+
+def swing_and_plateaus(
+    psi: np.ndarray, omega: float | None, gamma: float | None, *,
+    settings: ClassifierSettings | None = None,
+) -> dict[str, float]:  # fmt: skip
+    """``a_theory``, ``swing_a`` and ``plateau_a`` of :func:`amplitude_features` (and
+    ``still_plateau_a`` NaN: :func:`still_plateaus` computes it)."""
+    st = settings or ClassifierSettings()
+    out = dict.fromkeys(AMPLITUDE_INFO, float("nan"))
     if omega is None or gamma is None:
         return out
-    a, theta = flat_amplitude(float(omega), float(gamma))
+    a, A = _phase_locked(psi, omega, gamma)
     out["a_theory"] = a
-    if a <= 0:
+    if A is None:
         return out
-    A = (np.asarray(psi, complex) * np.exp(-1j * theta)).real
     q_lo, q_hi = np.quantile(A, SWING_QUANTILES)
     out["swing_a"] = float((q_hi - q_lo) / (2.0 * a))
-    plateau = np.abs(np.abs(A) / a - 1.0) < st.plateau_band
-    out["plateau_a"] = float(plateau.mean())
-    if b is not None:
-        k_ref = max(k_fastest(float(omega), float(gamma), float(b)), 2 * np.pi / max(box))
-        g = np.hypot(*gradient_periodic(smooth_periodic(A, box, st.smooth_length), box))
-        out["still_plateau_a"] = float((plateau & (g < st.still_gradient * a * k_ref)).mean())
+    out["plateau_a"] = float((np.abs(np.abs(A) / a - 1.0) < st.plateau_band).mean())
     return out
+
+
+def still_plateaus(
+    psi: np.ndarray, box: tuple[float, float], omega: float, gamma: float, b: float, *,
+    settings: ClassifierSettings | None = None,
+) -> float:  # fmt: skip
+    """``still_plateau_a`` of :func:`amplitude_features` (NaN where there is no flat state)."""
+    st = settings or ClassifierSettings()
+    a, A = _phase_locked(psi, omega, gamma)
+    if A is None:
+        return float("nan")
+    plateau = np.abs(np.abs(A) / a - 1.0) < st.plateau_band
+    k_ref = max(k_fastest(float(omega), float(gamma), float(b)), 2 * np.pi / max(box))
+    g = np.hypot(*gradient_periodic(smooth_periodic(A, box, st.smooth_length), box))
+    return float((plateau & (g < st.still_gradient * a * k_ref)).mean())

@@ -1,7 +1,8 @@
 """Automatic label of a final state: the pattern class, a confidence, and the features behind it.
 
-:func:`classify` computes the features (:func:`pglsolver.analysis.features.extract_features`,
-and :func:`pglsolver.analysis.amplitude.amplitude_features` when the run's ω, γ are known) and
+:func:`classify` computes the features (:class:`pglsolver.analysis.features.FieldFeatures`: those
+of :func:`~pglsolver.analysis.features.extract_features`, and of
+:func:`pglsolver.analysis.amplitude.amplitude_features` when the run's ω, γ are known) and
 applies the decision rules (:func:`pglsolver.analysis.rules.decide`, settings
 :class:`ClassifierSettings`); :func:`classify_file` labels a run file and writes its CF label
 file (:func:`label_dataset`), stamped with :data:`CLASSIFIER_VERSION`.
@@ -16,8 +17,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from pglsolver.analysis.amplitude import amplitude_features
-from pglsolver.analysis.features import FEATURE_INFO, extract_features
+from pglsolver.analysis.features import FEATURE_INFO, FieldFeatures
 from pglsolver.analysis.patterns import PATTERN_FLAGS, flag_attrs, pattern_code
 from pglsolver.analysis.rules import ClassifierSettings, Label, decide
 from pglsolver.analysis.settings import CLASSIFIER_VERSION
@@ -90,6 +90,7 @@ def classify(
     gamma: float | None = None,
     b: float | None = None,
     settings: ClassifierSettings | None = None,
+    lazy: bool = False,
 ) -> Label:
     """Label the pattern of a complex field ψ (Ny, Nx) on the periodic box ``box = (Lx, Ly)``.
 
@@ -109,6 +110,11 @@ def classify(
         label rests on the field alone and a stripes/labyrinth label gets a lower confidence.
     settings
         Thresholds; defaults to ``ClassifierSettings()``.
+    lazy
+        Compute only the features the rules read on the way to the label (the label and its
+        confidence are the same); ``label.features`` is then the mapping
+        (:class:`~pglsolver.analysis.features.FieldFeatures`) that computes any other feature
+        when it is read. Default: every feature, as a dict.
     """
     st = settings or ClassifierSettings()
     psi = np.asarray(psi)
@@ -120,10 +126,12 @@ def classify(
         raise ValueError(f"omega={omega!r}, gamma={gamma!r}: give both or neither")
     if theta is None and omega is not None:
         theta = theta_from_attrs({"omega": omega, "gamma": gamma})
+    feats = FieldFeatures(psi, box, theta=theta, settings=st, amplitude=(omega, gamma, b))
     with np.errstate(all="ignore"):
-        feats = extract_features(psi, box, theta=theta, settings=st)
-        feats.update(amplitude_features(psi, box, omega, gamma, b, settings=st))
-    return decide(feats, box, st)
+        label = decide(feats, box, st)
+        if not lazy:
+            label.features = feats.as_dict()
+    return label
 
 
 def theta_from_attrs(attrs: dict[str, Any]) -> float | None:

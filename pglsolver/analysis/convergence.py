@@ -286,7 +286,8 @@ class LabelStability(OnDiagnostics):
         t0 = time.perf_counter()
         f = fields(run.spec, run.X)
         psi = f["psi_re"] + 1j * f["psi_im"]
-        label = classify(psi, self.box, settings=self.settings, **self.point)
+        # only the features its rules and SETTLE_FEATURES read (the same values as in full)
+        label = classify(psi, self.box, settings=self.settings, lazy=True, **self.point)
         row = {LABEL_DIM: run.time(step), "label_pattern": np.int8(pattern_code(label.pattern)),
                "label_confidence": label.confidence}  # fmt: skip
         row.update({f"label_{k}": float(label.features.get(k, math.nan)) for k in SETTLE_FEATURES})

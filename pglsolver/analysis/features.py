@@ -10,10 +10,12 @@ factor (:mod:`pglsolver.analysis.spectrum`), the phases and their topology on th
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
+
 import numpy as np
 import scipy.fft as sfft
 
-from pglsolver.analysis.amplitude import AMPLITUDE_INFO
+from pglsolver.analysis.amplitude import AMPLITUDE_INFO, still_plateaus, swing_and_plateaus
 from pglsolver.analysis.settings import ClassifierSettings
 from pglsolver.analysis.spectrum import (
     Peaks,
@@ -137,40 +139,16 @@ def _spectral_features(
     }
 
 
-def _phase_features(a: np.ndarray) -> tuple[np.ndarray, dict[str, float]]:
-    """The minority phase's mask and the area fractions, domains and Euler number of the phases."""
-    plus = a > 0
-    fp = float(plus.mean())
-    minor = plus if fp <= 0.5 else ~plus
-    _, n_p = periodic_label(plus)
-    _, n_m = periodic_label(~plus)
-    return minor, {
-        "frac_plus": fp,
-        "frac_minus": 1.0 - fp,
-        "frac_minor": min(fp, 1.0 - fp),
-        "n_domains": float(n_p + n_m),
-        "n_domains_minor": float(n_p if fp <= 0.5 else n_m),
-        "euler_minor": float(euler_number(minor)),
-    }
-
-
-def _interface_features(
+def _coarse_features(
     an: np.ndarray, fan: np.ndarray, grad: tuple[np.ndarray, np.ndarray],
-    box: tuple[float, float], coarse_length: float, frac_plus: float,
+    box: tuple[float, float], coarse_length: float, frac_plus: float, length: float,
 ) -> dict[str, float]:  # fmt: skip
-    """Length, wall width, plateaus of the normalised A (``an``, its rfft2 ``fan`` and gradient),
-    and its undulations against the line coarse-grained over ``coarse_length``."""
+    """The undulations of the normalised A (``an``, its rfft2 ``fan`` and gradient, its interface
+    ``length`` per area) against the line coarse-grained over ``coarse_length``."""
     area = box[0] * box[1]
-    length = interface_length(an, box)
-    walls = float((np.abs(an) < WALL_LEVEL).mean())
-    feats = {
-        "interface_length": length,
-        "wall_width": walls / length if length > _TINY else 0.0,
-        "plateau_fraction": float((np.abs(an) > PLATEAU_LEVEL).mean()),
-    }
     fac = fan * np.exp(-0.5 * coarse_length**2 * k_squared(an.shape, box, True))
     ac = sfft.irfft2(fac, s=an.shape)
-    feats["coarse_contrast"] = float(np.abs(ac).mean())
+    feats = {"coarse_contrast": float(np.abs(ac).mean())}
     # the coarse line is the level of ac that keeps the phase areas (a smoothed disk shrinks)
     ac = ac - float(np.quantile(ac, 1.0 - frac_plus))
     gcx, gcy = gradient_periodic(ac, box, spectrum=fac)
@@ -192,7 +170,7 @@ def _spot_features(
     a: np.ndarray, minor: np.ndarray, scale: float, box: tuple[float, float],
     smooth_length: float, spot_threshold: float, spot_max_radius: float,
 ) -> dict[str, float]:  # fmt: skip
-    """Localised spots (deviation from the majority phase's median level) and the skewness of A."""
+    """Localised spots: deviations from the majority phase's median level."""
     area = box[0] * box[1]
     cell = area / a.size
     bg = float(np.median(a[~minor])) if (~minor).any() else 0.0  # majority phase's level
@@ -205,9 +183,13 @@ def _spot_features(
         spot_area = float(sizes[small].sum() / area)
     else:
         spot_area = 0.0
+    return {"n_spots": float(n_s), "spot_area": spot_area}
+
+
+def _skewness(a: np.ndarray) -> float:
+    """The skewness of A."""
     sd = float(a.std())
-    skew = float(np.mean((a - a.mean()) ** 3) / sd**3) if sd > _TINY else 0.0
-    return {"n_spots": float(n_s), "spot_area": spot_area, "hex_skewness": skew}
+    return float(np.mean((a - a.mean()) ** 3) / sd**3) if sd > _TINY else 0.0
 
 
 def _stripe_coherence(
@@ -221,6 +203,201 @@ def _stripe_coherence(
     tr = smooth_periodic(grad[0] ** 2 + grad[1] ** 2, box, sig)
     coh_map = np.abs(z) / np.maximum(tr, _TINY * max(float(tr.max()), 1e-300))
     return float((coh_map * tr).sum() / max(float(tr.sum()), 1e-300))
+
+
+#: Which step (:class:`FieldFeatures`) computes each feature, in the order of the flat dict.
+_STEP_OF: dict[str, str] = {
+    **dict.fromkeys(("mean_abs2", "var_abs2", "theta", "axis_coherence"), "_basic"),
+    **dict.fromkeys(("a_sat", "modulation", "quiet_fraction"), "_smooth"),
+    **dict.fromkeys(("k_dom", "k_mean", "n_peaks", "peak_angle", "peak_min_separation",
+                     "concentration", "psi2", "psi4", "psi6"), "_spectral"),
+    **dict.fromkeys(("frac_plus", "frac_minus", "frac_minor"), "_fractions"),
+    **dict.fromkeys(("n_domains", "n_domains_minor", "euler_minor"), "_topology"),
+    **dict.fromkeys(("interface_length", "wall_width"), "_walls"),
+    "plateau_fraction": "_plateaus",
+    **dict.fromkeys(("coarse_contrast", "undulation_amp", "length_ratio"), "_coarse"),
+    **dict.fromkeys(("n_spots", "spot_area"), "_spots"),
+    "hex_skewness": "_skew",
+    "stripe_coherence": "_stripes",
+    **dict.fromkeys(("local_fold_main", "local_fold_other"), "_fold"),
+}  # fmt: skip
+
+
+#: Which maker of :class:`FieldFeatures` makes each intermediate array.
+_MAKER_OF: dict[str, str] = {
+    **dict.fromkeys(("_th", "_coh"), "_make_axis"),
+    **dict.fromkeys(("_fpsi_s", "_psi_s", "_a", "_a_sat", "_scale"), "_make_smoothed"),
+    **dict.fromkeys(("_pk", "_spectral_values"), "_make_peaks"),
+    **dict.fromkeys(("_plus", "_fp", "_minor"), "_make_minor"),
+    **dict.fromkeys(("_an", "_fan", "_grad"), "_make_an"),
+}
+
+
+class FieldFeatures(Mapping[str, float]):
+    """The features of one field, each step computed when one of its features is first read.
+
+    A read-only mapping name -> value with the keys of :func:`extract_features`, in its order;
+    the rules (:func:`pglsolver.analysis.rules.decide`) read only the features their branch
+    needs, so a label decided on it costs only those steps (the in-run labels of the
+    label-stability stop). Every step is the code :func:`extract_features` runs, on the same
+    arrays: a feature read here equals the one in the full dict bit for bit. Parameters as for
+    :func:`extract_features`.
+    """
+
+    def __init__(
+        self,
+        psi: np.ndarray,
+        box: tuple[float, float],
+        *,
+        theta: float | None = None,
+        settings: ClassifierSettings | None = None,
+        amplitude: tuple[float | None, float | None, float | None] | None = None,
+    ) -> None:
+        self.psi = np.asarray(psi, dtype=complex)
+        self.box = box
+        self.theta0 = theta
+        self.st = settings or ClassifierSettings()
+        #: (ω, γ, b) of the amplitude features (:mod:`pglsolver.analysis.amplitude`); None: not
+        #: among the features
+        self.point = amplitude
+        self._steps = dict(_STEP_OF)
+        if amplitude is not None:
+            self._steps.update(dict.fromkeys(("a_theory", "swing_a", "plateau_a"), "_swing"))
+            self._steps["still_plateau_a"] = "_still"
+        self._values: dict[str, float] = {}
+        self._arrays: dict[str, object] = {}
+
+    def __getitem__(self, name: str) -> float:
+        if name not in self._values:
+            if name not in self._steps:
+                raise KeyError(name)
+            with np.errstate(all="ignore"):  # a flat or vanishing field divides by ~0
+                self._values.update(getattr(self, self._steps[name])())
+        return self._values[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._steps)
+
+    def __len__(self) -> int:
+        return len(self._steps)
+
+    def as_dict(self) -> dict[str, float]:
+        """Every feature (all steps computed), in the order of :func:`extract_features` and then
+        the amplitude features."""
+        return {name: self[name] for name in self._steps}
+
+    def computed(self) -> dict[str, float]:
+        """The features computed so far (in the order they were)."""
+        return dict(self._values)
+
+    # intermediate arrays, each made once ------------------------------------------------------
+    def _array(self, name: str) -> object:
+        if name not in self._arrays:
+            self._arrays.update(getattr(self, _MAKER_OF[name])())
+        return self._arrays[name]
+
+    def _make_axis(self) -> dict[str, object]:
+        return dict(zip(("_th", "_coh"), _axis(self.psi, self.theta0), strict=True))
+
+    def _make_smoothed(self) -> dict[str, object]:
+        psi, box, st = self.psi, self.box, self.st
+        fpsi_s = sfft.fft2(psi) * np.exp(-0.5 * st.smooth_length**2 * k_squared(psi.shape, box,
+                                                                               False))  # fmt: skip
+        psi_s = sfft.ifft2(fpsi_s)
+        a = phase_locked(psi_s, self._array("_th"))
+        a_sat = float(np.percentile(np.abs(a), A_SAT_PERCENTILE))
+        scale = a_sat if a_sat > 0 else 1.0
+        return {"_fpsi_s": fpsi_s, "_psi_s": psi_s, "_a": a, "_a_sat": a_sat, "_scale": scale}
+
+    def _make_peaks(self) -> dict[str, object]:
+        st = self.st
+        pk, spectral = _spectral_features(self._array("_psi_s"), self._array("_fpsi_s"),
+                                          self.box, st.ring_width, st.peak_rel)  # fmt: skip
+        return {"_pk": pk, "_spectral_values": spectral}
+
+    def _make_minor(self) -> dict[str, object]:
+        plus = self._array("_a") > 0
+        fp = float(plus.mean())
+        return {"_plus": plus, "_fp": fp, "_minor": plus if fp <= 0.5 else ~plus}
+
+    def _make_an(self) -> dict[str, object]:
+        an = np.clip(self._array("_a") / self._array("_scale"), -1.0, 1.0)  # normalised A
+        fan = sfft.rfft2(an)
+        return {"_an": an, "_fan": fan, "_grad": gradient_periodic(an, self.box, spectrum=fan)}
+
+    # the steps ------------------------------------------------------------------------------
+    def _basic(self) -> dict[str, float]:
+        abs2 = np.abs(self.psi) ** 2
+        return {"mean_abs2": float(abs2.mean()), "var_abs2": float(abs2.var()),
+                "theta": self._array("_th"), "axis_coherence": self._array("_coh")}  # fmt: skip
+
+    def _smooth(self) -> dict[str, float]:
+        a, scale = self._array("_a"), self._array("_scale")
+        mod_s = np.abs(self._array("_psi_s"))
+        return {"a_sat": self._array("_a_sat"), "modulation": float(a.std() / scale),
+                "quiet_fraction": float((mod_s < self.st.quiet_level * float(mod_s.max()))
+                                        .mean())}  # fmt: skip
+
+    def _spectral(self) -> dict[str, float]:
+        return dict(self._array("_spectral_values"))
+
+    def _fractions(self) -> dict[str, float]:
+        fp = self._array("_fp")
+        return {"frac_plus": fp, "frac_minus": 1.0 - fp, "frac_minor": min(fp, 1.0 - fp)}
+
+    def _topology(self) -> dict[str, float]:
+        plus, fp = self._array("_plus"), self._array("_fp")
+        _, n_p = periodic_label(plus)
+        _, n_m = periodic_label(~plus)
+        return {"n_domains": float(n_p + n_m), "n_domains_minor": float(n_p if fp <= 0.5 else n_m),
+                "euler_minor": float(euler_number(self._array("_minor")))}  # fmt: skip
+
+    def _walls(self) -> dict[str, float]:
+        an = self._array("_an")
+        length = interface_length(an, self.box)
+        walls = float((np.abs(an) < WALL_LEVEL).mean())
+        return {"interface_length": length,
+                "wall_width": walls / length if length > _TINY else 0.0}  # fmt: skip
+
+    def _plateaus(self) -> dict[str, float]:
+        return {"plateau_fraction": float((np.abs(self._array("_an")) > PLATEAU_LEVEL).mean())}
+
+    def _coarse(self) -> dict[str, float]:
+        return _coarse_features(self._array("_an"), self._array("_fan"), self._array("_grad"),
+                                self.box, self.st.coarse_length, self._array("_fp"),
+                                self["interface_length"])  # fmt: skip
+
+    def _spots(self) -> dict[str, float]:
+        st = self.st
+        return _spot_features(self._array("_a"), self._array("_minor"), self._array("_scale"),
+                              self.box, st.smooth_length, st.spot_threshold,
+                              st.spot_max_radius)  # fmt: skip
+
+    def _skew(self) -> dict[str, float]:
+        return {"hex_skewness": _skewness(self._array("_a"))}
+
+    def _stripes(self) -> dict[str, float]:
+        k_dom = self._array("_pk").k_dom
+        return {"stripe_coherence": _stripe_coherence(self._array("_grad"), self.box, k_dom)}
+
+    def _swing(self) -> dict[str, float]:
+        omega, gamma, _ = self.point
+        out = swing_and_plateaus(self.psi, omega, gamma, settings=self.st)
+        del out["still_plateau_a"]
+        return out
+
+    def _still(self) -> dict[str, float]:
+        omega, gamma, b = self.point
+        if b is None or self["plateau_a"] != self["plateau_a"]:  # NaN: no flat state
+            return {"still_plateau_a": float("nan")}
+        return {"still_plateau_a": still_plateaus(self.psi, self.box, omega, gamma, b,
+                                                  settings=self.st)}  # fmt: skip
+
+    def _fold(self) -> dict[str, float]:
+        pk = self._array("_pk")
+        main, other = local_fold(self._array("_fpsi_s"), self.box, pk.kvec, pk.k_dom,
+                                 self.st.active_level)  # fmt: skip
+        return {"local_fold_main": main, "local_fold_other": other}
 
 
 def extract_features(
@@ -258,38 +435,4 @@ def extract_features(
     quiet_level
         Quiet (ψ ≈ 0) where the smoothed |ψ| is below this fraction of its maximum.
     """
-    st = settings or ClassifierSettings()
-    smooth_length, coarse_length = st.smooth_length, st.coarse_length
-    psi = np.asarray(psi, dtype=complex)
-    abs2 = np.abs(psi) ** 2
-    th, coh = _axis(psi, theta)
-    feats: dict[str, float] = {
-        "mean_abs2": float(abs2.mean()),
-        "var_abs2": float(abs2.var()),
-        "theta": th,
-        "axis_coherence": coh,
-    }
-    fpsi_s = sfft.fft2(psi) * np.exp(-0.5 * smooth_length**2 * k_squared(psi.shape, box, False))
-    psi_s = sfft.ifft2(fpsi_s)
-    a = phase_locked(psi_s, th)
-    a_sat = float(np.percentile(np.abs(a), A_SAT_PERCENTILE))
-    scale = a_sat if a_sat > 0 else 1.0
-    feats.update(a_sat=a_sat, modulation=float(a.std() / scale))
-    mod_s = np.abs(psi_s)
-    feats["quiet_fraction"] = float((mod_s < st.quiet_level * float(mod_s.max())).mean())
-    pk, spectral = _spectral_features(psi_s, fpsi_s, box, st.ring_width, st.peak_rel)
-    feats.update(spectral)
-    minor, phases = _phase_features(a)
-    feats.update(phases)
-    an = np.clip(a / scale, -1.0, 1.0)  # normalised A
-    fan = sfft.rfft2(an)
-    grad = gradient_periodic(an, box, spectrum=fan)
-    feats.update(_interface_features(an, fan, grad, box, coarse_length, phases["frac_plus"]))
-    feats.update(
-        _spot_features(a, minor, scale, box, smooth_length, st.spot_threshold, st.spot_max_radius)
-    )
-    feats["stripe_coherence"] = _stripe_coherence(grad, box, pk.k_dom)
-    main, other = local_fold(fpsi_s, box, pk.kvec, pk.k_dom, st.active_level)
-    feats["local_fold_main"] = main
-    feats["local_fold_other"] = other
-    return feats
+    return FieldFeatures(psi, box, theta=theta, settings=settings).as_dict()

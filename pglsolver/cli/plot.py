@@ -95,43 +95,23 @@ def b_plane(cube: str | os.PathLike, b: float, out: Path) -> Path:
 
 
 def _draw(args: argparse.Namespace, out: Path) -> int:
-    """The figures and the boundary table of the cube ``args.cube`` into ``out``."""
+    """The figure jobs of the cube's kinds (:func:`pglsolver.study.kinds.cube_kinds`: what
+    the workflow draws for such a study) into ``out``; print the boundary table."""
     import xarray as xr
-    import yaml
 
-    from pglsolver.cube.boundaries import markdown_table, write_boundary_files
-    from pglsolver.figures import gallery
-    from pglsolver.figures.jobs import (
-        plot_atlas_files,
-        plot_drift_file,
-        plot_hysteresis_file,
-        plot_study,
-    )
-    from pglsolver.study.layout import StudyLayout
-    from pglsolver.study.points import SWEEP
+    from pglsolver.study.kinds import cube_kinds, figure_jobs
 
-    paths = [out / "phase_diagram.png", out / "phase_diagram.svg", out / "gallery.png"]
-    plot_study(args.cube, args.theory, paths[0], paths[1], dpi=args.dpi)
     with xr.open_dataset(args.cube, engine="netcdf4") as ds:
-        gallery(ds.load(), paths[2], dpi=args.dpi, scale=args.scale)
-        hyst, drift = SWEEP in ds.dims, "v" in ds
-        over_b = ds.sizes.get("b", 1) > 1 and "gamma" in ds.dims
-        cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
-    paths += [out / "boundaries.csv", out / "boundaries.md"]
-    table = write_boundary_files(args.cube, args.theory, paths[-2], paths[-1])
-    if hyst:  # a hysteresis cube: also hysteresis.png (swept axis from the study config)
-        axis = cfg.get("hysteresis", {}).get("axis", "gamma")
-        paths.append(out / "hysteresis.png")
-        plot_hysteresis_file(args.cube, paths[-1], axis=axis, dpi=args.dpi)
-    if drift:
-        paths.append(out / "drift.png")
-        plot_drift_file(args.cube, paths[-1], dpi=args.dpi)
-    if over_b and len(table):  # a study over b: its boundaries by b, the (ω b, s) collapse
-        files = StudyLayout(out).atlas_files
-        plot_atlas_files(args.cube, paths[3], args.theory, **files, dpi=args.dpi)
-        paths += list(files.values())
+        jobs = figure_jobs(cube_kinds(ds))
+    paths: list[Path] = []
+    for job in jobs:
+        outputs = {k: out / v for k, v in job.outputs.items()}
+        extra = {"scale": args.scale} if job.name == "gallery" else {}
+        job.function()(args.cube, args.theory, outputs, inputs={n: out / n for n in job.needs},
+                       dpi=args.dpi, **extra)  # fmt: skip
+        paths += outputs.values()
     print("class boundaries along gamma (boundaries.md):")
-    print(markdown_table(table))
+    print((out / "boundaries.md").read_text())
     for p in paths:
         print(p)
     return 0
