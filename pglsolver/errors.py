@@ -1,8 +1,19 @@
-"""Exceptions with messages that name the offending field and value."""
+"""Exceptions with messages that name the offending field and value, and :func:`finite_number`,
+the one check "a finite number, or an error naming the field" every module makes."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
 
 
 class PglError(Exception):
     """Base class of every error pglsolver raises on purpose."""
+
+    @classmethod
+    def naming(cls, field: str, value: object, reason: str) -> PglError:
+        """This error about ``field`` = ``value``: the message ``field=value: reason``."""
+        return cls(f"{field}={value!r}: {reason}")
 
 
 class ParameterError(PglError, ValueError):
@@ -13,6 +24,20 @@ class ParameterError(PglError, ValueError):
         self.value = value
         self.reason = reason
         super().__init__(f"{field}={value!r}: {reason}")
+
+    @classmethod
+    def naming(cls, field: str, value: object, reason: str) -> ParameterError:
+        return cls(field, value, reason)
+
+
+class MissingKeys(ParameterError):
+    """Required keys (flags) that were not given, every one named in one message:
+    ``--omega, --dt: required, ...``; ``field`` is the first of them, ``keys`` all."""
+
+    def __init__(self, keys: Sequence[str], reason: str) -> None:
+        self.keys = tuple(keys)
+        super().__init__(self.keys[0], None, reason)
+        self.args = (f"{', '.join(self.keys)}: {reason}",)
 
 
 class InapplicableStart(ParameterError):
@@ -45,3 +70,19 @@ class SizeLimitError(ParameterError):
 
 class VersionError(PglError, ValueError):
     """A file made by another ``numerics_version`` than the one it is combined with."""
+
+
+def finite_number(name: str, value: object, error: type[PglError] = ParameterError) -> float:
+    """``value`` as a finite float, else ``error`` naming ``name`` and the value
+    (``omega=nan: must be a finite number``; booleans and non-numbers refused too). The one
+    home of this check: parameters, config keys and flags (:class:`ParameterError`), queries
+    (``QueryError``) and theory inputs (``TheoryError``) call it."""
+    if isinstance(value, bool):
+        raise error.naming(name, value, "must be a real number, not a boolean")
+    try:
+        x = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise error.naming(name, value, "must be a real number") from None
+    if not math.isfinite(x):
+        raise error.naming(name, value, "must be a finite number")
+    return x

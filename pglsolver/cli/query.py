@@ -3,33 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import shlex
 import sys
-from collections.abc import Mapping
 from typing import Any
 
 from pglsolver.errors import QueryError
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.points import ALL_AXES, SWEEP, SWEEPS
-
-#: What each axis flag of ``pgl query`` / ``pgl show`` selects, in words.
-AXIS_HELP: dict[str, str] = {
-    "omega": "frequency detuning omega (the term i omega psi of the parametric "
-    "Ginzburg-Landau equation)",
-    "gamma": "forcing amplitude gamma (the term gamma psi*)",
-    "epsilon": "distance above onset epsilon = gamma/gamma_c - 1 (a density study's axis)",
-    "b": "dispersion ratio b (the term (1 + i b) lap psi)",
-    "q": "amplitude q of the added subharmonic forcing q exp(i Phi)",
-    "Phi": "phase Phi of the subharmonic forcing, radians",
-    "eps": "amplitude of the non-local coupling w",
-    "r0": "range of the non-local coupling w",
-    "zeta": "transport coefficient zeta of the layer thickness (density model)",
-    "beta": "diffusion beta of the layer thickness (density model)",
-    "rho0": "mean layer thickness rho0 (density model)",
-    "K": "coupling K = zeta rho0 / beta (density model)",
-    "init": "start of the run (noise, interface, flat, ...)",
-    "seed": "seed of the initial noise",
-}
+from pglsolver.study.axes import ALL_AXES, STUDY_AXES, SWEEP, SWEEPS, axis_param
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -73,13 +52,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
 
 
 def add_axis_flags(p: argparse.ArgumentParser) -> None:
-    """One flag per possible cube axis (:data:`~pglsolver.study.points.ALL_AXES`: the grid axes,
-    epsilon and the model axes such as K) and ``--sweep``; a flag of an axis the cube lacks is
-    refused by the query with the cube's axes named."""
+    """One flag per possible cube axis (:data:`~pglsolver.study.axes.ALL_AXES`: the models'
+    axes, epsilon, init and seed), its help from the axis's declaration
+    (:func:`~pglsolver.study.axes.axis_param`), and ``--sweep``; a flag of an axis the cube
+    lacks is refused by the query with the cube's axes named."""
     for a in ALL_AXES:
-        kind = int if a == "seed" else str if a == "init" else float
-        p.add_argument(f"--{a}", type=kind, help=f"value of {AXIS_HELP.get(a, a)}")
-    p.add_argument(f"--{SWEEP}", choices=SWEEPS, help="branch of a hysteresis cube")
+        decl = axis_param(a)
+        p.add_argument(f"--{a}", type=decl.kind, help=f"value of the {decl.long_name}")
+    p.add_argument(f"--{SWEEP}", choices=SWEEPS, help=f"value of the {STUDY_AXES[SWEEP].long_name}")
 
 
 def axis_selection(args: argparse.Namespace) -> dict[str, Any]:
@@ -91,38 +71,6 @@ def axis_selection(args: argparse.Namespace) -> dict[str, Any]:
         if isinstance(v, float):
             finite(a, v)
     return sel
-
-
-def run_command(config: Mapping[str, Any], point: Mapping[str, Any], out: str = "run.nc") -> str:
-    """The ``pgl run`` line that solves ``point`` of the validated study ``config`` as the
-    study's solve job does (the same :class:`~pglsolver.numerics.params.RunSpec`): every value
-    that differs from the run defaults, floats in their round-trip form."""
-    from pglsolver.cli.run import FLAGS
-    from pglsolver.errors import ParameterError
-    from pglsolver.numerics.params import RunSpec
-    from pglsolver.study.config import solve_params
-
-    spec = RunSpec.from_dict(solve_params(config, point))
-    d = spec.to_dict()
-    for long, short in (("L", "L"), ("N", "N")):
-        if d[f"{long}x"] == d[f"{long}y"]:
-            d[short] = d.pop(f"{long}x")
-            del d[f"{long}y"]
-    flags = {key: flag for flag, key, _, _ in FLAGS}
-    for key in [k for k in d if k not in ("model", "L", "N")]:
-        rest = {k: v for k, v in d.items() if k != key}
-        try:
-            if RunSpec.from_dict(rest) == spec:
-                d = rest  # the run default: no flag needed
-        except ParameterError:
-            pass  # required
-    words = ["pgl", "run"]
-    order = {key: i for i, key in enumerate(flags)}
-    for key, value in sorted(d.items(), key=lambda kv: order.get(kv[0], -1)):
-        if key not in flags:
-            raise ParameterError(key, value, "has no `pgl run` flag")
-        words += [flags[key], repr(value) if isinstance(value, float) else str(value)]
-    return shlex.join([*words, "-o", out])
 
 
 def _recorded_config(cube: str, text: str | None) -> dict[str, Any]:
@@ -157,6 +105,7 @@ def run(args: argparse.Namespace) -> int:
         axes = cube_axes(ds)
     df["run_file"] = run_files(df, args.cube, axes)
     if args.as_command and len(df):
+        from pglsolver.study.commands import run_command
         from pglsolver.study.config import load_config
 
         cfg = load_config(_recorded_config(args.cube, study_config))

@@ -1,6 +1,8 @@
 """The result cube: merge of a study's point files, its netCDF form, lazy opening.
 
-A cube has dims ``omega, gamma, b, q, Phi, init, seed`` (plus ``y, x`` for the final fields) and
+A cube has its study's axes as dims (:func:`~pglsolver.study.axes.model_axes`: ``omega, gamma,
+b, q, Phi, init, seed`` for pgle; plus ``y, x`` for the final fields), each with the attributes
+of its declaration (:func:`axis_attrs`), and
 holds, per point: ``pattern`` (int8 CF flag, :mod:`pglsolver.analysis.patterns`),
 ``confidence``, one variable per classifier feature, ``status`` (int8 CF flag
 :data:`~pglsolver.io.STATUS_FLAGS`), ``failure_reason``, ``t_reached``, ``wall_time`` and
@@ -53,35 +55,36 @@ from pglsolver.study.points import (
     DERIVED_AXES,
     SWEEP,
     SWEEPS,
+    axis_param,
 )
 
 #: Conventions of the cube (compliance-checked against CF-1.8 in the tests).
 CUBE_CONVENTIONS = "CF-1.8"
 
-AXIS_ATTRS: dict[str, dict[str, str]] = {
-    "omega": {"long_name": "detuning omega of eq1", "units": "1"},
-    "gamma": {"long_name": "forcing amplitude gamma of eq1", "units": "1"},
-    "b": {"long_name": "dispersion coefficient b of eq1", "units": "1"},
-    "q": {"long_name": "subharmonic forcing amplitude q (eq_11)", "units": "1"},
-    "Phi": {"long_name": "subharmonic forcing phase Phi", "units": "radian"},
-    "init": {"long_name": "initial condition"},
-    "seed": {"long_name": "random seed of the initial condition"},
-    SWEEP: {"long_name": "direction of the continuation sweep (hysteresis study)"},
-    # axes of some studies only (pglsolver.study.points.ALL_AXES)
-    "epsilon": {"long_name": "relative distance gamma/gamma_c - 1 above the onset", "units": "1"},
-    "eps": {"long_name": "non-local coupling amplitude eps (eq. w)", "units": "1"},
-    "r0": {"long_name": "range r0 of the non-local coupling (eq. w)", "units": "1"},
-    "zeta": {"long_name": "coupling zeta of psi and rho (eq0b)", "units": "1"},
-    "beta": {"long_name": "diffusion beta of rho (eq0b)", "units": "1"},
-    "rho0": {"long_name": "mean rho0 of the layer thickness rho (eq0b)", "units": "1"},
-    "K": {"long_name": "coupling K = zeta rho0/beta of the density model (eq0b)", "units": "1"},
-}
+
+def axis_attrs(axis: str, model: str | None) -> dict[str, str]:
+    """The CF attributes of a cube's axis: its declaration's
+    (:func:`~pglsolver.study.axes.axis_param`: the parameter of the cube's ``model``, or an
+    axis of every study)."""
+    return axis_param(axis, model).attrs()
+
+
 #: The coordinate a derived axis (DERIVED_AXES) adds: the run parameter it set, per point, as
 #: the point's state file records it (NaN where not run).
 RUN_COORD_ATTRS: dict[str, dict[str, str]] = {
     "gamma": {"long_name": "forcing amplitude gamma of each solve (from epsilon)", "units": "1"},
     "zeta": {"long_name": "coupling zeta of each solve (from K)", "units": "1"},
 }
+
+
+def _run_coord_attrs(axis: str, name: str) -> dict[str, str]:
+    """The attributes of the coordinate ``name`` that derived axis ``axis`` sets."""
+    if name in RUN_COORD_ATTRS:
+        return RUN_COORD_ATTRS[name]
+    p = axis_param(name)
+    return {**p.attrs(), "long_name": f"{p.long_name}, of each solve (from {axis})"}
+
+
 _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     "confidence": {"long_name": "classifier confidence", "units": "1"},
     "t_reached": {"long_name": "time reached by the solve", "units": "1"},
@@ -200,7 +203,7 @@ def point_dataset(
     for axis, name in DERIVED_AXES.items():  # e.g. epsilon: the gamma each solve used
         if axis in points and name not in points:
             run = np.array([r.get("run", {}).get(name, np.nan) for r in recs], dtype=float)
-            coords[name] = ("point", run, RUN_COORD_ATTRS[name])
+            coords[name] = ("point", run, _run_coord_attrs(axis, name))
     first = first_fields(recs) if fields else None
     if first is not None:
         states = {(j,): r["psi"] for j, r in enumerate(recs) if r["psi"] is not None}
@@ -215,7 +218,7 @@ def point_dataset(
     return xr.Dataset(data, coords=coords)
 
 
-def _unstack(flat: xr.Dataset, points: pd.DataFrame) -> xr.Dataset:
+def _unstack(flat: xr.Dataset, points: pd.DataFrame, model: str | None) -> xr.Dataset:
     """The grid form: ``point`` unstacked into the axes (cells not among the points not_run),
     the up-sweep first, the initial conditions in the config's order."""
     axes = cube_axes(points)
@@ -227,7 +230,7 @@ def _unstack(flat: xr.Dataset, points: pd.DataFrame) -> xr.Dataset:
     ds = ds.reindex(init=list(dict.fromkeys(points["init"].astype(str))))
     ds = ds.transpose(*axes, ...)
     for a in axes:
-        ds[a].attrs = AXIS_ATTRS[a]
+        ds[a].attrs = axis_attrs(a, model)
     return ds
 
 
@@ -259,7 +262,7 @@ def _points_file(flat: xr.Dataset, axes: list[str], attrs: Mapping[str, Any]) ->
     pts = flat.assign_coords(point=np.arange(flat.sizes["point"], dtype=np.int32))
     pts["point"].attrs = {"long_name": "index of the point in the study's point list"}
     for a in axes:
-        pts[a].attrs = AXIS_ATTRS[a]
+        pts[a].attrs = axis_attrs(a, attrs.get("model"))
     pts.attrs = {
         **attrs,
         "title": "pglsolver result points: the study's points in a list (irregular grids)",
@@ -278,7 +281,8 @@ def merge(
     drift: bool = False,
     points_out: str | os.PathLike | None = None,
 ) -> xr.Dataset:
-    """Build the cube of ``points`` (columns :data:`AXES`, ``sweep``) from ``runs_dir/<point>/``.
+    """Build the cube of ``points`` (columns: the study's axes, ``sweep``) from
+    ``runs_dir/<point>/``; ``attrs["model"]`` names the model whose axes they are (None: pgle).
 
     Per point the state file gives status, times and fields, the label file the class and
     features (and with ``drift`` the drift file ``v``, ``v_stderr``). The records are stacked
@@ -293,7 +297,8 @@ def merge(
     flat = point_dataset(points, recs, fields=fields, drift=drift)
     # the grid form of everything but the fields; their grid form reads each cell's state file
     scalars = flat.drop_vars([*FIELDS, "x", "y"], errors="ignore")
-    ds = _unstack(scalars.assign({_RECORD: ("point", np.arange(len(recs)))}), points)
+    model = (attrs or {}).get("model")
+    ds = _unstack(scalars.assign({_RECORD: ("point", np.arange(len(recs)))}), points, model)
     where = ds[_RECORD].values
     ds = ds.drop_vars(_RECORD)
     cell = {int(where[c]): c for c in zip(*np.nonzero(where >= 0), strict=True)}  # of a record

@@ -5,7 +5,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Mapping
 from typing import Any
@@ -16,9 +15,9 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_name
 from pglsolver.cube.shape import cube_axes
-from pglsolver.errors import QueryError
+from pglsolver.errors import QueryError, finite_number
 from pglsolver.io import STATUS_FLAGS
-from pglsolver.study.points import FLOAT_AXES
+from pglsolver.study.axes import TEXT_AXES
 
 __all__ = ["ESSENTIALS", "QueryError", "essentials", "query", "run_files", "select"]
 
@@ -35,18 +34,13 @@ def _match(ds: xr.Dataset, name: str, value: Any, nearest: bool) -> Any:
             f"{name}={value!r}: the cube has no axis {name!r} (axes: {', '.join(cube_axes(ds))})"
         )
     coord = ds[name].values
-    if name not in FLOAT_AXES and name != "seed":
+    if name in TEXT_AXES:
         if str(value) not in [str(c) for c in coord]:
             raise QueryError(
                 f"{name}={value!r}: not in the cube (values: {', '.join(map(str, coord))})"
             )
         return str(value)
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise QueryError(f"{name}={value!r}: not a number") from None
-    if not math.isfinite(v):
-        raise QueryError(f"{name}={value!r}: not a finite number")
+    v = finite_number(name, value, QueryError)
     c = coord.astype(float)
     lo, hi = float(c.min()), float(c.max())
     tol = 1e-9 * max(1.0, abs(v))

@@ -16,6 +16,8 @@ import pandas as pd
 import xarray as xr
 import yaml
 
+from pglsolver.numerics.models import DEFAULT_MODEL, model_class
+from pglsolver.numerics.models.parameters import AXIS
 from pglsolver.status import Status
 from pglsolver.study.points import ALL_AXES, DERIVED_AXES, MODEL_AXES, ONSET_AXIS, SWEEP
 
@@ -44,18 +46,24 @@ def figure_axes(ds: xr.Dataset) -> list[str]:
 
 
 def plane_axes(ds: xr.Dataset) -> tuple[str, str]:
-    """The (x, y) axes of a figure's plane: (ω, γ), with ``epsilon`` in place of γ where the
-    cube has it, and the first model axis that varies (the density model's K, ...) in place of
-    ω where ω has one value or the model has no lines 1–7 over ω (attribute ``model``, see
+    """The (x, y) axes of a figure's plane: the first two number axes of the cube's model
+    (attribute ``model``, none: pgle; pgle and density: (ω, γ)), with ``epsilon`` in place of
+    γ where the cube has it, and the first model axis that varies (the density model's K,
+    ...) in place of x where x has one value or the model has no lines 1–7 over it (see
     :func:`~pglsolver.study.schema.has_eq1_lines`); the axes left out split panels."""
     from pglsolver.study.schema import has_eq1_lines
 
+    model = ds.attrs.get("model") or DEFAULT_MODEL
+    cls = model_class(model) or model_class(DEFAULT_MODEL)
+    first = [p.name for p in cls.parameters if p.role == AXIS and p.kind is float][:2]
+    if len(first) < 2:
+        raise ValueError(f"model {model}: a figure's plane needs two number axes, it has {first}")
     axes = figure_axes(ds)
-    models = {a for m in MODEL_AXES.values() for a in m}
-    varying = [a for a in axes if a in models and len(axis_values(ds, a)) > 1]
-    over_omega = has_eq1_lines(ds.attrs.get("model")) and len(axis_values(ds, "omega")) > 1
-    x = varying[0] if varying and not over_omega else "omega"
-    return x, ONSET_AXIS if ONSET_AXIS in axes else "gamma"
+    varying = [a for a in axes if a in MODEL_AXES.get(model, ()) and len(axis_values(ds, a)) > 1]
+    over_x = has_eq1_lines(model) and len(axis_values(ds, first[0])) > 1
+    x = varying[0] if varying and not over_x else first[0]
+    y = ONSET_AXIS if ONSET_AXIS in axes and DERIVED_AXES[ONSET_AXIS] == first[1] else first[1]
+    return x, y
 
 
 def panels(ds: xr.Dataset) -> list[dict[str, Any]]:

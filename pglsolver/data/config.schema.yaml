@@ -1,8 +1,10 @@
 $schema: "https://json-schema.org/draft/2020-12/schema"
 description: >-
   Configuration of one pglsolver parameter study (config/config.yaml or config/<study>.yaml).
-  Every key has a default except grid.omega and grid.gamma (or grid.epsilon); unknown keys are
-  refused.
+  Every key has a default except the grid axes of the model that have none (pgle, density:
+  grid.omega and grid.gamma, or grid.epsilon); unknown keys are refused. The model's keys and
+  grid axes, their bounds and defaults are injected from the models' parameter declarations
+  (pglsolver.numerics.models, by pglsolver.study.schema).
 type: object
 additionalProperties: false
 
@@ -16,24 +18,6 @@ $defs:
       start: {type: number, description: "first value"}
       stop: {type: number, description: "last value (included)"}
       num: {type: integer, minimum: 1, description: "number of values"}
-  number_axis:
-    description: "A list of values or a {start, stop, num} range."
-    oneOf:
-      - type: array
-        items: {type: number}
-        minItems: 1
-      - $ref: "#/$defs/range"
-  nonneg_axis:
-    description: "A list of values >= 0 or a {start, stop, num} range."
-    oneOf:
-      - type: array
-        items: {type: number, minimum: 0}
-        minItems: 1
-      - allOf:
-          - $ref: "#/$defs/range"
-          - properties:
-              start: {minimum: 0}
-              stop: {minimum: 0}
   resources:
     type: object
     additionalProperties: false
@@ -46,13 +30,9 @@ $defs:
     description: "One grid point (the form `pgl refine` writes): every axis, one value each."
     type: object
     additionalProperties: false
-    required: [omega, gamma, b, q, Phi, init, seed]
+    # required and the number axes (omega, gamma, b, q, Phi: pglsolver.study.points.AXES)
+    # injected from the default model's declarations by pglsolver.study.schema
     properties:
-      omega: {type: number}
-      gamma: {type: number, minimum: 0}
-      b: {type: number}
-      q: {type: number, minimum: 0}
-      Phi: {type: number}
       init: {type: string}  # enum: pglsolver.numerics.params.INIT_KINDS (injected)
       seed: {type: integer, minimum: 0}
 
@@ -73,52 +53,23 @@ properties:
     default: false
   grid:
     description: >-
-      The axes of the study; the grid is their Cartesian product, one job per point. Besides
-      these, parameters of the model can be axes (density: zeta, beta, rho0 and K = zeta rho0/beta;
-      pgle: eps, r0; pglsolver.study.points.MODEL_AXES, injected by pglsolver.study.schema).
+      The axes of the study; the grid is their Cartesian product, one job per point. The
+      axes are the model's (pglsolver.study.axes): pgle omega, gamma, b, q, Phi, and eps, r0
+      where given; density the same with zeta, beta, rho0 and K = zeta rho0/beta, and epsilon
+      in place of gamma; then init and seed. Each axis's bounds, description and default (by
+      model) are injected from the model's parameter declarations by pglsolver.study.schema.
     type: object
     additionalProperties: false
-    required: [omega]  # and gamma or epsilon (pglsolver.study.points.check_grid_axes)
+    # the axes of the models' parameters and epsilon injected (pglsolver.study.schema); the
+    # required ones checked by pglsolver.study.points.check_grid_axes
     properties:
-      omega:
-        description: "Detuning omega of eq1."
-        $ref: "#/$defs/number_axis"
-      gamma:
-        description: "Forcing amplitude gamma of eq1 (>= 0); required unless epsilon is given."
-        $ref: "#/$defs/nonneg_axis"
-      epsilon:
-        description: >-
-          In place of gamma (model density): gamma as its relative distance above the onset,
-          epsilon = gamma/gamma_c(omega, b, rho0) - 1 (pglsolver.theory.density.onset_gamma);
-          the cube's dim is epsilon and its coordinate gamma the gamma of each solve.
-        oneOf:
-          - type: array
-            items: {type: number, minimum: -1}
-            minItems: 1
-          - allOf:
-              - $ref: "#/$defs/range"
-              - properties:
-                  start: {minimum: -1}
-                  stop: {minimum: -1}
-      b:
-        description: "Dispersion coefficient b of eq1."
-        $ref: "#/$defs/number_axis"
-        default: [4.0]
-      q:
-        description: "Subharmonic forcing amplitude q (eq_11), >= 0."
-        $ref: "#/$defs/nonneg_axis"
-        default: [0.0]
-      Phi:
-        description: "Subharmonic forcing phase Phi (radians)."
-        $ref: "#/$defs/number_axis"
-        default: [0.0]
       init:
         description: "Initial conditions, one axis value each."
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: string}  # enum: pglsolver.numerics.params.INIT_KINDS (injected)
-        # default [InitSpec.kind] injected (pglsolver.study.schema)
+        # default [InitSpec.kind] injected per model (pglsolver.study.schema.grid_defaults)
       seed:
         description: "Random seeds (replicates): a list of integers >= 0 or a {start, stop, num} range of integers."
         oneOf:
@@ -127,7 +78,8 @@ properties:
             uniqueItems: true
             items: {type: integer, minimum: 0}
           - $ref: "#/$defs/range"
-        # default [InitSpec.seed] injected (pglsolver.study.schema): the seed of a lone `pgl run`
+        # default [InitSpec.seed] injected per model (pglsolver.study.schema.grid_defaults):
+        # the seed of a lone `pgl run`
   points:
     description: >-
       Extra points appended to the grid (deduplicated), e.g. a refinement round written by
@@ -154,7 +106,8 @@ properties:
     default: {}
     properties:
       enabled: {type: boolean, default: false, description: "run the study as up and down sweeps"}
-      axis: {enum: [omega, gamma, b, q, Phi], default: gamma, description: "the stepped axis"}
+      # enum: the models' always-present number axes (injected)
+      axis: {type: string, default: gamma, description: "the stepped axis"}
       down_start:
         description: "initial state of the down-sweep's first point: an init kind, or `continue` (the up-sweep's last final state)"
         type: string  # enum: continue and pglsolver.numerics.params.INIT_KINDS (injected)
@@ -176,12 +129,12 @@ properties:
     default: {}
     properties:
       name:
-        # enum injected from pglsolver.numerics.models.MODELS by pglsolver.study.config.schema
+        # enum injected from pglsolver.numerics.models.MODELS by pglsolver.study.schema
         description: "pgle: eq1 (with non-local term when eps > 0); density: eq0a/eq0b."
         type: string
         default: pgle
-      # the parameter keys (eps, r0, ...) injected from each model's config_schema
-      # (pglsolver.numerics.models) by pglsolver.study.config.schema
+      # the parameter keys (eps, r0, w_norm, zeta, ...) injected from each model's parameter
+      # declarations (pglsolver.numerics.models) by pglsolver.study.schema
   mesh:
     description: "Periodic box L x L on an N x N mesh; Lx, Ly, Nx, Ny override one side (quasi-1D boxes)."
     type: object

@@ -58,7 +58,7 @@ from pglsolver.figures.style import (
 from pglsolver.figures.sweep import sweep_figure
 from pglsolver.io import STATUS_FLAGS, Status
 from pglsolver.numerics.models import model_class
-from pglsolver.study.points import ONSET_AXIS
+from pglsolver.study.points import ONSET_AXIS, axis_param
 from pglsolver.study.schema import has_eq1_lines
 from pglsolver.theory import density as density_theory
 from pglsolver.theory.sampling import sampled_phase_lines
@@ -72,7 +72,7 @@ _RASTER = 400
 _NOT_RUN = Status.NOT_RUN.flag
 _FAILED = Status.FAILED.flag
 _NOT_APPLICABLE = Status.NOT_APPLICABLE.flag
-#: Axis labels of the plane.
+#: Axis labels of the plane (others: :func:`axis_label`).
 AXIS_LABELS = {
     "omega": r"detuning $\omega$",
     "gamma": r"forcing amplitude $\gamma$",
@@ -91,6 +91,12 @@ DENSITY_LINE_STYLES: dict[float | str, dict[str, str]] = {
     density_theory.K_SUBCRITICAL_SQUARES: {"color": "#d62728", "ls": "-."},
     density_theory.K_SUBCRITICAL_ROLLS: {"color": "#8c564b", "ls": ":"},
 }
+
+
+def axis_label(axis: str, model: str | None) -> str:
+    """The label of a plane's axis: :data:`AXIS_LABELS`, else the long name of its
+    declaration (:func:`~pglsolver.study.axes.axis_param`: a new model's axes)."""
+    return AXIS_LABELS.get(axis) or axis_param(axis, model).long_name
 
 
 def _theory_lines(b_values: Sequence[float], omega: np.ndarray) -> dict[float, xr.Dataset]:
@@ -165,8 +171,8 @@ def phase_diagram(
             marks.add("below_grid")
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
-        ax.set_xlabel(AXIS_LABELS.get(x, x))
-        ax.set_ylabel(AXIS_LABELS.get(y, y))
+        ax.set_xlabel(axis_label(x, model))
+        ax.set_ylabel(axis_label(y, model))
         ax.set_title(panel_title(sel, ds))
     for ax in list(axs.flat)[len(sels) :]:
         ax.set_visible(False)

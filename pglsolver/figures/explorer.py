@@ -213,10 +213,11 @@ def explorer_data(
 ) -> dict[str, Any]:
     """The page's data: panels of cells, each point with its image, label, status and command.
 
-    ``command(point)`` gives a point's ``pgl run`` line (:func:`pglsolver.cli.query.run_command`
-    with the study's config); ``cube_dir`` is where ``runs/`` lies (stop and label reasons);
-    ``lines`` draws lines 1–7 on the (ω, γ) plane of a pgle cube, from ``theory`` (b -> theory
-    file Dataset) where given, else computed.
+    ``command(point)`` gives a point's ``pgl run`` line
+    (:func:`pglsolver.study.commands.run_command` with the study's config); ``cube_dir`` is
+    where ``runs/`` lies (stop and label reasons); ``lines`` draws lines 1–7 on the (ω, γ)
+    plane of a pgle cube, from ``theory`` (b -> theory file Dataset) where given, else
+    computed.
     """
     points = is_point_form(ds)
     if points and "point" not in ds.dims:

@@ -137,8 +137,8 @@ def write_explorer_file(
     lines from ``theory`` files, else from the study's ``theory/b~*.nc`` beside the cube."""
     import yaml
 
-    from pglsolver.cli.query import run_command
     from pglsolver.figures.explorer import THUMB, write_explorer
+    from pglsolver.study.commands import run_command
     from pglsolver.study.config import load_config
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:

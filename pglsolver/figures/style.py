@@ -176,8 +176,8 @@ def status_names(status: np.ndarray) -> np.ndarray:
 
 
 def panel_title(sel: Mapping[str, Any], ds: xr.Dataset) -> str:
-    """``b = …`` and the other axes of a panel that vary in the cube."""
-    parts = [f"b = {float(sel['b']):g}"]
+    """``b = …`` (a cube with a b axis) and the other axes of a panel that vary in the cube."""
+    parts = [f"b = {float(sel['b']):g}"] if "b" in sel else []
     for a in (a for a in figure_axes(ds) if a != "b"):
         if a in sel and len(axis_values(ds, a)) > 1:
             v = sel[a]

@@ -14,7 +14,7 @@ run`` uses them and a study config's schema gets its defaults from them
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from typing import Any
 
 from pglsolver.errors import ParameterError
@@ -179,15 +179,14 @@ class RunSpec:
             return {n: d[n] for n in names if n in d}
 
         pnames = [f.name for f in fields(pcls)]
-        missing = [
-            f.name for f in fields(pcls) if f.default is f.default_factory and f.name not in d
-        ]
-        for name in missing:
-            raise ParameterError(name, None, f"is required for model {model!r}")
+        missing = cls.missing({"model": model, **d})
+        if missing:
+            key, more = missing[0], ", ".join(missing[1:])
+            reason = (f"is required for model {model!r}" if key in pnames else
+                      "is required (or both of its x and y forms)" if key in ("L", "N") else
+                      "is required")  # fmt: skip
+            raise ParameterError(key, None, reason + (f" (also missing: {more})" if more else ""))
         params = pcls(**take(pnames))
-        for key in ("L", "N"):
-            if key not in d and (key + "x" not in d or key + "y" not in d):
-                raise ParameterError(key, None, "is required (or both of its x and y forms)")
         if "L" in d:  # name the key the user gave, not the derived Lx/Ly
             positive("L", d["L"])
         if "N" in d and (integer("N", d["N"], minimum=8) % 2):
@@ -198,12 +197,24 @@ class RunSpec:
             Nx=d.get("Nx", d.get("N")),
             Ny=d.get("Ny", d.get("N")),
         )
-        for key in ("dt", "t_end"):
-            if key not in d:
-                raise ParameterError(key, None, "is required")
         numerics = Numerics(**take(f.name for f in fields(Numerics)))
         init = InitSpec(**{v: d[k] for k, v in _INIT_KEYS.items() if k in d})
         return cls(model, params, domain, numerics, init)
+
+    @staticmethod
+    def missing(d: Mapping[str, Any]) -> list[str]:
+        """The required keys the flat mapping ``d`` lacks (None counts as absent), every one:
+        the coefficients of its model without a default (its parameters declared
+        ``required``), ``L`` unless ``Lx`` and ``Ly``, ``N`` unless ``Nx`` and ``Ny``, ``dt``,
+        ``t_end``."""
+        d = {k: v for k, v in d.items() if v is not None}
+        model = MODELS.get(d.get("model", DEFAULT_MODEL))
+        out = [] if model is None else [
+            f.name for f in fields(model.params_class)
+            if f.default is MISSING and f.default_factory is MISSING and f.name not in d
+        ]  # fmt: skip
+        out += [k for k in ("L", "N") if k not in d and (k + "x" not in d or k + "y" not in d)]
+        return out + [k for k in ("dt", "t_end") if k not in d]
 
     def to_dict(self) -> dict[str, Any]:
         """Flat mapping that :meth:`from_dict` reads back (None values dropped)."""

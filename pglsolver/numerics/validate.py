@@ -5,23 +5,14 @@ Every failure is a :class:`~pglsolver.errors.ParameterError` naming the field an
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
-from pglsolver.errors import ParameterError
+from pglsolver.errors import ParameterError, finite_number
 
 
 def finite(name: str, value: Any) -> float:
-    """``value`` as a finite float (booleans refused)."""
-    if isinstance(value, bool):
-        raise ParameterError(name, value, "must be a real number, not a boolean")
-    try:
-        x = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(name, value, "must be a real number") from None
-    if not math.isfinite(x):
-        raise ParameterError(name, value, "must be finite")
-    return x
+    """``value`` as a finite float (booleans refused): :func:`pglsolver.errors.finite_number`."""
+    return finite_number(name, value)
 
 
 def positive(name: str, value: Any) -> float:

@@ -11,7 +11,6 @@ one point, :func:`chain_previous` its predecessor in a hysteresis sweep.
 from __future__ import annotations
 
 import copy
-import dataclasses
 import itertools
 import math
 import os
@@ -268,8 +267,8 @@ def _check_points(cfg: Mapping[str, Any]) -> None:
 
 
 def study_axes(config: Mapping[str, Any]) -> tuple[str, ...]:
-    """The dims of a study's points: :func:`~.points.grid_axes` (:data:`AXES`, or with
-    ``epsilon`` and model axes), and ``sweep`` first in a hysteresis study."""
+    """The dims of a study's points: :func:`~.points.grid_axes` (its model's axes:
+    :func:`~pglsolver.study.axes.model_axes`), and ``sweep`` first in a hysteresis study."""
     axes = grid_axes(config)
     return (SWEEP, *axes) if config["hysteresis"]["enabled"] else axes
 
@@ -325,10 +324,9 @@ def chain_previous(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[
 
 
 def _unused_axes(model: str) -> tuple[str, ...]:
-    """The standard axes (:data:`~pglsolver.study.points.FLOAT_AXES`) that are no parameter of
-    ``model`` (every point has them; its runs do not take them)."""
-    own = {f.name for f in dataclasses.fields(MODELS[model].params_class)}
-    return tuple(a for a in FLOAT_AXES if a not in own)
+    """The axes of a ``model`` study that its equation does not take (the density model's q,
+    Phi: every point has them, its runs do not take them; ``Param.runs``)."""
+    return tuple(p.name for p in MODELS[model].parameters if not p.runs)
 
 
 def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str, Any]:
@@ -337,7 +335,7 @@ def run_params(config: Mapping[str, Any], point: Mapping[str, Any]) -> dict[str,
     d: dict[str, Any] = {"model": model}
     d.update({k: config["model"][k] for k in MODEL_KEYS[model]})
     d.update(run_values(config, point))  # the axes (K -> zeta, epsilon -> gamma) over those
-    for axis in _unused_axes(model):  # e.g. q, Phi: the density model has no subharmonic drive
+    for axis in _unused_axes(model):  # q, Phi: the density model has no subharmonic drive
         d.pop(axis, None)
     mesh = config["mesh"]
     d["L"] = mesh["L"]

@@ -1,17 +1,18 @@
 """Grid points of a study: their axes, point tables, ``name~value`` paths and point-list files.
 
-A point is one value per axis of :data:`AXES` (plus ``sweep`` in a hysteresis study). A study
-may also vary parameters of its model (:data:`MODEL_AXES`, a view of the model registry, e.g.
-the density model's coupling ``K``) and give γ as ``epsilon``, its relative distance above the
-onset (:data:`ONSET_AXIS`): :func:`grid_axes` names a study's axes, :func:`check_grid_axes`
-refuses those its model does not have, and :func:`run_values` turns a point into its run
-parameters (K -> ζ, ε -> γ). A point table is a DataFrame with the axes as columns and the
-dtypes of :func:`typed`; the study's grid (:func:`pglsolver.study.config.grid`), the
-``points:`` list of a config and the fragments of ``pgl refine`` are point tables. A point's
-directory ``omega~0.25/gamma~1.2/.../seed~1`` is :class:`snakemake.utils.Paramspace`'s instance
-pattern: :func:`paramspace` builds the one the workflow uses, and :func:`point_paths` /
-:func:`parse_point_path` go through it, so paths and points convert one way only. A
-fragment is an explicit point list (YAML)::
+A point is one value per axis of its study (:mod:`pglsolver.study.axes`: the model's own axes,
+e.g. omega, gamma, b, q, Phi for pgle, and init, seed; plus ``sweep`` in a hysteresis study).
+A study may also vary further parameters of its model (:data:`MODEL_AXES`, e.g. the density
+model's coupling ``K``) and give γ as ``epsilon``, its relative distance above the onset
+(:data:`ONSET_AXIS`): :func:`grid_axes` names a study's axes, :func:`check_grid_axes` refuses
+those its model does not have, and :func:`run_values` turns a point into its run parameters
+(K -> ζ, ε -> γ). A point table is a DataFrame with the axes as columns and the dtypes of
+:func:`typed`; the study's grid (:func:`pglsolver.study.config.grid`), the ``points:`` list of
+a config and the fragments of ``pgl refine`` are point tables. A point's directory
+``omega~0.25/gamma~1.2/.../seed~1`` is :class:`snakemake.utils.Paramspace`'s instance pattern:
+:func:`paramspace` builds the one the workflow uses, and :func:`point_paths` /
+:func:`parse_point_path` go through it, so paths and points convert one way only. A fragment
+is an explicit point list (YAML) of the axes :data:`AXES`::
 
     points:
     - {omega: 0.75, gamma: 2.0, b: 4.0, q: 0.0, Phi: 0.0, init: noise, seed: 1}
@@ -33,50 +34,30 @@ from snakemake.utils import Paramspace
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping, write_text_atomic
 from pglsolver.numerics.models import MODELS
-from pglsolver.study.schema import MODEL_AXES as MODEL_AXES
+from pglsolver.study.axes import ALL_AXES as ALL_AXES
+from pglsolver.study.axes import AXES as AXES
+from pglsolver.study.axes import DERIVED_AXES as DERIVED_AXES
+from pglsolver.study.axes import FLOAT_AXES as FLOAT_AXES
+from pglsolver.study.axes import MODEL_AXES as MODEL_AXES
+from pglsolver.study.axes import ONSET_AXIS as ONSET_AXIS
+from pglsolver.study.axes import ONSET_MODELS as ONSET_MODELS
+from pglsolver.study.axes import STUDY_MODELS, axis_owners, axis_param, base_axes, model_axes
+from pglsolver.study.axes import SWEEP as SWEEP
+from pglsolver.study.axes import SWEEPS as SWEEPS
 from pglsolver.study.schema import validate_points
-
-#: Grid axes in path/dimension order; the numeric ones are rounded by :func:`canonical`.
-AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi", "init", "seed")
-FLOAT_AXES: tuple[str, ...] = ("omega", "gamma", "b", "q", "Phi")
-
-#: The grid axis that gives γ as ε = γ/γ_c − 1, its relative distance above the onset γ_c of
-#: the trivial state (in place of ``gamma``), and the models whose onset the package knows
-#: (:attr:`~pglsolver.numerics.models.base.Model.has_onset`).
-ONSET_AXIS = "epsilon"
-ONSET_MODELS: tuple[str, ...] = tuple(m.name for m in MODELS.values() if m.has_onset)
-#: Axes that are not run parameters themselves -> the run parameter each one sets
-#: (:func:`run_values`): the models' derived axes (K = ζρ0/β sets ζ), ε sets γ.
-DERIVED_AXES: dict[str, str] = {
-    **{a: p for m in MODELS.values() for a, p in m.derived_axes.items()},
-    ONSET_AXIS: "gamma",
-}
-#: Every possible axis in path/dimension order: ``epsilon`` in place of ``gamma``, the model
-#: axes after ``Phi`` (a study has :data:`AXES`, or :data:`AXES` with those).
-ALL_AXES: tuple[str, ...] = (
-    "omega", "gamma", ONSET_AXIS, "b", "q", "Phi",
-    *dict.fromkeys(a for axes in MODEL_AXES.values() for a in axes),
-    "init", "seed",
-)  # fmt: skip
-
-#: The extra axis of a hysteresis study (``hysteresis.enabled``): the direction of the sweep.
-SWEEP = "sweep"
-SWEEPS: tuple[str, ...] = ("up", "down")
 
 #: Significant digits kept by :func:`canonical` (relative to the largest value of an axis).
 CANONICAL_DIGITS = 10
 
-_FLOAT = [a for a in ALL_AXES if a not in ("init", "seed")]
-_DTYPES = {**dict.fromkeys(_FLOAT, "float64"), "init": "object", "seed": "int64"}
+_KINDS = {float: "float64", int: "int64", str: "object"}
+_DTYPES = {a: _KINDS[axis_param(a).kind] for a in ALL_AXES}
 
 
 def point_axes(columns: Iterable[str]) -> tuple[str, ...]:
-    """The axes of a point (or table) with these keys, in :data:`ALL_AXES` order: ``sweep``
-    first when present; :data:`AXES` for a standard point (``epsilon`` in place of ``gamma``
-    and the model axes among them where present)."""
+    """The axes among these keys of a point (or table), in :data:`ALL_AXES` order: ``sweep``
+    first when present."""
     cols = set(columns)
-    base = [ONSET_AXIS if (a == "gamma" and ONSET_AXIS in cols) else a for a in AXES]
-    axes = tuple(a for a in ALL_AXES if a in base or a in cols)  # a lacking base axis: KeyError
+    axes = tuple(a for a in ALL_AXES if a in cols)
     return (SWEEP, *axes) if SWEEP in cols else axes
 
 
@@ -85,46 +66,67 @@ def grid_axes(config: Mapping[str, Any]) -> tuple[str, ...]:
     return tuple(a for a in ALL_AXES if a in config["grid"])
 
 
-def _axis_owner(name: str) -> str:
-    return ", ".join(m for m, axes in MODEL_AXES.items() if name in axes)
+def _spec_values(spec: Any) -> list[float]:
+    """The numbers of an axis as written (a list, or a ``{start, stop, num}`` range)."""
+    if isinstance(spec, Mapping):
+        return [float(v) for v in np.linspace(spec["start"], spec["stop"], spec["num"])]
+    return [float(v) for v in spec]
 
 
 def check_grid_axes(config: Mapping[str, Any]) -> None:
-    """The grid's axes must fit its model (:data:`MODEL_AXES`, :data:`ONSET_MODELS`).
+    """The grid's axes must be its model's (:func:`~pglsolver.study.axes.model_axes`).
 
-    Exactly one of ``gamma`` and ``epsilon``; model axes of the study's model only; not both
-    ``K`` and ``zeta`` (each sets ζ); no extra points (``points``, ``point_files``: their
-    fragments hold :data:`AXES`) in a study with other axes; ``hysteresis.axis`` an axis of the
-    grid. Raises :class:`~pglsolver.errors.ParameterError` naming the key and its value.
+    Each axis of the model without a default is given (``gamma`` or ``epsilon``); not both
+    ``gamma`` and ``epsilon``; no axis of another model; an axis the model's equation does not
+    take (the density model's q, Phi) only at its default; not both a derived axis and the
+    parameter it sets (``K`` and ``zeta``); no extra points (``points``, ``point_files``: their
+    fragments hold :data:`AXES`) in a study with other axes; ``hysteresis.axis`` an axis of
+    the grid. Raises :class:`~pglsolver.errors.ParameterError` naming the key and its value.
     """
     g, model = config["grid"], config["model"]["name"]
-    if "gamma" not in g and ONSET_AXIS not in g:
+    cls = MODELS[model]
+    onset_sets = DERIVED_AXES[ONSET_AXIS]
+    for name in base_axes(model):
+        p = axis_param(name, model)
+        if name in g or p.default is not None or (name == onset_sets and ONSET_AXIS in g):
+            continue
+        hint = f" (or grid.{ONSET_AXIS}, γ/γ_c − 1 above the onset)" if name == onset_sets else ""
+        raise ParameterError(f"grid.{name}", None, f"is required{hint}")
+    if onset_sets in g and ONSET_AXIS in g:
         raise ParameterError(
-            "grid.gamma", None, f"is required (or grid.{ONSET_AXIS}, γ/γ_c − 1 above the onset)"
-        )
-    if "gamma" in g and ONSET_AXIS in g:
-        raise ParameterError(
-            f"grid.{ONSET_AXIS}", g[ONSET_AXIS], "gives gamma too: set grid.gamma or grid.epsilon"
-        )
+            f"grid.{ONSET_AXIS}", g[ONSET_AXIS],
+            f"gives {onset_sets} too: set grid.{onset_sets} or grid.{ONSET_AXIS}",
+        )  # fmt: skip
     if ONSET_AXIS in g and model not in ONSET_MODELS:
         raise ParameterError(
             f"grid.{ONSET_AXIS}",
             g[ONSET_AXIS],
             f"needs the onset of the model, known for model {', '.join(ONSET_MODELS)} only "
-            f"(model.name is {model}); give grid.gamma",
+            f"(model.name is {model}); give grid.{onset_sets}",
         )
+    mine = model_axes(model)
     for name in grid_axes(config):
-        owner = _axis_owner(name)
-        if owner and name not in MODEL_AXES.get(model, ()):
-            mine = ", ".join(MODEL_AXES.get(model, ())) or "none"
+        if name not in mine:
+            own = ", ".join(MODEL_AXES.get(model, ())) or "none"
             raise ParameterError(
                 f"grid.{name}",
                 g[name],
-                f"is a parameter of model {owner}, not of model {model} (model.name); "
-                f"the model axes of {model}: {mine}",
+                f"is a parameter of model {', '.join(axis_owners(name))}, not of model "
+                f"{model} (model.name); the model axes of {model}: {own}",
             )
-    if "K" in g and "zeta" in g:
-        raise ParameterError("grid.K", g["K"], "sets zeta (K = zeta rho0/beta): drop grid.zeta")
+    for p in cls.parameters:
+        if not p.runs and p.name in g and any(v != p.default for v in _spec_values(g[p.name])):
+            raise ParameterError(
+                f"grid.{p.name}", g[p.name],
+                f"model {model} does not take {p.name}: its studies hold {p.name} = "
+                f"{p.default:g} on their point paths",
+            )  # fmt: skip
+    for axis, target in cls.derived_axes().items():
+        if axis in g and target in g:
+            raise ParameterError(
+                f"grid.{axis}", g[axis],
+                f"sets {target} ({axis_param(axis, model).long_name}): drop grid.{target}",
+            )  # fmt: skip
     extra = set(grid_axes(config)) - set(AXES)
     for key in ("points", "point_files"):
         if extra and config.get(key):
@@ -220,18 +222,21 @@ def point_paths(points: pd.DataFrame) -> list[str]:
 
 def point_path(point: Mapping[str, Any]) -> str:
     """:func:`point_paths` of one point."""
-    axes = point_axes(point)
+    axes = point_axes(point.keys())
     return point_paths(pd.DataFrame([{a: point[a] for a in axes}]))[0]
 
 
 def parse_point_path(path: str | os.PathLike) -> dict[str, Any]:
-    """Inverse of :func:`point_path` (accepts a longer path holding the ``name~value`` parts)."""
+    """Inverse of :func:`point_path` (accepts a longer path holding the ``name~value`` parts):
+    the parts must hold every axis of a study of some model (:func:`~.axes.base_axes`)."""
     found = {}
     for part in Path(path).parts:
         name, sep, value = part.partition("~")
         if sep and name in (SWEEP, *ALL_AXES):
             found[name] = value
-    missing = [a for a in AXES if a not in found and not (a == "gamma" and ONSET_AXIS in found)]
+    onset_sets = DERIVED_AXES[ONSET_AXIS]
+    given = {*found, *([onset_sets] if ONSET_AXIS in found else [])}
+    missing = min(([a for a in base_axes(m) if a not in given] for m in STUDY_MODELS), key=len)
     if missing:
         raise ParameterError("path", str(path), f"lacks the axes {', '.join(missing)}")
     empty = pd.DataFrame({a: pd.Series(dtype=_DTYPES.get(a, "object")) for a in point_axes(found)})

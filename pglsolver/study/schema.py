@@ -1,9 +1,13 @@
 """The JSON Schema of a study config and its validation with defaults filled in.
 
-:func:`schema` is the shipped ``pglsolver/data/config.schema.yaml`` with the registries' names
-injected (steppers, models, init kinds); :func:`validate_schema` runs
-``snakemake.utils.validate`` with it and turns a ``jsonschema`` error into a
-:class:`~pglsolver.errors.ParameterError` naming the key path and the value.
+:func:`schema` is the shipped ``pglsolver/data/config.schema.yaml`` (the sections that are no
+model's: study, mesh, numerics, ...) completed from the registries: the steppers, models and
+init kinds by name, each studied model's ``model:`` keys and grid axes from its parameters'
+declarations (:attr:`~pglsolver.numerics.models.base.Model.parameters`: bounds, defaults,
+descriptions), and per model the defaults of its grid (``if model.name is M then grid.<axis>
+defaults to [default]``, an ``allOf`` that ``snakemake.utils.validate`` fills like any default).
+:func:`validate_schema` runs ``snakemake.utils.validate`` with it and turns a ``jsonschema``
+error into a :class:`~pglsolver.errors.ParameterError` naming the key path and the value.
 """
 
 from __future__ import annotations
@@ -23,22 +27,23 @@ from pglsolver.errors import ParameterError
 from pglsolver.io import write_text_atomic
 from pglsolver.numerics._fft import PRECISIONS
 from pglsolver.numerics.kernels import KERNELS
-from pglsolver.numerics.models import MODELS, is_eq1
+from pglsolver.numerics.models import DEFAULT_MODEL, MODELS, is_eq1
+from pglsolver.numerics.models.parameters import AXIS, Param
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics
 from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
+from pglsolver.study.axes import (
+    ALL_AXES,
+    AXES,
+    LAST_AXES,
+    STUDY_AXES,
+    STUDY_MODELS,
+    axis_owners,
+    axis_param,
+)
 
 #: The models a study can run -> their keys under ``model:`` (a view of the registry: each
-#: model's :attr:`~pglsolver.numerics.models.base.Model.config_schema`; ``sh`` has none, so a
-#: study does not run it).
-MODEL_KEYS: dict[str, tuple[str, ...]] = {
-    m.name: tuple(m.config_schema) for m in MODELS.values() if m.config_schema is not None
-}
-#: Model parameters a study may vary as grid axes, per model (a view of the registry: each
-#: model's :attr:`~pglsolver.numerics.models.base.Model.grid_axes`): keys of its ``model:``
-#: section and derived ones (:data:`pglsolver.study.points.DERIVED_AXES`).
-MODEL_AXES: dict[str, tuple[str, ...]] = {
-    m.name: m.grid_axes for m in MODELS.values() if m.grid_axes
-}
+#: model's :meth:`~pglsolver.numerics.models.base.Model.config_keys`; ``sh`` is not studied).
+MODEL_KEYS: dict[str, tuple[str, ...]] = {n: m.config_keys() for n, m in STUDY_MODELS.items()}
 #: The models whose phase diagram gets the theory lines 1–7 of eq1 (Fig. phase,
 #: :func:`pglsolver.theory.phase_lines`; :attr:`~pglsolver.numerics.models.base.Model.eq1`); a
 #: study of another model gets no theory files, and its figures draw that model's own theory
@@ -64,26 +69,47 @@ RUN_DEFAULTS: dict[str, tuple[type, dict[str, str]]] = {
 }
 
 
-#: Descriptions of the model axes that are no key of ``model:`` (derived axes: each model's
-#: :attr:`~pglsolver.numerics.models.base.Model.axis_descriptions`).
-_DERIVED_AXIS_TEXT = {a: t for m in MODELS.values() for a, t in m.axis_descriptions.items()}
-_BOUNDS = ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum")
-
-
-def _model_axis_schema(name: str, key: Mapping[str, Any] | None) -> dict[str, Any]:
-    """The grid axis of model parameter ``name``: a list or a range of numbers within the bounds
-    of its ``model:`` key ``key`` (None: a derived axis, any number)."""
-    bounds = {k: v for k, v in (key or {}).items() if k in _BOUNDS}
-    models = ", ".join(m for m, axes in MODEL_AXES.items() if name in axes)
-    text = _DERIVED_AXIS_TEXT.get(name) or f"{(key or {}).get('description', name)}"
+def _axis_schema(p: Param) -> dict[str, Any]:
+    """The grid axis of parameter ``p``: a list or a range of numbers within its bounds."""
+    bounds = p.bounds()
+    models = ", ".join(axis_owners(p.name))
+    if p.name in STUDY_AXES:
+        what = "Grid axis"
+    elif p.role == AXIS:
+        what = f"Grid axis of every study of model {models}"
+    else:
+        what = f"Grid axis of a model parameter (model {models} only; else model.{p.name})"
+    if p.sets is not None:
+        what = f"Grid axis (model {models} only) that sets {p.sets}"
     return {
-        "description": f"Grid axis of a model parameter (model {models} only): {text}.",
+        "description": f"{what}: {p.text}.",
         "oneOf": [
             {"type": "array", "items": {"type": "number", **bounds}, "minItems": 1},
             {"allOf": [{"$ref": "#/$defs/range"},
                        {"properties": {"start": bounds, "stop": bounds}}]},
         ],
     }  # fmt: skip
+
+
+def grid_defaults(model: str) -> dict[str, list[Any]]:
+    """The grid of a ``model`` study where it names no value: each of its
+    :data:`~pglsolver.numerics.models.parameters.AXIS` parameters at ``[default]`` (those
+    without one must be given), then ``init`` and ``seed`` (the run defaults)."""
+    out = {p.name: [p.default] for p in MODELS[model].parameters
+           if p.role == AXIS and p.default is not None}  # fmt: skip
+    out["init"] = [run_default(InitSpec, "kind")]
+    out["seed"] = [run_default(InitSpec, "seed")]
+    return out
+
+
+def _model_grid_defaults() -> list[dict[str, Any]]:
+    """``allOf`` entries: if ``model.name`` is M, the grid's defaults are M's."""
+    return [
+        {"if": {"properties": {"model": {"properties": {"name": {"const": name}}}}},
+         "then": {"properties": {"grid": {"properties": {
+             a: {"default": v} for a, v in grid_defaults(name).items()}}}}}
+        for name in STUDY_MODELS
+    ]  # fmt: skip
 
 
 def run_default(cls: type, name: str) -> Any:
@@ -135,35 +161,56 @@ def _schema_error(err: Any) -> ParameterError:
 
 @functools.cache
 def schema() -> dict[str, Any]:
-    """The study schema with the registries' names injected: ``numerics.stepper`` takes the
-    schemes of :data:`~pglsolver.numerics.steppers.SCHEMES` (default ``DEFAULT_STEPPER``),
-    ``model.name`` those of ``MODELS`` with keys in :data:`MODEL_KEYS` (each key's schema the
-    model's ``config_schema``), the init
-    kinds those of :data:`~pglsolver.numerics.params.INIT_KINDS`, a grid axis per model
-    parameter of the models' ``grid_axes``; the run defaults of
-    :data:`RUN_DEFAULTS` and ``grid.init``/``grid.seed`` ([InitSpec.kind], [InitSpec.seed])
+    """The study schema: the shipped file completed from the registries.
+
+    ``numerics.stepper`` takes the schemes of :data:`~pglsolver.numerics.steppers.SCHEMES`
+    (default ``DEFAULT_STEPPER``), ``model.name`` the studied models, ``model:`` the keys of
+    each (:data:`MODEL_KEYS`, from its parameters' declarations), the grid an axis per
+    parameter that a study may vary (and ``epsilon``, :data:`~pglsolver.study.axes.STUDY_AXES`),
+    the defaults of a model's grid by model (:func:`grid_defaults`), a fragment's ``point`` the
+    default model's axes, the init kinds those of
+    :data:`~pglsolver.numerics.params.INIT_KINDS`; the run defaults of :data:`RUN_DEFAULTS`
     from the dataclasses, so a study point and a lone ``pgl run`` share them."""
     sch = yaml.safe_load(SCHEMA_PATH.read_text())
     props = sch["properties"]
     for section, (cls, keys) in RUN_DEFAULTS.items():
         for key, name in keys.items():
             props[section]["properties"][key]["default"] = run_default(cls, name)
-    props["grid"]["properties"]["init"]["default"] = [run_default(InitSpec, "kind")]
-    props["grid"]["properties"]["seed"]["default"] = [run_default(InitSpec, "seed")]
     props["numerics"]["properties"]["stepper"].update(enum=list(SCHEMES), default=DEFAULT_STEPPER)
     for key, names in (("precision", list(PRECISIONS)), ("kernels", list(KERNELS))):
         props["numerics"]["properties"][key].update(enum=names, default=run_default(Numerics, key))
-    sch["$defs"]["point"]["properties"]["init"]["enum"] = list(INIT_KINDS)
-    props["grid"]["properties"]["init"]["items"]["enum"] = list(INIT_KINDS)
+    point = sch["$defs"]["point"]
+    point["properties"] = {
+        **{a: axis_param(a).value_schema() for a in AXES if a not in LAST_AXES},
+        **point["properties"],
+    }
+    point["required"] = list(AXES)
+    point["properties"]["init"]["enum"] = list(INIT_KINDS)
+    grid = props["grid"]["properties"]
+    grid["init"]["items"]["enum"] = list(INIT_KINDS)
+    fixed = {a: grid.pop(a) for a in LAST_AXES}  # the shipped init, seed: after the axes
+    for a in ALL_AXES:
+        if a in fixed:
+            grid[a] = fixed[a]
+            continue
+        p = axis_param(a)
+        for name in axis_owners(a):  # every model with this axis declares it alike
+            if _axis_schema(axis_param(a, name)) != _axis_schema(p):
+                raise ValueError(f"model {name}: grid axis {a} differs from another model's")
+        grid[a] = _axis_schema(p)
+    props["hysteresis"]["properties"]["axis"]["enum"] = list(dict.fromkeys(
+        p.name for m in STUDY_MODELS.values() for p in m.parameters
+        if p.role == AXIS and p.kind is float))  # fmt: skip
     props["hysteresis"]["properties"]["down_start"]["enum"] = ["continue", *INIT_KINDS]
-    props["model"]["properties"]["name"]["enum"] = [m for m in MODELS if m in MODEL_KEYS]
+    props["model"]["properties"]["name"]["enum"] = list(STUDY_MODELS)
     model_keys = props["model"]["properties"]
-    for m in MODELS.values():
-        for key, key_schema in (m.config_schema or {}).items():
-            if model_keys.setdefault(key, copy.deepcopy(dict(key_schema))) != key_schema:
+    for m in STUDY_MODELS.values():
+        for key in m.config_keys():
+            p = m.param(key)
+            key_schema = {**p.value_schema(), "default": p.default, "description": p.text}
+            if model_keys.setdefault(key, key_schema) != key_schema:
                 raise ValueError(f"model {m.name}: key model.{key} differs from another model's")
-    for name in dict.fromkeys(a for axes in MODEL_AXES.values() for a in axes):
-        props["grid"]["properties"][name] = _model_axis_schema(name, model_keys.get(name))
+    sch["allOf"] = _model_grid_defaults()
     return sch
 
 
@@ -225,9 +272,10 @@ def validate_schema(cfg: dict[str, Any]) -> dict[str, Any]:
 
 
 def non_default(cfg: Mapping[str, Any]) -> dict[str, Any]:
-    """The settings of a validated config that differ from the schema's defaults (nested
-    sections kept only where something in them differs). A key added to the schema later,
-    with a default, leaves this unchanged for every existing config."""
+    """The settings of a validated config that differ from the schema's defaults (its
+    model's grid defaults among them; nested sections kept only where something in them
+    differs). A key added to the schema later, with a default, leaves this unchanged for every
+    existing config."""
 
     def strip(value: Any, node: Mapping[str, Any]) -> Any:
         props = node.get("properties")
@@ -244,4 +292,9 @@ def non_default(cfg: Mapping[str, Any]) -> dict[str, Any]:
             out[key] = v
         return out
 
-    return strip(cfg, schema())
+    sch = copy.deepcopy(schema())
+    model = (cfg.get("model") or {}).get("name", DEFAULT_MODEL)
+    grid = sch["properties"]["grid"]["properties"]
+    for key, default in (grid_defaults(model) if model in STUDY_MODELS else {}).items():
+        grid[key]["default"] = default
+    return strip(cfg, sch)

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
-from pglsolver.errors import PglError
+from pglsolver.errors import PglError, finite_number
 
 
 class TheoryError(PglError, ValueError):
@@ -12,14 +14,15 @@ class TheoryError(PglError, ValueError):
 
 
 def finite_array(name: str, value: object) -> np.ndarray:
-    """``value`` as a float array; :class:`TheoryError` naming ``name`` if not all finite."""
+    """``value`` as a float array; :class:`TheoryError` naming ``name`` and the first value
+    that is not a finite number (:func:`pglsolver.errors.finite_number`)."""
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TheoryError(f"{name}={value!r}: not a real number") from exc
+    except (TypeError, ValueError):
+        finite_number(name, value, TheoryError)  # a lone non-number: named as such
+        raise TheoryError(f"{name}={value!r}: must be a real number") from None
     if not np.all(np.isfinite(arr)):
-        bad = float(arr[~np.isfinite(arr)].ravel()[0]) if arr.ndim else float(arr)
-        raise TheoryError(f"{name}={bad!r}: must be finite")
+        finite_number(name, float(arr[~np.isfinite(arr)].ravel()[0]), TheoryError)
     return arr
 
 
@@ -31,16 +34,26 @@ def finite_scalar(name: str, value: object) -> float:
     return float(arr)
 
 
-def s_of(omega: float, gamma: float) -> float:
-    """s = sqrt(gamma^2 - omega^2) (eq2a/eq2b); NaN where gamma^2 < omega^2."""
-    d = gamma * gamma - omega * omega
-    return float(np.sqrt(d)) if d >= 0 else float("nan")
+def s_of(omega: Any, gamma: Any) -> Any:
+    """s = √(γ² − ω²) (eq2a/eq2b), of numbers or arrays (broadcast); NaN where γ² < ω². The
+    one home of s: the models, the theory, the classifier and the figures call it."""
+    d = np.subtract(np.multiply(gamma, gamma), np.multiply(omega, omega))
+    with np.errstate(invalid="ignore"):
+        s = np.sqrt(np.where(d >= 0, d, np.nan))
+    return float(s) if s.ndim == 0 else s
+
+
+def has_flat_states(omega: Any, gamma: Any) -> Any:
+    """Whether eq1 has the flat states ψ = ±√(s−1) e^{iθ} at (ω, γ): s > 1 (eq2a); of numbers
+    (a bool) or arrays (broadcast)."""
+    flat = np.asarray(s_of(omega, gamma)) > 1.0
+    return bool(flat) if flat.ndim == 0 else flat
 
 
 def require_s_above_one(omega: float, gamma: float) -> float:
     """s of (omega, gamma), or TheoryError if the flat states (s > 1) do not exist there."""
     s = s_of(omega, gamma)
-    if not s > 1.0:
+    if not has_flat_states(omega, gamma):
         raise TheoryError(
             f"gamma={gamma!r}: at omega={omega!r} s = sqrt(gamma^2 - omega^2) = {s:.6g} must exceed"
             " 1 for the flat states A = +-sqrt(s-1) (and an interface) to exist"

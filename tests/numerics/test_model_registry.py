@@ -2,18 +2,21 @@
 
 The tests iterate :data:`pglsolver.numerics.models.MODELS`: a model's file fields are those of
 its run file, its flat state is a steady uniform solution of its own right-hand side, its
-onset is where its trivial state's growth rate crosses zero, its config keys and grid axes
-are its parameters, and the study's views (MODEL_KEYS, MODEL_AXES, ...) are what the classes
-declare.
+onset is where its trivial state's growth rate crosses zero, its declared parameters are its
+coefficients (checked as declared), and the study's views (MODEL_KEYS, MODEL_AXES, ...) are
+what the classes declare. tests/study/test_declared_parameters.py: the schema, the flags and
+the axis attributes built from the declarations.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
 
+from pglsolver.errors import ParameterError
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.initial import make_initial
 from pglsolver.numerics.models import MODELS, FieldSetup, build_model, is_eq1
@@ -43,34 +46,62 @@ def test_every_model_has_an_example():
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_declared_keys_and_axes_are_parameters(name):
-    """Config keys and grid axes are fields of the model's coefficients (derived axes set one);
-    the file fields start with ψ and hold every component."""
+def test_declared_parameters_are_the_coefficients(name):
+    """The coefficients among a model's declared parameters are the fields of its
+    coefficients class, in order: a required one has no default there, any other the declared
+    default; a derived axis sets a coefficient, an axis the equation does not take has a
+    default; the file fields start with ψ and hold every component."""
     cls = MODELS[name]
-    own = {f.name for f in dataclasses.fields(cls.params_class)}
-    assert set(cls.config_schema or {}) <= own
-    assert set(cls.grid_axes) <= own | set(cls.derived_axes)
-    assert set(cls.derived_axes.values()) <= own
-    assert set(cls.axis_descriptions) == set(cls.derived_axes)
+    fields = dataclasses.fields(cls.params_class)
+    coefficients = [p for p in cls.parameters if p.coefficient]
+    assert [p.name for p in coefficients] == [f.name for f in fields]
+    for p, f in zip(coefficients, fields, strict=True):
+        has_default = f.default is not dataclasses.MISSING
+        assert has_default == (not p.required), p.name
+        if has_default:
+            assert f.default == p.default, p.name
+        assert p.required or p.default is not None, p.name
+        assert p.long_name, p.name
+        assert p.description, p.name
+    for p in cls.parameters:
+        assert p.sets is None or p.sets in {f.name for f in fields}
+        assert p.runs or p.default is not None
+    assert set(cls.grid_axes()) >= set(cls.optional_axes()) | set(cls.derived_axes())
     assert cls.file_fields[:2] == ("psi_re", "psi_im")
     assert set(cls.components) <= set(cls.file_fields)
     assert cls.components[: cls.psi_components()] == ("psi_re", "psi_im")[: cls.psi_components()]
 
 
+@pytest.mark.parametrize("name", NAMES)
+def test_coefficients_refuse_what_the_declarations_refuse(name):
+    """Each coefficient is checked as declared: a non-number (or a value out of its choices),
+    NaN, and a value below its bound are refused naming the parameter."""
+    cls = MODELS[name]
+    good = {**EXAMPLES[name]}
+    for p in (p for p in cls.parameters if p.coefficient):
+        bad = [p.choices[0] + "?"] if p.choices else ["x", math.nan, True]
+        if p.minimum is not None:
+            bad.append(p.minimum - 0.5)
+        if p.exclusive_minimum is not None:
+            bad.append(p.exclusive_minimum)
+        for value in bad:
+            with pytest.raises(ParameterError) as err:
+                cls.params_class(**{**good, p.name: value})
+            assert err.value.field == p.name
+
+
 def test_study_views_are_the_classes_facts():
     """MODEL_KEYS, MODEL_AXES, EQ1_LINE_MODELS, ONSET_MODELS, DERIVED_AXES and the schema's
-    model names and keys are what the registered classes declare, nothing more."""
-    keys = {n: tuple(c.config_schema) for n, c in MODELS.items() if c.config_schema is not None}
-    assert keys == MODEL_KEYS
-    assert {n: c.grid_axes for n, c in MODELS.items() if c.grid_axes} == MODEL_AXES
+    model names are what the registered classes declare, nothing more."""
+    studied = [n for n, c in MODELS.items() if c.studied]
+    assert {n: MODELS[n].config_keys() for n in studied} == MODEL_KEYS
+    optional = {n: MODELS[n].optional_axes() for n in studied if MODELS[n].optional_axes()}
+    assert optional == MODEL_AXES
     assert tuple(n for n in MODELS if is_eq1(n)) == EQ1_LINE_MODELS
     assert tuple(n for n, c in MODELS.items() if c.has_onset) == ONSET_MODELS
-    assert {a for c in MODELS.values() for a in c.derived_axes} < set(DERIVED_AXES)
+    assert {a for c in MODELS.values() for a in c.derived_axes()} < set(DERIVED_AXES)
     props = schema()["properties"]["model"]["properties"]
-    assert props["name"]["enum"] == list(MODEL_KEYS)
-    for cls in MODELS.values():
-        for key, key_schema in (cls.config_schema or {}).items():
-            assert props[key] == key_schema
+    assert props["name"]["enum"] == studied == list(MODEL_KEYS)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -158,7 +189,7 @@ def test_onset_is_where_the_trivial_state_turns_unstable(name):
     assert abs(rates[1]) < 1e-4
 
 
-@pytest.mark.parametrize("name", [n for n, c in MODELS.items() if c.derived_axes])
+@pytest.mark.parametrize("name", [n for n, c in MODELS.items() if c.derived_axes()])
 def test_derived_axes_invert_their_definition(name):
     """The density model's K = ζρ0/β: derived_value('K') gives the ζ with that K."""
     cls = MODELS[name]

@@ -41,9 +41,9 @@ def _states():
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_query_refuses_non_finite_values(study, bad):
     with open_cube("results/clitiny/cube.nc") as ds:
-        with pytest.raises(QueryError, match="not a finite number"):
+        with pytest.raises(QueryError, match="must be a finite number"):
             query(ds, {"omega": bad})
-        with pytest.raises(QueryError, match="not a finite number"):
+        with pytest.raises(QueryError, match="must be a finite number"):
             query(ds, {"gamma": bad}, nearest=True)
 
 

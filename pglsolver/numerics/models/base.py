@@ -8,9 +8,11 @@ distinct values of k²; the nonlinear part N(X) is evaluated in real space; a co
 A model class is also the one home of what differs between models for the rest of the package
 (the initial states, the run file, the study's config and grid, the theory that applies): its
 state's file form (:attr:`Model.file_fields`, :meth:`Model.file_form`, :meth:`Model.from_file`),
-its flat state (:meth:`Model.flat_frame`), its config keys and grid axes, whether eq1's theory
-applies (:attr:`Model.eq1`) and its onset (:meth:`Model.onset_gamma`). These are class-level
-facts (classmethods): callers hold a spec, not a built model. Nothing outside
+its flat state (:meth:`Model.flat_frame`), its parameters (:attr:`Model.parameters`, each declared
+once: the config schema, the ``pgl run`` flags and the cube's axis attributes are built from
+them; its config keys and grid axes are views of them), whether eq1's theory applies
+(:attr:`Model.eq1`) and its onset (:meth:`Model.onset_gamma`). These are class-level facts
+(classmethods): callers hold a spec, not a built model. Nothing outside
 :mod:`pglsolver.numerics.models` switches on a model's name.
 
 A model works in one precision (``precision``: the dtype of the fields its steppers hold,
@@ -23,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -31,6 +33,7 @@ from pglsolver.errors import InapplicableStart
 from pglsolver.numerics._fft import RealFFT2
 from pglsolver.numerics.grid import Grid
 from pglsolver.numerics.kernels import load as load_kernels
+from pglsolver.numerics.models.parameters import AXIS, KEY, Param
 
 Block = tuple[tuple[int, ...], np.ndarray]
 
@@ -66,15 +69,12 @@ class Model:
     #: the fields of its run file, in order (:meth:`file_form`): ψ as ``psi_re``, ``psi_im``
     #: always (a real ψ has ``psi_im`` = 0), then the model's other components
     file_fields: tuple[str, ...] = ("psi_re", "psi_im")
-    #: the keys of a study config's ``model:`` section (beside ``name``) -> their JSON Schema
-    #: (type, bounds, default, description); None: not a model a study runs (``pgl run`` only)
-    config_schema: ClassVar[Mapping[str, Mapping[str, Any]] | None] = None
-    #: the model parameters a study may vary as grid axes: keys of ``model:`` and derived axes
-    grid_axes: tuple[str, ...] = ()
-    #: derived grid axes -> the parameter each one sets (:meth:`derived_value`)
-    derived_axes: ClassVar[Mapping[str, str]] = {}
-    #: a derived axis -> its description in the config schema
-    axis_descriptions: ClassVar[Mapping[str, str]] = {}
+    #: its parameters, each declared once (:class:`~.parameters.Param`): the fields of
+    #: ``params_class``, and the axes of its studies in their path order (derived axes, and
+    #: axes its equation does not take, among them)
+    parameters: ClassVar[tuple[Param, ...]] = ()
+    #: whether a study may run it (False: ``pgl run`` only)
+    studied: ClassVar[bool] = True
     #: whether the theory of eq1 applies to its runs: the phase-diagram lines 1–7, the flat
     #: states' features and growth rates, the interface drift, the steppers' stability rule
     eq1: bool = False
@@ -97,6 +97,36 @@ class Model:
         #: the compiled kernels, or None: the numpy reference (:func:`kernels.load`)
         self.kern = load_kernels(setup.kernels, int(np.prod(grid.shape)))
         self._ffts: dict[int, RealFFT2] = {}
+
+    @classmethod
+    def param(cls, name: str) -> Param:
+        """The declaration of its parameter ``name`` (KeyError: none)."""
+        for p in cls.parameters:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    @classmethod
+    def config_keys(cls) -> tuple[str, ...]:
+        """The keys of a study config's ``model:`` section (beside ``name``)."""
+        return tuple(p.name for p in cls.parameters if p.role != AXIS and p.sets is None)
+
+    @classmethod
+    def grid_axes(cls) -> tuple[str, ...]:
+        """Every grid axis a study of it may have, in path order (the ``epsilon`` axis of
+        :attr:`has_onset` aside): its :data:`~.parameters.AXIS` parameters always, its
+        :data:`~.parameters.KEY` ones and derived ones where the grid names them."""
+        return tuple(p.name for p in cls.parameters if p.is_axis)
+
+    @classmethod
+    def optional_axes(cls) -> tuple[str, ...]:
+        """The grid axes a study of it has only where its grid names them."""
+        return tuple(p.name for p in cls.parameters if p.role == KEY)
+
+    @classmethod
+    def derived_axes(cls) -> dict[str, str]:
+        """Derived grid axes -> the parameter each one sets (:meth:`derived_value`)."""
+        return {p.name: p.sets for p in cls.parameters if p.sets is not None}
 
     @classmethod
     def psi_components(cls) -> int:
@@ -158,7 +188,7 @@ class Model:
     @classmethod
     def derived_value(cls, axis: str, value: float, params: Mapping[str, float]) -> float:
         """The parameter value derived axis ``axis`` = ``value`` sets, with the model's other
-        parameters ``params`` (:attr:`derived_axes`); TheoryError where none exists."""
+        parameters ``params`` (:meth:`derived_axes`); TheoryError where none exists."""
         raise KeyError(axis)
 
     @classmethod

@@ -2,32 +2,62 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
 
 import numpy as np
 
 from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
-from pglsolver.numerics.models.pgle import Eq1States, _fview, pgle_symbol
-from pglsolver.numerics.validate import finite, positive, set_field
+from pglsolver.numerics.models.parameters import KEY, Param, check_fields
+from pglsolver.numerics.models.pgle import (
+    EQ1_PARAMS,
+    FORCING_PARAMS,
+    Eq1States,
+    _fview,
+    pgle_symbol,
+)
+
+#: The coupling to the layer thickness ρ (eq0b) and its derived axis K.
+DENSITY_PARAMS: tuple[Param, ...] = (
+    Param("zeta", "coupling zeta of psi and rho (eq0b)",
+          "transport coefficient zeta of the layer thickness, d_t rho = zeta div(rho grad "
+          "|psi|^2) + beta lap rho", label="eq0b", default=1.0, required=True, role=KEY),
+    Param("beta", "diffusion beta of rho (eq0b)",
+          "diffusion beta > 0 of the layer thickness rho", label="eq0b", default=1.0,
+          required=True, exclusive_minimum=0.0, role=KEY),
+    Param("rho0", "mean rho0 of the layer thickness rho (eq0b)",
+          "mean thickness rho0 of the layer (the mean of rho)", label="eq0b", default=0.0,
+          role=KEY),
+    Param("K", "coupling K = zeta rho0/beta of the density model (eq0b)",
+          "coupling K = zeta rho0/beta of the density model: sets zeta = K beta/rho0 per point "
+          "(rolls for K < 1, squares for K > 1: pglsolver.theory.density)", label="eq0b",
+          role=KEY, sets="zeta"),
+)  # fmt: skip
+#: Its parameters: eq1's, the thickness coupling; q and Phi are axes of its studies (on their
+#: point paths, at 0) that its equation does not take.
+DENSITY_MODEL_PARAMS: tuple[Param, ...] = (
+    *EQ1_PARAMS,
+    *(dataclasses.replace(p, runs=False) for p in FORCING_PARAMS),
+    *DENSITY_PARAMS,
+)
+_P = {p.name: p for p in DENSITY_PARAMS}
 
 
 @dataclass(frozen=True)
 class DensityParams:
-    """Coefficients of the coupled density model (eq0a, eq0b); ``rho0`` is the mean of ρ."""
+    """Coefficients of the coupled density model (eq0a, eq0b); ``rho0`` is the mean of ρ.
+    Declared in :data:`DENSITY_MODEL_PARAMS`."""
 
     omega: float
     gamma: float
     b: float
     zeta: float
     beta: float
-    rho0: float = 0.0
+    rho0: float = _P["rho0"].default  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        for name in ("omega", "gamma", "b", "zeta", "rho0"):
-            set_field(self, name, finite(name, getattr(self, name)))
-        set_field(self, "beta", positive("beta", self.beta))
+        check_fields(self, DENSITY_MODEL_PARAMS)
 
 
 class DensityModel(Eq1States, Model):
@@ -46,19 +76,7 @@ class DensityModel(Eq1States, Model):
     params_class = DensityParams
     components = ("psi_re", "psi_im", "rho")
     file_fields = components
-    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
-        "zeta": {"type": "number", "default": 1.0,
-                 "description": "coupling zeta of psi and rho (density)"},
-        "beta": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
-                 "description": "diffusion beta of rho (density)"},
-        "rho0": {"type": "number", "default": 0.0, "description": "mean rho0 of rho (density)"},
-    }  # fmt: skip
-    grid_axes = ("zeta", "beta", "rho0", "K")
-    derived_axes: ClassVar[Mapping[str, str]] = {"K": "zeta"}
-    axis_descriptions: ClassVar[Mapping[str, str]] = {
-        "K": "coupling K = zeta rho0/beta of the density model (eq0b): sets zeta = K beta/rho0 "
-        "per point (rolls for K < 1, squares for K > 1: pglsolver.theory.density)",
-    }
+    parameters = DENSITY_MODEL_PARAMS
     has_onset = True
     own_theory = "density"
 

@@ -2,16 +2,14 @@
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
 
 import numpy as np
 
 from pglsolver.errors import InapplicableStart
 from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
-from pglsolver.numerics.validate import choice, finite, positive, set_field
+from pglsolver.numerics.models.parameters import FIXED_KEY, KEY, Param, check_fields
+from pglsolver.theory._common import has_flat_states, s_of
 
 
 def _fview(a: np.ndarray) -> np.ndarray:
@@ -23,6 +21,45 @@ def _fview(a: np.ndarray) -> np.ndarray:
 W_NORMS = ("area", "none")
 
 
+#: The parameters of eq1 itself (the density model's ψ obeys it too).
+EQ1_PARAMS: tuple[Param, ...] = (
+    Param("omega", "detuning omega of eq1",
+          "frequency detuning omega, the term i omega psi of the parametric Ginzburg-Landau "
+          "equation d_t psi = gamma psi* - (1 - i omega) psi + (1 + i b) lap psi - |psi|^2 psi",
+          label="eq1", required=True),
+    Param("gamma", "forcing amplitude gamma of eq1",
+          "forcing amplitude gamma >= 0, the term gamma psi* (gamma0 with the non-local term)",
+          label="eq1", required=True, minimum=0.0),
+    Param("b", "dispersion coefficient b of eq1",
+          "dispersion/diffusion ratio b, the term (1 + i b) lap psi", label="eq1",
+          default=4.0, required=True),
+)  # fmt: skip
+#: The subharmonic forcing q e^{iΦ} (eq_11).
+FORCING_PARAMS: tuple[Param, ...] = (
+    Param("q", "subharmonic forcing amplitude q (eq_11)",
+          "amplitude q >= 0 of the added subharmonic forcing q exp(i Phi)", label="eq_11",
+          default=0.0, minimum=0.0),
+    Param("Phi", "subharmonic forcing phase Phi",
+          "phase Phi of the subharmonic forcing q exp(i Phi), in radians, in the frame of psi",
+          label="eq_11", units="radian", default=0.0),
+)  # fmt: skip
+#: The non-local coupling w (eq. w).
+NONLOCAL_PARAMS: tuple[Param, ...] = (
+    Param("eps", "non-local coupling amplitude eps (eq. w)",
+          "amplitude epsilon of the non-local coupling w = (epsilon/S) int exp(-|r-r'|^2/r0^2) "
+          "|grad psi|^2 dr' (0: off)", label="w", default=0.0, role=KEY),
+    Param("r0", "range r0 of the non-local coupling (eq. w)",
+          "range r0 > 0 of the non-local coupling w", label="w", default=40.0,
+          exclusive_minimum=0.0, role=KEY),
+    Param("w_norm", "normalisation of the non-local kernel (eq. w)",
+          "normalisation of the non-local coupling w: area divides by the box area S as eq. w "
+          "prints, none omits 1/S", label="w", units=None, default="area", choices=W_NORMS,
+          role=FIXED_KEY),
+)  # fmt: skip
+PGLE_PARAMS = (*EQ1_PARAMS, *FORCING_PARAMS, *NONLOCAL_PARAMS)
+_P = {p.name: p for p in PGLE_PARAMS}
+
+
 @dataclass(frozen=True)
 class PGLEParams:
     """Coefficients of the PGLE (eq1) with subharmonic forcing (eq_11) and non-local w (eq. w).
@@ -30,29 +67,25 @@ class PGLEParams:
     ``gamma`` is γ (γ0 when ``eps`` > 0), ``q``/``Phi`` the subharmonic amplitude and phase
     (Φ in the frame of eq1, radians), ``eps``/``r0`` the non-local coupling's amplitude and range,
     ``w_norm`` its normalisation: ``"area"`` divides by the box area S as eq. w prints, ``"none"``
-    omits 1/S (see :class:`PGLE`). All dimensionless.
+    omits 1/S (see :class:`PGLE`). All dimensionless; declared in :data:`PGLE_PARAMS`.
     """
 
     omega: float
     gamma: float
     b: float
-    q: float = 0.0
-    Phi: float = 0.0
-    eps: float = 0.0
-    r0: float = 40.0
-    w_norm: str = "area"
+    q: float = _P["q"].default  # type: ignore[assignment]
+    Phi: float = _P["Phi"].default  # type: ignore[assignment]
+    eps: float = _P["eps"].default  # type: ignore[assignment]
+    r0: float = _P["r0"].default  # type: ignore[assignment]
+    w_norm: str = _P["w_norm"].default  # type: ignore[assignment]
 
     def __post_init__(self) -> None:
-        for name in ("omega", "gamma", "b", "q", "Phi", "eps"):
-            set_field(self, name, finite(name, getattr(self, name)))
-        set_field(self, "r0", positive("r0", self.r0))
-        choice("w_norm", self.w_norm, W_NORMS)
+        check_fields(self, PGLE_PARAMS)
 
     @property
     def s(self) -> float:
         """s with s² = γ² − ω² (eq2a); NaN where γ² < ω²."""
-        d = self.gamma**2 - self.omega**2
-        return math.sqrt(d) if d >= 0 else math.nan
+        return s_of(self.omega, self.gamma)
 
 
 def pgle_symbol(p, k2: np.ndarray) -> np.ndarray:
@@ -95,7 +128,7 @@ def eq1_most_unstable_k(p, kmax: float = 4.0) -> float:
     from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
 
     k = np.linspace(1e-3, kmax, 4000)
-    flat = p.gamma**2 - p.omega**2 > 1
+    flat = has_flat_states(p.omega, p.gamma)
     rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
     return float(k[np.argmax(rate)])
 
@@ -142,15 +175,7 @@ class PGLE(Eq1States, Model):
     params_class = PGLEParams
     components = ("psi_re", "psi_im")
     exact_flow = True
-    config_schema: ClassVar[Mapping[str, Mapping[str, Any]]] = {
-        "eps": {"type": "number", "default": 0.0,
-                "description": "non-local coupling amplitude eps (pgle)"},
-        "r0": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
-               "description": "range r0 of the non-local coupling (pgle)"},
-        "w_norm": {"enum": list(W_NORMS), "default": "area",
-                   "description": "normalisation of the non-local kernel (pgle)"},
-    }  # fmt: skip
-    grid_axes = ("eps", "r0")
+    parameters = PGLE_PARAMS
     eq1 = True
 
     def __init__(self, params: PGLEParams, grid, setup: FieldSetup = DEFAULT_SETUP):

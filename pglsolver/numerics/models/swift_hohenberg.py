@@ -8,17 +8,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from pglsolver.numerics.models.base import Block, Model
-from pglsolver.numerics.validate import finite, set_field
+from pglsolver.numerics.models.parameters import Param, check_fields
+
+SH_PARAMS: tuple[Param, ...] = (
+    Param("delta", "coefficient delta of the Swift-Hohenberg equation (sh1)",
+          "coefficient delta of the Swift-Hohenberg equation d_t A = A - A^3 - delta lap A - "
+          "lap^2 A", label="sh1", required=True),
+)  # fmt: skip
 
 
 @dataclass(frozen=True)
 class SHParams:
-    """Coefficient δ of the Swift–Hohenberg equation (sh1)."""
+    """Coefficient δ of the Swift–Hohenberg equation (sh1), declared in :data:`SH_PARAMS`."""
 
     delta: float
 
     def __post_init__(self) -> None:
-        set_field(self, "delta", finite("delta", self.delta))
+        check_fields(self, SH_PARAMS)
 
 
 class SwiftHohenberg(Model):
@@ -33,6 +39,8 @@ class SwiftHohenberg(Model):
     params_class = SHParams
     components = ("psi_re",)
     exact_flow = True
+    parameters = SH_PARAMS
+    studied = False
 
     @classmethod
     def flat_frame(cls, params: SHParams) -> tuple[float, float]:
