@@ -14,6 +14,7 @@ import numpy as np
 
 from pglsolver.analysis.settings import ClassifierSettings
 from pglsolver.analysis.spectrum import gradient_periodic, smooth_periodic
+from pglsolver.theory._common import has_flat_states
 from pglsolver.theory.linear import flat_state, trivial_growth_rate
 
 #: long_name and units of the features of :func:`amplitude_features`.
@@ -34,7 +35,7 @@ K_SEARCH_MAX, K_SEARCH_POINTS = 3.0, 3001
 
 def flat_amplitude(omega: float, gamma: float) -> tuple[float, float]:
     """(a, θ) of the flat states of eq1 (eq2a); (0, nan) where s ≤ 1 (no flat states)."""
-    if gamma * gamma - omega * omega <= 1.0:
+    if not has_flat_states(omega, gamma):
         return 0.0, float("nan")
     return flat_state(omega, gamma)
 

@@ -79,6 +79,7 @@ from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
 from pglsolver.numerics.trackers import OnDiagnostics, RunState, Tracker
 from pglsolver.status import Status
+from pglsolver.theory._common import has_flat_states
 from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
 
 log = logging.getLogger(__name__)
@@ -105,11 +106,6 @@ NOISE_CLASSES: dict[str, tuple[str, ...]] = {
 }
 
 
-def _has_flat_states(p: Any) -> bool:
-    """Whether eq1 has flat states at the point: s² = γ² − ω² > 1."""
-    return p.gamma**2 - p.omega**2 > 1
-
-
 def linear_rate(spec: RunSpec) -> float | None:
     """σ: the largest linear growth rate of the base state over the box's lattice modes.
 
@@ -123,7 +119,7 @@ def linear_rate(spec: RunSpec) -> float | None:
     mx = 2 * math.pi * np.arange(d.Nx // 2 + 1) / d.Lx
     my = 2 * math.pi * np.arange(d.Ny // 2 + 1) / d.Ly
     k = np.unique(np.hypot(*np.meshgrid(mx, my)))
-    flat = _has_flat_states(p)
+    flat = has_flat_states(p.omega, p.gamma)
     rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
     return float(np.max(rate))
 
@@ -164,7 +160,7 @@ def interface_rate(spec: RunSpec) -> InterfaceRate | None:
     """
     if not is_eq1(spec.model) or spec.init.kind != "interface":
         return None
-    if not _has_flat_states(spec.params):
+    if not has_flat_states(spec.params.omega, spec.params.gamma):
         return None
     from pglsolver.theory import TheoryError
     from pglsolver.theory.interface_profile import interface_fd

@@ -12,11 +12,10 @@ turns it into one line on stderr and exit code 2.
 from __future__ import annotations
 
 import argparse
-import math
 import os
 from pathlib import Path
 
-from pglsolver.errors import OutputPathError, ParameterError
+from pglsolver.errors import OutputPathError, ParameterError, finite_number
 from pglsolver.io import expect_kind
 from pglsolver.study.limits import check_size
 
@@ -75,7 +74,8 @@ def size(field: str, value: object, n: float, limit: float, args: argparse.Names
 
 
 def finite(field: str, value: float | None) -> float | None:
-    """``value`` unless it is NaN or infinite (None passes)."""
-    if value is not None and not math.isfinite(value):
-        raise ParameterError(field, value, "must be a finite number")
+    """``value`` unless it is NaN or infinite (None passes):
+    :func:`pglsolver.errors.finite_number`."""
+    if value is not None:
+        finite_number(field, value)
     return value

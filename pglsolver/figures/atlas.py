@@ -36,6 +36,7 @@ from pglsolver.figures.style import (
     study_suffix,
 )
 from pglsolver.status import SOLVED_STATUSES, Status
+from pglsolver.theory._common import s_of
 from pglsolver.theory.linear import s_c
 
 __all__ = [
@@ -182,8 +183,8 @@ def theory_coordinates(omega, gamma, b) -> tuple[np.ndarray, np.ndarray]:
     ω b > 1) and s_c (sc) depend on besides b.
     """
     omega, gamma, b = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (omega, gamma, b)))
-    d = gamma**2 - omega**2
-    return omega * b, np.sign(d) * np.sqrt(np.abs(d))
+    s = s_of(omega, gamma)  # NaN below γ = |ω|: there −√(ω² − γ²)
+    return omega * b, np.where(np.isnan(s), -s_of(gamma, omega), s)
 
 
 def _solved_points(cube: xr.Dataset, init: str) -> pd.DataFrame:

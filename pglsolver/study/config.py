@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import copy
 import itertools
-import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -21,7 +20,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from pglsolver.errors import ParameterError
+from pglsolver.errors import ParameterError, finite_number
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.models import MODELS, is_eq1
 from pglsolver.numerics.params import RunSpec
@@ -73,8 +72,7 @@ def axis_values(config: Mapping[str, Any], name: str) -> list[Any]:
     spec = config["grid"][name]
     if isinstance(spec, Mapping):
         for key in ("start", "stop"):
-            if not math.isfinite(spec[key]):
-                raise ParameterError(f"grid.{name}.{key}", spec[key], "must be a finite number")
+            finite_number(f"grid.{name}.{key}", spec[key])
         check_size(
             f"grid.{name}.num",
             spec["num"],
@@ -87,8 +85,8 @@ def axis_values(config: Mapping[str, Any], name: str) -> list[Any]:
     else:
         vals = list(spec)
         for i, v in enumerate(vals):
-            if isinstance(v, float) and not math.isfinite(v):
-                raise ParameterError(f"grid.{name}[{i}]", v, "must be a finite number")
+            if isinstance(v, float):
+                finite_number(f"grid.{name}[{i}]", v)
     if name == "init":
         return [str(v) for v in vals]
     if name == "seed":

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from pglsolver.errors import ParameterError
+from pglsolver.theory._common import s_of
 
 __all__ = ["box_scale", "fastest_growth", "onset_k2", "point_numerics", "rule_enabled"]
 
@@ -47,8 +48,8 @@ def fastest_growth(omega: float, gamma: float, b: float) -> tuple[float, float]:
     """
     if b <= 0:
         raise ParameterError("b", b, "the numerics rule needs b > 0")
-    disc = gamma * gamma - omega * omega
-    best = (0.0, -1.0 + (math.sqrt(disc) if disc > 0 else 0.0))
+    s = s_of(omega, gamma)  # σ(0) = −1 + Re √(γ² − ω²): NaN (no real root) counts 0
+    best = (0.0, -1.0 + (s if s > 0 else 0.0))
     root = math.sqrt(1.0 + b * b)
     k2 = (omega - gamma / root) / b
     if k2 > 0 and gamma > 0:

@@ -23,7 +23,7 @@ from typing import Any
 
 import yaml
 
-from pglsolver.errors import ParameterError
+from pglsolver.errors import ParameterError, finite_number
 from pglsolver.io import write_text_atomic
 from pglsolver.numerics._fft import PRECISIONS
 from pglsolver.numerics.kernels import KERNELS
@@ -238,8 +238,6 @@ def validate_points(points: Any, where: str) -> None:
     ``point``, as a config is checked: every axis present, the right types and ranges (γ ≥ 0,
     seed a non-negative integer, init a known kind) and finite numbers. Raises
     :class:`ParameterError` naming ``where``, the point and the key (``points[3].gamma``)."""
-    import math
-
     import jsonschema
 
     sch = schema()
@@ -251,8 +249,8 @@ def validate_points(points: Any, where: str) -> None:
             raise ParameterError(f"{where}points[{i}].{err.field}".replace(".<top level>", ""),
                                  err.value, err.reason)  # fmt: skip
         for key, v in p.items():
-            if isinstance(v, float) and not math.isfinite(v):
-                raise ParameterError(f"{where}points[{i}].{key}", v, "must be a finite number")
+            if isinstance(v, float):
+                finite_number(f"{where}points[{i}].{key}", v)
 
 
 def validate_schema(cfg: dict[str, Any]) -> dict[str, Any]:

@@ -21,7 +21,13 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.integrate import solve_bvp
 
-from pglsolver.theory._common import TheoryError, damped_newton, finite_scalar, require_s_above_one
+from pglsolver.theory._common import (
+    TheoryError,
+    damped_newton,
+    finite_scalar,
+    require_s_above_one,
+    s_of,
+)
 
 __all__ = [
     "FiniteDifferences",
@@ -86,7 +92,7 @@ def _default_grid(omega, gamma, b, half_width, h):
         half_width = max(10.0, 25.0 / kappa)
     if h is None:
         # resolve the fastest spatial mode and the tail oscillation
-        s = np.sqrt(gamma * gamma - omega * omega)
+        s = s_of(omega, gamma)
         roots = np.roots([1.0 + b * b, 4.0 * s - 2.0 - 2.0 * omega * b, 4.0 * s * (s - 1.0)])
         mu_max = float(np.max(abs(np.sqrt(-roots.astype(complex)))))
         h = min(0.2, 0.5 / max(mu_max, kim, 1e-12))

@@ -34,9 +34,7 @@ def transverse_spectrum(k, iface: Interface, n_eig: int = 6) -> np.ndarray:
     Eigenvalues of ``L - k^2 [[1, -b], [b, 1]]`` (eq L) nearest to 0 by shift-invert; returns the
     one with the largest real part for each k (real part), vectorised over k.
     """
-    ks = np.atleast_1d(np.asarray(k, dtype=float))
-    if not np.all(np.isfinite(ks)):
-        raise TheoryError(f"k={k!r}: must be finite")
+    ks = np.atleast_1d(finite_array("k", k))
     fd = finite_differences(iface)
     op = fd.operator(iface.A[1:-1], iface.B[1:-1])
     km = fd.k_matrix()

@@ -14,7 +14,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from pglsolver.theory._common import TheoryError, finite_array, finite_scalar
+from pglsolver.theory._common import (
+    TheoryError,
+    finite_array,
+    finite_scalar,
+    has_flat_states,
+    s_of,
+)
 
 __all__ = [
     "flat_growth_rate",
@@ -40,10 +46,10 @@ def rotation_angle(omega: float, gamma: float) -> float:
     """
     omega = finite_scalar("omega", omega)
     gamma = finite_scalar("gamma", gamma)
-    s2 = gamma * gamma - omega * omega
-    if s2 < 0:
+    s = s_of(omega, gamma)
+    if np.isnan(s):
         raise TheoryError(f"gamma={gamma!r}: needs gamma^2 >= omega^2 (omega={omega!r})")
-    return -0.5 * float(np.arctan2(omega, np.sqrt(s2)))
+    return -0.5 * float(np.arctan2(omega, s))
 
 
 def flat_state(omega: float, gamma: float) -> tuple[float, float]:
@@ -57,9 +63,8 @@ def flat_state(omega: float, gamma: float) -> tuple[float, float]:
     """
     omega = finite_scalar("omega", omega)
     gamma = finite_scalar("gamma", gamma)
-    d = gamma * gamma - omega * omega
-    s = float(np.sqrt(d)) if d > 0 else 0.0
-    if s <= 1:
+    s = float(np.nan_to_num(s_of(omega, gamma)))  # 0 where γ < |ω|
+    if not has_flat_states(omega, gamma):
         raise TheoryError(
             f"gamma={gamma!r}: no flat states: s = sqrt(gamma^2 - omega^2) = {s:.4g} <= 1 "
             f"at omega={omega}"
@@ -93,7 +98,7 @@ def flat_jacobian(k: float, omega: float, gamma: float, b: float) -> np.ndarray:
 
     ``J(k) = [[-2(s-1)-k^2, -2 omega + b k^2], [-b k^2, -2s-k^2]]`` (the same for both signs).
     """
-    s = np.sqrt(gamma * gamma - omega * omega)
+    s = s_of(omega, gamma)
     k2 = k * k
     return np.array(
         [[-2.0 * (s - 1.0) - k2, -2.0 * omega + b * k2], [-b * k2, -2.0 * s - k2]], dtype=float
@@ -102,7 +107,7 @@ def flat_jacobian(k: float, omega: float, gamma: float, b: float) -> np.ndarray:
 
 def flat_growth_rate(k, omega: float, gamma: float, b: float) -> np.ndarray:
     """Largest real part of the eigenvalues of :func:`flat_jacobian` (eq4), vectorised over k."""
-    s = np.sqrt(gamma * gamma - omega * omega)
+    s = s_of(omega, gamma)
     k2 = np.asarray(k, dtype=float) ** 2
     tr = -2.0 * (2.0 * s - 1.0) - 2.0 * k2
     det = 4.0 * s * (s - 1.0) + k2 * (4.0 * s - 2.0 - 2.0 * omega * b) + (1.0 + b * b) * k2 * k2

@@ -81,7 +81,7 @@ class SuperoscillonBranch:
 
     @property
     def s(self) -> np.ndarray:
-        return np.sqrt(self.gamma**2 - self.omega**2)
+        return s_of(self.omega, self.gamma)
 
     @property
     def A0(self) -> np.ndarray:

@@ -28,7 +28,7 @@ import numpy as np
 from scipy.integrate import solve_bvp, trapezoid
 from scipy.optimize import brentq
 
-from pglsolver.theory._common import TheoryError, finite_array, finite_scalar
+from pglsolver.theory._common import TheoryError, finite_array, finite_scalar, s_of
 
 __all__ = [
     "DELTA_C",
@@ -63,9 +63,8 @@ def delta_of(omega, gamma, b: float, paper: bool = False) -> np.ndarray:
     b = finite_scalar("b", b)
     if b == 0.0:
         raise TheoryError("b=0.0: the SHE limit (delta) needs b != 0")
-    s2 = gamma**2 - omega**2
+    s = s_of(omega, gamma)
     with np.errstate(invalid="ignore", divide="ignore"):
-        s = np.sqrt(np.where(s2 > 0, s2, np.nan))
         c4 = b * b if paper else b * (b + omega)
         return np.where(s > 1, (omega * b - 1.0) * np.sqrt(2.0 / ((s - 1.0) * c4)), np.nan)
 
