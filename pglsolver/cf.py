@@ -16,8 +16,11 @@ from pglsolver._lazy import lazy_import
 
 xr = lazy_import("xarray")  # imported on first use: runs step before it loads
 
-#: The CF version of every file.
-CONVENTIONS = "CF-1.10"
+#: The CF version of every file pglsolver writes, spelt here only: the version the cube and
+#: points files are checked against and pass (``compliance-checker --test=cf:1.8``,
+#: tests/workflow). Run, label and theory files do not pass any version's checker yet: a
+#: ``_FillValue`` on coordinates, a dimensionless ``time`` axis, units ``length``.
+CONVENTIONS = "CF-1.8"
 
 
 def _attr_value(v: Any) -> Any:

@@ -119,3 +119,40 @@ def test_the_finite_check_has_one_home():
              for node in ast.walk(ast.parse(text))
              if isinstance(node, ast.Raise) and words.search(ast.unparse(node))]  # fmt: skip
     assert found == []
+
+
+# --- the CF version
+
+
+def test_the_cf_version_is_spelt_once():
+    """No string of the package but pglsolver/cf.py names a CF version: every writer takes
+    :data:`pglsolver.cf.CONVENTIONS`."""
+    found = [f"{rel}:{node.lineno}" for rel, text in sources("cf.py")
+             for node in ast.walk(ast.parse(text))
+             if isinstance(node, ast.Constant) and isinstance(node.value, str)
+             and re.search(r"CF-\d", node.value)]  # fmt: skip
+    assert found == []
+
+
+def test_run_label_and_theory_files_declare_the_one_version(tmp_path):
+    """A run file, its label file and a theory-lines file all say CONVENTIONS (the cube's is
+    checked with compliance-checker in tests/workflow)."""
+    import xarray as xr
+
+    from pglsolver.analysis.classify import classify_file
+    from pglsolver.cf import CONVENTIONS
+    from pglsolver.numerics.params import RunSpec
+    from pglsolver.numerics.solver import run
+    from pglsolver.theory.lines import phase_lines
+
+    spec = RunSpec.from_dict({"omega": 1.0, "gamma": 2.5, "b": 4.0, "L": 20.0, "N": 16,
+                              "dt": 0.1, "t_end": 0.5})  # fmt: skip
+    run(spec, out=tmp_path / "run.nc", progress=False)
+    classify_file(tmp_path / "run.nc", out=tmp_path / "run.label.nc")
+    lines = phase_lines(np.linspace(0.5, 1.5, 3), 4.0, lines=(1, 2, 3))
+    declared = [lines.attrs["Conventions"]]
+    for name in ("run.nc", "run.label.nc"):
+        with xr.open_dataset(tmp_path / name) as ds:
+            declared.append(ds.attrs["Conventions"])
+    assert declared == [CONVENTIONS] * 3
+    assert CONVENTIONS == "CF-1.8"

@@ -9,6 +9,7 @@ import logging
 import numpy as np
 import xarray as xr
 
+from pglsolver.cf import CONVENTIONS
 from pglsolver.cli.checks import finite, output_file
 
 log = logging.getLogger("pglsolver.cli")
@@ -57,7 +58,7 @@ def states_dataset(states: list[dict]) -> xr.Dataset:
                    {"long_name": "leading eigenvalue of azimuthal number m (m = 1: next to the "
                     "translation mode)", "units": "1"})  # fmt: skip
     s0 = states[0]
-    ds.attrs = {"Conventions": "CF-1.10", "omega": s0["omega"], "gamma": s0["gamma"],
+    ds.attrs = {"Conventions": CONVENTIONS, "omega": s0["omega"], "gamma": s0["gamma"],
                 "b": s0["b"], "source": f"pglsolver {__version__} theory superoscillon",
                 "title": "Stable super-oscillons of eq1 (Fig. sup_osc)"}  # fmt: skip
     return ds

@@ -43,6 +43,7 @@ from pglsolver.cube.point_reader import FIELDS, RUN_NUMERICS, read_points
 from pglsolver.cube.point_reader import start_of as start_of
 from pglsolver.cube.shape import cube_axes
 from pglsolver.io import (
+    CONVENTIONS,
     DRIFT_ATTRS,
     STATUS_FLAGS,
     Status,
@@ -57,9 +58,6 @@ from pglsolver.study.points import (
     SWEEPS,
     axis_param,
 )
-
-#: Conventions of the cube (compliance-checked against CF-1.8 in the tests).
-CUBE_CONVENTIONS = "CF-1.8"
 
 
 def axis_attrs(axis: str, model: str | None) -> dict[str, str]:
@@ -241,7 +239,7 @@ def _cube_attrs(flat: xr.Dataset, attrs: Mapping[str, Any] | None) -> dict[str, 
     version = (attrs or {}).get("numerics_version", NUMERICS_VERSION)
     return clean_attrs(
         {
-            "Conventions": CUBE_CONVENTIONS,
+            "Conventions": CONVENTIONS,
             "title": "pglsolver result cube: pattern classes over a parameter grid of the PGLE",
             "institution": "pglsolver",
             "source": f"pglsolver {__version__} (numerics_version {version})",

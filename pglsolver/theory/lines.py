@@ -9,6 +9,7 @@ import numpy as np
 import xarray as xr
 
 from pglsolver import __version__
+from pglsolver.cf import CONVENTIONS
 from pglsolver.theory._common import TheoryError, finite_array, finite_scalar
 from pglsolver.theory.amplitude import line4, line5, line6
 from pglsolver.theory.interface import line7
@@ -33,7 +34,8 @@ def phase_lines(omega, b: float, lines: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7))
 
     ``gamma`` is NaN where a line does not exist. Lines 4-6 use the improved estimate of
     :func:`pglsolver.theory.amplitude.hexagon_line`; line 7 is the zero of coef3's sigma.
-    CF-1.10 attributes; a string coordinate ``line_description`` names each line.
+    CF attributes (:data:`pglsolver.cf.CONVENTIONS`); a string coordinate ``line_description``
+    names each line.
     """
     om = finite_array("omega", omega)
     if om.ndim != 1 or om.size == 0:
@@ -66,7 +68,7 @@ def phase_lines(omega, b: float, lines: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7))
             ),
         },
         attrs={
-            "Conventions": "CF-1.10",
+            "Conventions": CONVENTIONS,
             "title": "Phase-diagram lines of the parametric Ginzburg-Landau equation (Fig. phase)",
             "source": f"pglsolver.theory.phase_lines, pglsolver {__version__}",
             "b": b,

@@ -24,6 +24,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import eigs
 
+from pglsolver.cf import CONVENTIONS
 from pglsolver.theory._common import TheoryError, finite_scalar, s_of
 from pglsolver.theory.continuation import continue_branch, point_at
 from pglsolver.theory.superoscillon import RadialGrid, RadialSolution, superoscillon
@@ -363,7 +364,7 @@ def branch_dataset(branch: SuperoscillonBranch, line7_gamma: float | None = None
             "m": ("m", np.array(MODES, dtype=np.int32), {"long_name": "azimuthal number"}),
         },
         attrs={
-            "Conventions": "CF-1.10",
+            "Conventions": CONVENTIONS,
             "title": "Branch of axisymmetric super-oscillons of eq1 (Fig. sup_osc) in gamma",
             "source": f"pglsolver.theory.superoscillon_branch, pglsolver {__version__}",
             "omega": branch.omega,

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from pglsolver.cf import CONVENTIONS
 from pglsolver.cli import theory as cli_theory
 from pglsolver.theory import TheoryError
 from pglsolver.theory.linear import line1, line3
@@ -24,7 +25,7 @@ def test_phase_lines_dataset_and_roundtrip(tmp_path):
     ds = phase_lines(om, 4.0)
     assert ds.gamma.dims == ("line", "omega")
     assert list(ds.line.values) == [1, 2, 3, 4, 5, 6, 7]
-    assert ds.attrs["Conventions"] == "CF-1.10"
+    assert ds.attrs["Conventions"] == CONVENTIONS
     assert ds.gamma.attrs["units"] == "1"
     assert "sigma=0" in str(ds.line_description.sel(line=7).values)
     np.testing.assert_allclose(ds.gamma.sel(line=1).values, line1(om, 4.0))

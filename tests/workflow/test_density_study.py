@@ -102,11 +102,15 @@ def test_as_command_reproduces_zeta_and_gamma_of_a_point(density_study, capsys):
 def test_density_cube_passes_cf_checker(density_study, tmp_path):
     from compliance_checker.runner import CheckSuite, ComplianceChecker
 
+    from pglsolver.cf import CONVENTIONS
+
+    version = "cf:" + CONVENTIONS.removeprefix("CF-")  # the one the cube declares
+
     study, _ = density_study
     CheckSuite.load_all_available_checkers()
     report = tmp_path / "cf.txt"
     ok, errors = ComplianceChecker.run_checker(
-        str(study / "cube.nc"), ["cf:1.8"], 0, "normal", output_filename=str(report),
+        str(study / "cube.nc"), [version], 0, "normal", output_filename=str(report),
         output_format="text",
     )  # fmt: skip
     assert ok, report.read_text()

@@ -101,10 +101,14 @@ def test_point_without_start_is_marked_and_others_are_kept(tiny_study):
 def test_cube_passes_cf_checker(tiny_study, tmp_path):
     from compliance_checker.runner import CheckSuite, ComplianceChecker
 
+    from pglsolver.cf import CONVENTIONS
+
+    version = "cf:" + CONVENTIONS.removeprefix("CF-")  # the one the cube declares
+
     CheckSuite.load_all_available_checkers()
     report = tmp_path / "cf.txt"
     ok, errors = ComplianceChecker.run_checker(
-        str(_cube(tiny_study)), ["cf:1.8"], 0, "normal", output_filename=str(report),
+        str(_cube(tiny_study)), [version], 0, "normal", output_filename=str(report),
         output_format="text",
     )  # fmt: skip
     assert ok, report.read_text()
