@@ -156,3 +156,36 @@ def test_run_label_and_theory_files_declare_the_one_version(tmp_path):
             declared.append(ds.attrs["Conventions"])
     assert declared == [CONVENTIONS] * 3
     assert CONVENTIONS == "CF-1.8"
+
+
+# --- every write atomic
+
+
+def _writes(node: ast.AST) -> str | None:
+    """What a call writes a file with, when it writes one directly: ``savefig``,
+    ``to_netcdf``, ``write_text``, ``write_bytes``, ``to_csv``/``to_json`` to a path, or
+    ``open`` in a writing mode."""
+    if not isinstance(node, ast.Call):
+        return None
+    f = node.func
+    name = f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else ""
+    if name in ("savefig", "to_netcdf", "write_text", "write_bytes"):
+        return name
+    if name in ("to_csv", "to_json") and node.args:
+        target = ast.unparse(node.args[0])
+        return None if target in ("sys.stdout", "buf") else name
+    if name == "open" and isinstance(f, ast.Name):
+        modes = list(node.args[1:2]) + [k.value for k in node.keywords if k.arg == "mode"]
+        if any(isinstance(m, ast.Constant) and set(str(m.value)) & set("wax+") for m in modes):
+            return "open"
+    return None
+
+
+def test_every_write_goes_through_the_atomic_writers():
+    """No module but pglsolver/atomic.py and pglsolver/io.py writes a file itself: pictures,
+    netCDF files, text and tables go through write_atomic, write_text_atomic, savefig_atomic
+    or atomic_path (a kill mid-write leaves the previous file, never a truncated one)."""
+    found = [f"{rel}:{node.lineno} {_writes(node)}"
+             for rel, text in sources("atomic.py", "io.py")
+             for node in ast.walk(ast.parse(text)) if _writes(node)]  # fmt: skip
+    assert found == []

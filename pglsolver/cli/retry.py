@@ -35,7 +35,7 @@ from typing import Any
 
 import pglsolver
 from pglsolver.errors import ParameterError, PglError
-from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, Status, read_status
+from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, Status, read_status, write_text_atomic
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -126,9 +126,10 @@ def quarantine(problems: list, study: Path, *, dry_run: bool = False) -> Path | 
                 target = dest / f.relative_to(study)
                 target.parent.mkdir(parents=True, exist_ok=True)
                 shutil.move(str(f), str(target))
-    if not dry_run:
-        with open(dest / "reasons.txt", "a") as fh:
-            fh.write("\n".join(lines) + "\n")
+    if not dry_run:  # appended: the reasons of earlier retries stay
+        reasons = dest / "reasons.txt"
+        before = reasons.read_text() if reasons.is_file() else ""
+        write_text_atomic(before + "\n".join(lines) + "\n", reasons)
     return dest
 
 

@@ -161,7 +161,7 @@ def plot_velocity(
         ins.set_title(f"v vs Φ at q = {q_in:g}", fontsize=9, pad=3)
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path, dpi=120)
+        savefig_atomic(fig, path, dpi=120)
     return fig
 
 
@@ -254,7 +254,7 @@ def plot_fit(
     ax.legend(fontsize=9, loc="best" if kind == "stationary" else "upper right")
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path, dpi=120)
+        savefig_atomic(fig, path, dpi=120)
     return fig
 
 

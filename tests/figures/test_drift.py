@@ -1,6 +1,7 @@
 """Drift figures: v against q and Φ with the theory q α sin(Φ − Φ0), fits of CSV data (eq2_1)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,6 +38,29 @@ def test_plot_velocity_draws_theory_and_data(measurements, tmp_path):
     np.testing.assert_allclose(v, q * d.alpha * np.sin(-d.Phi0), rtol=1e-12)
     assert sorted(ax.lines[1].get_xdata()) == [0.005, 0.01, 0.02]  # errorbar data line
     assert len(ax.child_axes[0].lines[1].get_xdata()) == 6  # the Phi scan at q = 0.01
+
+
+def test_plot_velocity_writes_its_picture_atomically(measurements, tmp_path, monkeypatch):
+    """A save that fails half-way (a kill, a full disk) leaves the previous picture and no
+    temporary beside it; a save that succeeds replaces it."""
+    import matplotlib.figure
+
+    out = tmp_path / "v.png"
+    out.write_bytes(b"previous picture")
+    real = matplotlib.figure.Figure.savefig
+
+    def half_way(self, fname, *args, **kwargs):
+        Path(fname).write_bytes(b"\x89PNG half")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", half_way)
+    with pytest.raises(OSError, match="disk full"):
+        plot_velocity(measurements, path=out)
+    assert out.read_bytes() == b"previous picture"
+    assert [f.name for f in tmp_path.iterdir()] == ["v.png"]
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", real)
+    plot_velocity(measurements, path=out)
+    assert out.read_bytes()[:4] == b"\x89PNG"
 
 
 def test_velocity_table_from_dataset_with_q_phi_dims(measurements):
