@@ -124,6 +124,9 @@ CASES: list[Case] = [
              ("--config", "{tmp}/none.yaml", "-o", "{tmp}/x.nc"), "cannot be read"),
         ]
     ],
+    Case("run-missing-flags", "only --omega: every required flag missing",
+         ("run", "--omega", "1"),
+         "--gamma, --b, --L (or --Lx and --Ly), --N (or --Nx and --Ny), --dt, --t-end, -o"),
     Case("run-config-N-string", 'N: "16.0" in a --config file',
          ("run", "--config", "{n_string}", "-o", "{tmp}/x.nc"), "N='16.0'"),
     # --- pgl theory
