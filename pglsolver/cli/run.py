@@ -10,7 +10,7 @@ from pglsolver.errors import MissingKeys, ParameterError
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.params import RunSpec
 from pglsolver.numerics.solver import run
-from pglsolver.study.commands import flag_of, missing_flags, run_flags
+from pglsolver.study.commands import flag_of, missing_flags, required_flags, run_flags
 from pglsolver.study.limits import MAX_MESH_POINTS, run_sizes
 
 
@@ -23,8 +23,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "Swift-Hohenberg equation, sh, or psi coupled to the layer thickness, density) once. "
         "Every parameter is a flag; --config reads them from a YAML mapping with the same names "
         "(flags win over the file). Flags marked REQUIRED must be given, as flags or in "
-        "--config: --omega --gamma --b --L --N --dt --t-end and -o for the default model "
-        "(--zeta --beta too for density; --delta and no --omega/--gamma/--b for sh).",
+        f"--config: {required_flags()}; and --L --N --dt --t-end -o for every model.",
     )
     p.add_argument(
         "--config",

@@ -117,6 +117,14 @@ def _model_flags() -> list[Flag]:
     return [Flag(flag_of(n), n, p.kind, param_help(p, required[n])) for n, p in decl.items()]
 
 
+def required_flags() -> str:
+    """Each model's REQUIRED parameter flags, in words: ``pgle: --omega --gamma --b; ...``."""
+    return "; ".join(
+        f"{m.name}: " + " ".join(flag_of(p.name) for p in m.parameters if p.required)
+        for m in MODELS.values()
+    )
+
+
 def run_flags() -> list[Flag]:
     """Every ``pgl run`` flag in its help's order: ``--model``, the models' parameters (each
     from its declaration), then :data:`RUN_FLAGS`."""

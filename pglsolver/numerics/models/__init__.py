@@ -3,8 +3,9 @@
 :data:`MODELS` is the one list of model names: :class:`~pglsolver.numerics.params.RunSpec`,
 the CLI, the initial states, the run file, the study's schema and grid and the figures read a
 model's facts from its class (:class:`~pglsolver.numerics.models.base.Model`: components, file
-fields, flat states, config keys, grid axes, whether eq1's theory applies, its onset). A new
-model is one module and one entry of :data:`MODELS`.
+fields, flat states, its parameters each declared once (:mod:`.parameters`: the config keys,
+grid axes, ``pgl run`` flags and cube attributes are built from them), whether eq1's theory
+applies, its onset). A new model is one module and one entry of :data:`MODELS`.
 """
 
 from __future__ import annotations
