@@ -135,8 +135,31 @@ ATLAS = StudyKind(
                        help="boundary families by b against their lines; classes in (ω b, s)"),),
 )  # fmt: skip
 
-#: Every kind, in the order their figures are listed.
-KINDS: tuple[StudyKind, ...] = (GRID, HYSTERESIS, DRIFT, REFINEMENT, ATLAS)
+#: Every kind, in the order their figures are listed (:func:`register_kind` adds one).
+KINDS: list[StudyKind] = []
+
+
+def register_kind(kind: StudyKind) -> StudyKind:
+    """Add a kind to :data:`KINDS`; ValueError for a name, figure job or output file that a
+    registered kind already has (a rule, a job stage and a file each have one maker)."""
+    jobs = {f.name for k in KINDS for f in k.figures}
+    files = {v for k in KINDS for f in k.figures for v in f.outputs.values()}
+    if kind.name in {k.name for k in KINDS}:
+        raise ValueError(f"kind {kind.name!r}: a kind of that name is registered")
+    for f in kind.figures:
+        if f.name in jobs or f.name in ("all", "figures", "merge", "theory", "solve"):
+            raise ValueError(f"kind {kind.name!r}: figure job {f.name!r} is taken")
+        if taken := files & set(f.outputs.values()):
+            raise ValueError(f"kind {kind.name!r}: {f.name} writes {sorted(taken)}, made already")
+        if not f.outputs:
+            raise ValueError(f"kind {kind.name!r}: figure job {f.name!r} makes no file")
+    KINDS.append(kind)
+    return kind
+
+
+for _kind in (GRID, HYSTERESIS, DRIFT, REFINEMENT, ATLAS):
+    register_kind(_kind)
+del _kind
 
 
 def config_kinds(config: Mapping[str, Any]) -> list[StudyKind]:

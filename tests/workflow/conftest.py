@@ -83,6 +83,14 @@ def file_ids(paths) -> dict[str, tuple[int, int]]:
     return {str(p): (p.stat().st_ino, p.stat().st_mtime_ns) for p in paths}
 
 
+def file_hashes(paths) -> dict[str, str]:
+    """The SHA-1 of each file's bytes: a state file solved again differs (its wall_time), one
+    linked back from its kept copy does not (though Snakemake may give it a new mtime)."""
+    import hashlib
+
+    return {str(p): hashlib.sha1(p.read_bytes()).hexdigest() for p in paths}
+
+
 @pytest.fixture(scope="session")
 def tiny_study(tmp_path_factory) -> Path:
     """The tiny study run once to the end (cube and figures); tests copy it before changing it."""

@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 from pglsolver.cube.read import open_cube
+from pglsolver.study.batches import balanced
 from pglsolver.study.config import grid, load_config, run_params
-from pglsolver.study.resources import study_solve_resources
+from pglsolver.study.resources import run_seconds, study_solve_resources
 
 from .conftest import ROOT, run_snakemake, write_config
 from .test_cluster import _job_resources
@@ -127,10 +128,10 @@ def test_slurm_dry_run_gives_each_job_its_points_resources(tmp_path):
     solves = [r for k, v in jobs.items() if k.startswith("solve_batch_") for r in v]
     cfg = load_config(raw)
     pts = grid(cfg).to_dict("records")
-    want = sorted(
-        study_solve_resources(cfg, runs=[run_params(cfg, p) for p in pts[i : i + 2]])["runtime"]
-        for i in range(0, len(pts), 2)
-    )
+    runs = [run_params(cfg, p) for p in pts]
+    batches = balanced([run_seconds(r) for r in runs], 2)  # the workflow's batches
+    want = sorted(study_solve_resources(cfg, runs=[runs[i] for i in b])["runtime"]
+                  for b in batches)  # fmt: skip
     assert sorted(int(r["runtime"]) for r in solves) == want
     assert len(set(want)) > 1
     caps = [run_params(cfg, p)["t_end"] for p in pts]

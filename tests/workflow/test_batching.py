@@ -1,4 +1,4 @@
-"""resources.batch_size: several points per solve and classify job, same results."""
+"""resources.batch_size: several points per job (each solved and labelled), same results."""
 
 from __future__ import annotations
 
@@ -12,14 +12,10 @@ def test_batched_study_equals_unbatched(tiny_study, tmp_path):
     cfg = write_config(tmp_path / "tiny.yaml", {**TINY, "resources": {"batch_size": 3}})
     proc = run_snakemake(tmp_path, cfg)
     jobs = job_counts(proc.stdout)
-    # 4 points in batches of 3: two solve jobs and two classify jobs instead of four each
-    assert {k: v for k, v in jobs.items() if "batch" in k} == {
-        "solve_batch_0": 1,
-        "solve_batch_1": 1,
-        "classify_batch_0": 1,
-        "classify_batch_1": 1,
-    }
-    assert stage_jobs(jobs, "solve") == stage_jobs(jobs, "classify") == 2
+    # 4 points in batches of about 3: two jobs that solve and label instead of four
+    assert {k: v for k, v in jobs.items() if "batch" in k} == {"solve_batch_0": 1,
+                                                                "solve_batch_1": 1}
+    assert stage_jobs(jobs, "solve") == 2
     name = "results/tiny/cube.nc"
     with xr.open_dataset(tiny_study / name) as a, xr.open_dataset(tmp_path / name) as b:
         for v in ("pattern", "status", "failure_reason", "psi_re", "psi_im", "confidence"):
@@ -29,13 +25,14 @@ def test_batched_study_equals_unbatched(tiny_study, tmp_path):
     assert "Nothing to be done" in again.stdout
 
 
-def test_batch_size_one_is_one_rule_solve_and_one_rule_classify(tmp_path):
-    """At batch size 1 (the default) a study has one rule `solve` and one rule `classify`,
-    one job per point each, not a generated rule per point."""
+def test_batch_size_one_is_one_rule_solve(tmp_path):
+    """At batch size 1 (the default) a study has one rule `solve` (it labels too), one job per
+    point, not a generated rule per point."""
     cfg = write_config(tmp_path / "tiny.yaml", TINY)
     jobs = job_counts(run_snakemake(tmp_path, cfg, "-n").stdout)
     n = len(TINY["grid"]["omega"]) * len(TINY["grid"]["gamma"])
-    assert jobs["solve"] == jobs["classify"] == n
+    assert jobs["solve"] == n
+    assert "classify" not in jobs
     assert not [r for r in jobs if "_batch_" in r]
 
 
@@ -53,7 +50,7 @@ def test_every_rule_runs_a_job_stage_in_shell():
     code = "\n".join(line.split("#", 1)[0] for line in text.splitlines())
     assert not re.search(r"^\s*(script|run|notebook|wrapper):", code, re.M)
     stages = re.findall(r'python -m pglsolver\.cli\.job ([\w-]+)', code)
-    assert {"solve-batch", "classify-batch", "merge", "theory", "plot-study"} <= set(stages)
+    assert {"solve-batch", "merge", "theory", "figure"} <= set(stages)
     assert set(stages) <= set(STAGES)
     commands = re.findall(r'"python -m (\S+)', code)
     assert set(commands) <= {"pglsolver.cli.job", "pglsolver.cli.paper"}

@@ -99,7 +99,7 @@ def test_slurm_profile_dry_run_shows_jobs_and_resources(tmp_path):
     proc = run_snakemake(tmp_path, cfg, "-n", "--workflow-profile", str(PROFILES / "slurm"))
     out = proc.stdout
     assert f"workflow specific profile {PROFILES / 'slurm'}" in out
-    assert "Group job points" in out  # solve + classify of the points bundled (group-components)
+    assert "Group job points" in out  # the points' jobs bundled (group-components)
     jobs = _job_resources(out)
     n_points = len(TINY["grid"]["omega"]) * len(TINY["grid"]["gamma"])
 
@@ -108,7 +108,7 @@ def test_slurm_profile_dry_run_shows_jobs_and_resources(tmp_path):
                 for r in v]  # fmt: skip
 
     solves = stage("solve")
-    for name in ("solve", "classify", "theory", "merge", "phase_diagram"):
+    for name in ("solve", "theory", "merge", "phase_diagram", "gallery", "explorer"):
         assert stage(name), name
         for res in stage(name):
             assert int(res["runtime"]) >= 1, (name, res)

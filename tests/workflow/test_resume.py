@@ -14,7 +14,7 @@ from pglsolver.io import LABEL_FILE, STATE_FILE, STATUS_FLAGS
 
 from .conftest import (
     TINY,
-    file_ids,
+    file_hashes,
     job_counts,
     run_snakemake,
     snakemake_cmd,
@@ -50,13 +50,15 @@ def test_killed_sweep_resumes(tmp_path):
         proc.wait()
     assert 2 <= len(finished) < 8, "the sweep was not caught mid-way"
     assert not (tmp_path / "results" / "sweep" / "cube.nc").exists()
-    before = file_ids(finished)
+    before = file_hashes(finished)
 
     run_snakemake(tmp_path, cfg, "--unlock")
     proc = run_snakemake(tmp_path, cfg, "--rerun-incomplete")
     counts = job_counts(proc.stdout)
-    assert stage_jobs(counts, "solve") <= 8 - len(finished)
-    assert file_ids(finished) == before  # finished points were not recomputed
+    # the last labelled point's job may have been killed before Snakemake recorded it: it runs
+    # again and links its kept solve and label back
+    assert stage_jobs(counts, "solve") <= 8 - len(finished) + 1
+    assert file_hashes(finished) == before  # finished points were not recomputed
     states = sorted(runs.glob(f"**/{STATE_FILE}"))
     assert len(states) == 8
     for p in states:  # every file complete and readable

@@ -22,6 +22,7 @@ from pglsolver.study.points import AXES, point_path
 from .conftest import (
     FAILING_POINT,
     TINY,
+    file_hashes,
     file_ids,
     job_counts,
     run_snakemake,
@@ -123,21 +124,23 @@ def test_rerun_is_a_noop(tiny_study):
 
 def test_added_grid_value_runs_only_new_points(tiny_copy):
     old = file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
-    assert len(old) == 4
+    old_labels = file_ids(_runs(tiny_copy).glob(f"**/{LABEL_FILE}"))
+    assert len(old) == len(old_labels) == 4
     cfg = {**TINY, "grid": {**TINY["grid"], "gamma": [1.2, 2.5, 3.0]}}
     proc = run_snakemake(tiny_copy, write_config(tiny_copy / "more.yaml", cfg))
     counts = job_counts(proc.stdout)
-    assert stage_jobs(counts, "solve") == 2
-    assert stage_jobs(counts, "classify") == 2
+    assert stage_jobs(counts, "solve") == 2  # each solves and labels one new point
     assert "theory" not in counts
     now = file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
-    assert len(now) == 6
+    labels = file_ids(_runs(tiny_copy).glob(f"**/{LABEL_FILE}"))
+    assert len(now) == len(labels) == 6
     assert all(now[p] == old[p] for p in old)  # old points not recomputed
+    assert all(labels[p] == old_labels[p] for p in old_labels)  # nor classified again
     with pglsolver.open_cube(_cube(tiny_copy)) as ds:
         assert ds["gamma"].values.tolist() == [1.2, 2.5, 3.0]
 
 
-def test_phase_diagram_target_redraws_without_solving(tiny_copy):
+def test_figures_target_redraws_without_solving(tiny_copy):
     study = tiny_copy / "results" / "tiny"
     figures = [study / "phase_diagram.png", study / "phase_diagram.svg", study / "gallery.png",
                study / "explorer.html"]  # fmt: skip
@@ -146,8 +149,10 @@ def test_phase_diagram_target_redraws_without_solving(tiny_copy):
         f.unlink()
     states = file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
     cube = file_ids([study / "cube.nc"])
-    proc = run_snakemake(tiny_copy, tiny_copy / "tiny.yaml", "phase_diagram")
-    assert job_counts(proc.stdout) == {"phase_diagram": 1}
+    proc = run_snakemake(tiny_copy, tiny_copy / "tiny.yaml", "figures")
+    # one job per figure, each from the cube alone
+    assert job_counts(proc.stdout) == {"phase_diagram": 1, "gallery": 1, "explorer": 1,
+                                       "figures": 1}
     assert all(f.stat().st_size > 1000 for f in figures)
     assert file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}")) == states
     assert file_ids([study / "cube.nc"]) == cube
@@ -207,11 +212,26 @@ def test_query_cli(tiny_study):
 
 
 def test_classifier_change_reruns_no_solve(tiny_copy):
-    states = file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
+    """Other classifier settings rerun the points' jobs, which link every kept solve back (the
+    same bytes: not solved again) and only classify again."""
+    states = file_hashes(_runs(tiny_copy).glob(f"**/{STATE_FILE}"))
+    labels = file_hashes(_runs(tiny_copy).glob(f"**/{LABEL_FILE}"))
     cfg = {**TINY, "classifier": {"min_periods": 2.0}}
     proc = run_snakemake(tiny_copy, write_config(tiny_copy / "cls.yaml", cfg))
     counts = job_counts(proc.stdout)
-    assert stage_jobs(counts, "solve") == 0
-    assert stage_jobs(counts, "classify") == 4
+    assert stage_jobs(counts, "solve") == 4
     assert counts.get("merge") == 1
-    assert file_ids(_runs(tiny_copy).glob(f"**/{STATE_FILE}")) == states
+    assert file_hashes(_runs(tiny_copy).glob(f"**/{STATE_FILE}")) == states
+    logs = "".join(p.read_text() for p in (tiny_copy / "results" / "tiny" / "logs").rglob("*.log"))
+    assert logs.count("reused the finished solve") == len(states)
+    assert "batch: solving" not in logs
+    relabelled = file_hashes(_runs(tiny_copy).glob(f"**/{LABEL_FILE}"))
+    assert relabelled.keys() == labels.keys()
+    assert all(relabelled[p] != labels[p] for p in labels)  # decided with the new settings
+    decided = 0
+    for p in relabelled:  # (a point without a solve has a not_run label, decided by no rule)
+        with xr.open_dataset(p) as lab:
+            if "classifier_settings" in lab.attrs:
+                assert json.loads(lab.attrs["classifier_settings"])["min_periods"] == 2.0
+                decided += 1
+    assert decided >= 2
