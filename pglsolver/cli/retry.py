@@ -6,7 +6,9 @@ file, two points' files swapped, NaN fields, an older numerics_version, a trunca
 theory file), in order:
 
 1. refuses to run while a live Snakemake holds the study (it would unlock it and write the
-   same files twice: :mod:`pglsolver.study.owner` says who holds it);
+   same files twice: :mod:`pglsolver.study.owner` says who holds it); cancels the SLURM jobs
+   that a killed one left queued or running and waits until they are gone
+   (:mod:`pglsolver.study.leftover_jobs`);
 2. checks every file of the study against the config (:func:`pglsolver.study.provenance.
    audit_study`: every setting that changes the fields, the point's coordinates, the file's
    kind, numerics_version) and moves each that does not match to
@@ -188,6 +190,18 @@ def _refuse_if_held(cfg: dict) -> None:
         )
 
 
+def _cancel_leftover_jobs(cfg: dict, *, dry_run: bool) -> None:
+    """Cancel the cluster jobs a killed Snakemake left on the study (say which, or would)."""
+    from pglsolver.study.layout import StudyLayout
+    from pglsolver.study.leftover_jobs import cancel_leftover_jobs
+
+    jobs = cancel_leftover_jobs(StudyLayout.of(cfg).root, dry_run=dry_run)
+    if jobs:
+        listed = ", ".join(f"{j} ({state.lower()})" for j, state in jobs.items())
+        verb = "would cancel" if dry_run else "cancelled"
+        print(f"{cfg['study']}: {verb} {len(jobs)} SLURM jobs of the interrupted run: {listed}")
+
+
 def _refuse_if_read_only(cfg: dict) -> None:
     """A study whose folders cannot be written is named as such (not one of its files)."""
     import os
@@ -213,6 +227,7 @@ def run(args: argparse.Namespace) -> int:
     cfg = load_config(configs)
     _refuse_if_held(cfg)
     _refuse_if_read_only(cfg)
+    _cancel_leftover_jobs(cfg, dry_run=args.dry_run)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
     holes = counts["missing"] + (0 if args.keep_failed else counts[Status.FAILED])
     failed, na = counts[Status.FAILED], counts[Status.NOT_APPLICABLE]

@@ -3,16 +3,18 @@
 Snakemake's lock (``.snakemake/locks``) says that *some* run holds the directory, not which
 or whether it still lives: a killed run leaves it behind, and ``snakemake --unlock`` removes
 it whoever holds it. The workflow claims the study when its jobs start (``onstart``:
-:func:`claim` writes ``<study>/.running.json`` with the pid, host, start time and command
-line) and releases it when the run ends (:func:`release_claim`). :func:`holder` tells ``pgl
-retry`` whether a live process holds the study: the claim's pid is alive on this host, or
-(Linux) a Snakemake process runs in the same working directory (one that has not reached its
-jobs yet, or a run of another study there: ``--unlock`` would unlock it too).
+:func:`claim` writes ``<study>/.running.json`` with the pid, host, start time, command line
+and Snakemake's log files) and releases it when the run ends (:func:`release_claim`).
+:func:`holder` tells ``pgl retry`` whether a live process holds the study: the claim's pid is
+alive on this host, or (Linux) a Snakemake process runs in the same working directory (one that
+has not reached its jobs yet, or a run of another study there: ``--unlock`` would unlock it
+too); :func:`dead_claim` is the claim of a run that is gone (its cluster jobs may be left).
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
 import socket
@@ -23,14 +25,17 @@ from pathlib import Path
 CLAIM = ".running.json"
 
 
-def claim(study: str | os.PathLike) -> Path:
-    """Write the claim of this process on ``study`` (the workflow's ``onstart``)."""
+def claim(study: str | os.PathLike, logs: list[str] | None = None) -> Path:
+    """Write the claim of this process on ``study`` (the workflow's ``onstart``); ``logs``:
+    Snakemake's log files of the run (where a cluster executor names the run's jobs:
+    :mod:`pglsolver.study.leftover_jobs`)."""
     from pglsolver.io import write_text_atomic
 
     path = Path(study) / CLAIM
     path.parent.mkdir(parents=True, exist_ok=True)
     info = {"pid": os.getpid(), "host": socket.gethostname(), "cwd": os.getcwd(),
-            "started": time.strftime("%Y-%m-%d %H:%M:%S"), "argv": sys.argv}  # fmt: skip
+            "started": time.strftime("%Y-%m-%d %H:%M:%S"), "argv": sys.argv,
+            "logs": [str(Path(f).resolve()) for f in logs or []]}  # fmt: skip
     return write_text_atomic(json.dumps(info), path)
 
 
@@ -40,6 +45,19 @@ def release_claim(study: str | os.PathLike) -> None:
     with contextlib.suppress(OSError, ValueError):
         if json.loads(path.read_text()).get("pid") == os.getpid():
             path.unlink()
+
+
+def dead_claim(study: str | os.PathLike) -> dict | None:
+    """The claim on ``study`` of a run on this host that is gone; None without a claim, or
+    while its holder lives, or for a holder on another host (:func:`holder` names those)."""
+    try:
+        info = json.loads((Path(study) / CLAIM).read_text())
+        pid, host = int(info["pid"]), info.get("host")
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+    if host != socket.gethostname() or _alive(pid):
+        return None
+    return info
 
 
 def _alive(pid: int) -> bool:
@@ -59,7 +77,10 @@ def _alive(pid: int) -> bool:
 
 def _snakemakes_in(workdir: Path) -> list[tuple[int, str]]:
     """(pid, command line) of the live Snakemake processes whose working directory is
-    ``workdir`` (Linux /proc; elsewhere none are found)."""
+    ``workdir`` (Linux /proc; elsewhere none are found). A cluster job's own Snakemake
+    (``--mode remote``, seen here where this machine is a node) is not one: it holds nothing,
+    its run does (the claim), and those a killed run left are cancelled by ``pgl retry``
+    (:mod:`pglsolver.study.leftover_jobs`)."""
     out = []
     proc = Path("/proc")
     if not proc.is_dir():
@@ -75,6 +96,8 @@ def _snakemakes_in(workdir: Path) -> list[tuple[int, str]]:
             continue
         words = [a.decode(errors="replace") for a in argv if a]
         if not any(Path(w).name == "snakemake" or w == "snakemake" for w in words[:3]):
+            continue
+        if any(pair == ("--mode", "remote") for pair in itertools.pairwise(words)):
             continue
         if cwd == workdir:
             out.append((int(d.name), " ".join(words)))

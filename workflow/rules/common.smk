@@ -196,13 +196,14 @@ def batch_runs(batch):
     return json.dumps(runs, sort_keys=True)
 
 
-# Who holds the study while Snakemake runs (pid, host, command line): `pgl retry` refuses to
-# unlock a study whose holder is alive (pglsolver.study.owner).
+# Who holds the study while Snakemake runs (pid, host, command line, log): `pgl retry` refuses
+# to unlock a study whose holder is alive (pglsolver.study.owner) and cancels the cluster jobs
+# that a killed one left (pglsolver.study.leftover_jobs).
 from pglsolver.study.owner import claim, release_claim
 
 
 onstart:
-    claim(STUDY)
+    claim(STUDY, logs=log)  # log: Snakemake's log files (SLURM: the run ID of its jobs)
 
 
 onsuccess:
