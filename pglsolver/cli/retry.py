@@ -8,7 +8,7 @@ theory file), in order:
 1. refuses to run while a live Snakemake holds the study (it would unlock it and write the
    same files twice: :mod:`pglsolver.study.owner` says who holds it); cancels the SLURM jobs
    that a killed one left queued or running and waits until they are gone
-   (:mod:`pglsolver.study.leftover_jobs`);
+   (:mod:`pglsolver.study.slurm_jobs`);
 2. checks every file of the study against the config (:func:`pglsolver.study.provenance.
    audit_study`: every setting that changes the fields, the point's coordinates, the file's
    kind, numerics_version) and moves each that does not match to
@@ -193,7 +193,7 @@ def _refuse_if_held(cfg: dict) -> None:
 def _cancel_leftover_jobs(cfg: dict, *, dry_run: bool) -> None:
     """Cancel the cluster jobs a killed Snakemake left on the study (say which, or would)."""
     from pglsolver.study.layout import StudyLayout
-    from pglsolver.study.leftover_jobs import cancel_leftover_jobs
+    from pglsolver.study.slurm_jobs import cancel_leftover_jobs
 
     jobs = cancel_leftover_jobs(StudyLayout.of(cfg).root, dry_run=dry_run)
     if jobs:

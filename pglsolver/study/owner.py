@@ -28,7 +28,7 @@ CLAIM = ".running.json"
 def claim(study: str | os.PathLike, logs: list[str] | None = None) -> Path:
     """Write the claim of this process on ``study`` (the workflow's ``onstart``); ``logs``:
     Snakemake's log files of the run (where a cluster executor names the run's jobs:
-    :mod:`pglsolver.study.leftover_jobs`)."""
+    :mod:`pglsolver.study.slurm_jobs`)."""
     from pglsolver.io import write_text_atomic
 
     path = Path(study) / CLAIM
@@ -80,7 +80,7 @@ def _snakemakes_in(workdir: Path) -> list[tuple[int, str]]:
     ``workdir`` (Linux /proc; elsewhere none are found). A cluster job's own Snakemake
     (``--mode remote``, seen here where this machine is a node) is not one: it holds nothing,
     its run does (the claim), and those a killed run left are cancelled by ``pgl retry``
-    (:mod:`pglsolver.study.leftover_jobs`)."""
+    (:mod:`pglsolver.study.slurm_jobs`)."""
     out = []
     proc = Path("/proc")
     if not proc.is_dir():

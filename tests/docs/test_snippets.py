@@ -11,7 +11,9 @@
   such a block needs a marker.
 - ```yaml blocks must parse; ```text blocks are output excerpts and are not run.
 - A block preceded by ``<!-- no-test: REASON -->`` is skipped with that reason (install lines,
-  cluster commands, full studies). A fence without a language fails: say ```text.
+  full studies); one preceded by ``<!-- run-by: TEST_FILE -->`` is run by that test instead
+  (the cluster commands: tests/cluster/test_slurm.py, on a SLURM cluster). A fence without a
+  language fails: say ```text.
 
 Sizes of ``pgl`` lines and Python blocks are shrunk so that every block is quick
 (:func:`shrink`: N -> 16, t_end -> 1, an ``--omega start:stop:count`` range -> 3 samples);
@@ -38,6 +40,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 NO_TEST = re.compile(r"^<!--\s*no-test:\s*(\S.*?)\s*-->$")
+RUN_BY = re.compile(r"^<!--\s*run-by:\s*(\S+)\s*-->$")
 FENCE = re.compile(r"^```(\S*)\s*$")
 RUN_LANGS = {"python", "bash", "sh"}
 KNOWN_LANGS = RUN_LANGS | {"yaml", "text"}
@@ -47,13 +50,15 @@ SHELL_NOOPS = {". .venv/bin/activate"}
 
 @dataclass(frozen=True)
 class Block:
-    """One fenced block: where it is, its language, its text and its no-test reason."""
+    """One fenced block: where it is, its language, its text, its no-test reason and the
+    test file that runs it instead."""
 
     doc: Path
     line: int
     lang: str
     code: str
     skip: str | None
+    run_by: str | None = None
 
     @property
     def name(self) -> str:
@@ -74,9 +79,9 @@ def blocks(doc: Path) -> list[Block]:
         while j < len(lines) and not lines[j].startswith("```"):
             j += 1
         prev = next((ln.strip() for ln in reversed(lines[:i]) if ln.strip()), "")
-        mark = NO_TEST.match(prev)
+        mark, by = NO_TEST.match(prev), RUN_BY.match(prev)
         out.append(Block(doc, i + 1, m.group(1), "\n".join(lines[i + 1 : j]),
-                         mark.group(1) if mark else None))  # fmt: skip
+                         mark.group(1) if mark else None, by.group(1) if by else None))  # fmt: skip
         i = j + 1
     return out
 
@@ -181,16 +186,19 @@ def test_snippet(block: Block, request) -> None:
     """The block runs as written (on the doc study), or its marker says why not."""
     if block.skip:
         pytest.skip(block.skip)
+    if block.run_by and block.lang in RUN_LANGS:
+        assert (ROOT / block.run_by).is_file(), f"{block.name}: no {block.run_by}"
+        pytest.skip(f"run by {block.run_by}")
     cwd = request.getfixturevalue("doc_dir") if block.lang in RUN_LANGS else ROOT
     check(block, cwd)
 
 
 def test_markers_precede_fences() -> None:
-    """Every no-test marker is the last thing before a fence (none left dangling)."""
+    """Every no-test or run-by marker is the last thing before a fence (none left dangling)."""
     for doc in DOCS:
         lines = doc.read_text().splitlines()
         for i, ln in enumerate(lines):
-            if NO_TEST.match(ln.strip()):
+            if NO_TEST.match(ln.strip()) or RUN_BY.match(ln.strip()):
                 nxt = next((x for x in lines[i + 1 :] if x.strip()), "")
                 assert FENCE.match(nxt), f"{doc.name}:{i + 1}: marker not before a fence"
 

@@ -1,18 +1,15 @@
-"""Cluster execution as far as a machine without SLURM allows (docs/cluster.md).
+"""Cluster execution as far as a machine without SLURM allows (docs/cluster.md); the runs on a
+real SLURM are tests/cluster/test_slurm.py.
 
 - the resource model of pglsolver.study.resources;
-- a dry run of the SLURM profile (snakemake-executor-plugin-slurm needs no sbatch for -n);
-- a real run through Snakemake's generic cluster executor, with the local-cluster profile's
-  submit/status scripts standing in for sbatch/squeue, giving the same cube as a local run.
+- a dry run of the SLURM profile (snakemake-executor-plugin-slurm needs no sbatch for -n).
 """
 
 from __future__ import annotations
 
-import json
 import re
 
 import pytest
-import xarray as xr
 
 from pglsolver.study.config import load_config
 from pglsolver.study.resources import (
@@ -121,42 +118,3 @@ def test_slurm_profile_dry_run_shows_jobs_and_resources(tmp_path):
             assert int(res["runtime"]) == want["runtime"]
             assert int(res["mem_mb"]) == want["mem_mb"]
     assert not (tmp_path / "results").exists()
-
-
-# --- generic cluster executor, real run ---------------------------------------------------------
-
-
-def test_generic_cluster_run_gives_the_local_cube(tiny_study, tmp_path):
-    """The tiny study through --executor cluster-generic (local-cluster profile: submit.sh starts
-    each job script in the background, status.sh reports it) ends with the local run's cube."""
-    cfg = write_config(tmp_path / "tiny.yaml", TINY)
-    proc = run_snakemake(
-        *(tmp_path, cfg, "--workflow-profile", str(PROFILES / "local-cluster")),
-        *("--seconds-between-status-checks", "1", "--jobs", "4"),
-    )
-    assert "with external jobid 'local-" in proc.stdout
-    jobs_dir = tmp_path / ".snakemake" / "local-cluster"
-    props = [json.loads(p.read_text()) for p in jobs_dir.glob("*.properties")]
-    rcs = [p.read_text().strip() for p in jobs_dir.glob("*.rc")]
-    assert props
-    assert len(rcs) == len(props)
-    assert set(rcs) == {"0"}
-    assert all("runtime" in p["resources"] and "mem_mb" in p["resources"] for p in props)
-
-    with (
-        xr.open_dataset(tiny_study / "results" / "tiny" / "cube.nc") as local,
-        xr.open_dataset(tmp_path / "results" / "tiny" / "cube.nc") as cluster,
-    ):
-        names = [v for v in local.data_vars if v in DETERMINISTIC or v.startswith("feature_")]
-        assert {"pattern", "confidence", "status", "psi_re", "psi_im"} <= set(names)
-        assert sorted(names) == sorted(
-            v for v in cluster.data_vars if v in DETERMINISTIC or v.startswith("feature_")
-        )
-
-        # the same data, coordinates and attributes, but for the merge's time stamp (history)
-        def strip(ds):
-            ds = ds[names].load()
-            ds.attrs.pop("history", None)
-            return ds
-
-        xr.testing.assert_identical(strip(local), strip(cluster))

@@ -198,8 +198,9 @@ def batch_runs(batch):
 
 # Who holds the study while Snakemake runs (pid, host, command line, log): `pgl retry` refuses
 # to unlock a study whose holder is alive (pglsolver.study.owner) and cancels the cluster jobs
-# that a killed one left (pglsolver.study.leftover_jobs).
+# that a killed one left (pglsolver.study.slurm_jobs).
 from pglsolver.study.owner import claim, release_claim
+from pglsolver.study.slurm_jobs import report_failed_jobs
 
 
 onstart:
@@ -211,6 +212,7 @@ onsuccess:
 
 
 onerror:
+    report_failed_jobs(log)  # which SLURM jobs SLURM ended, and why (a group's error omits it)
     release_claim(STUDY)
 
 

@@ -20,9 +20,11 @@ max-jobs-per-second: 5
 max-status-checks-per-second: 1
 # A study's solve and classify jobs of one batch of points (resources.batch_size, default 1)
 # form the group "points" (workflow/rules): bundle 8 batches into one SLURM job, so a
-# 1000-point study makes 125 submissions of seconds-long jobs rather than 2000. Snakemake runs a bundle's points side by side: the job
-# asks for the sum of their threads and mem_mb (8 CPUs, 8 x mem_mb) and the runtime of one
-# point's solve + classify (measured with the local-cluster profile, docs/cluster.md).
+# 1000-point study makes 125 submissions of seconds-long jobs rather than 2000. Snakemake runs
+# a bundle's batches side by side: the job asks for the sum of their threads (8 CPUs), the
+# larger of the sums of their solve and classify mem_mb, and the longest solve's runtime plus
+# the longest classify's (docs/cluster.md). A bundle must fit a node (one asking for more CPUs
+# than a node has waits in the queue for ever): --group-components points=<n> on the command line.
 group-components:
   points: 8
 # Per-rule overrides, e.g. a larger merge for a study with many fields:

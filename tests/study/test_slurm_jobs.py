@@ -1,5 +1,5 @@
 """The SLURM jobs of a killed run are found from its claim and log (pglsolver.study.
-leftover_jobs); the cluster itself is in tests/cluster/test_slurm.py."""
+slurm_jobs); the cluster itself is in tests/cluster/test_slurm.py."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 
 from pglsolver.errors import PglError
 from pglsolver.study import owner
-from pglsolver.study.leftover_jobs import cancel_leftover_jobs, run_ids
+from pglsolver.study.slurm_jobs import cancel_leftover_jobs, failed_jobs, run_ids
 
 RUN_ID = "564e2ab2-50fe-4fe4-b253-2235db6ce577"
 RUN_LOG = f"""Building DAG of jobs...
@@ -69,3 +69,12 @@ def test_slurm_jobs_that_cannot_be_checked_stop_the_retry(tmp_path, monkeypatch)
     monkeypatch.setenv("PATH", str(tmp_path))  # no squeue here
     with pytest.raises(PglError, match=f"scancel --name {RUN_ID}"):
         cancel_leftover_jobs(tmp_path / "study")
+
+
+def test_failed_jobs_of_a_local_run_or_without_sacct_are_none(tmp_path, monkeypatch):
+    local, slurm = tmp_path / "local.log", tmp_path / "slurm.log"
+    local.write_text("Job 3 has been submitted with SLURM jobid 12 (log: x)\n")  # no run ID
+    slurm.write_text(RUN_LOG)
+    assert failed_jobs([local]) == []
+    monkeypatch.setenv("PATH", str(tmp_path))  # no sacct: nothing known, nothing said
+    assert failed_jobs([slurm]) == []

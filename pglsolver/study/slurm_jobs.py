@@ -1,14 +1,19 @@
-"""The cluster jobs that a killed Snakemake left in the queue, cancelled before a retry.
+"""The SLURM jobs of a Snakemake run: those a killed run left are cancelled before a retry,
+those that SLURM ended are named with their reason.
 
-Snakemake cancels its cluster jobs when it is interrupted (Ctrl-C, SIGTERM), not when it is
-killed (SIGKILL, a login node lost): its SLURM jobs stay queued or running and would write into
-the study while ``pgl retry`` runs it again, two writers of the same points. The SLURM executor
+Snakemake cancels its cluster jobs when it is interrupted (Ctrl-C), not when it is killed
+(SIGKILL, a login node lost): its SLURM jobs stay queued or running and would write into the
+study while ``pgl retry`` runs it again, two writers of the same points. The SLURM executor
 (snakemake-executor-plugin-slurm) names every job of a run after the run's ID and logs it as
 ``SLURM run ID: <id>``; the study's claim (:mod:`pglsolver.study.owner`) names the run's log
 files. :func:`cancel_leftover_jobs` reads the IDs from the logs of a dead claim, cancels the
 user's jobs of those names that ``squeue`` still lists, and waits until it lists none: what the
 killed Snakemake would have done on Ctrl-C. No finished point is lost: its solve is kept
 (:mod:`pglsolver.study.resume`), even where the cancelled job removes its outputs.
+
+Snakemake reports a failed group job (the solve and classify jobs of a batch) without the
+plugin's reason; :func:`failed_jobs` asks ``sacct`` which of a run's jobs SLURM ended and how
+(``TIMEOUT``, ``OUT_OF_MEMORY``, ...), for the workflow's ``onerror`` to say.
 """
 
 from __future__ import annotations
@@ -26,6 +31,16 @@ from pathlib import Path
 from pglsolver.errors import PglError
 
 _RUN_ID = re.compile(r"^SLURM run ID: (\S+)$", re.M)
+_SUBMITTED = re.compile(r"has been submitted with SLURM jobid (\d+)")
+#: what each state SLURM ends a job with asks of the user
+_ADVICE = {
+    "TIMEOUT": "it ran past its time limit: raise runtime",
+    "OUT_OF_MEMORY": "it ran out of memory: raise mem_mb",
+    "NODE_FAIL": "its node failed",
+    "PREEMPTED": "it was preempted",
+    "BOOT_FAIL": "its node did not boot",
+    "DEADLINE": "it missed its deadline",
+}
 
 
 def run_ids(logs: Iterable[str | os.PathLike]) -> list[str]:
@@ -80,3 +95,45 @@ def cancel_leftover_jobs(
             "longer lists them"
         )
     return jobs
+
+
+def failed_jobs(logs: Iterable[str | os.PathLike]) -> list[dict[str, str]]:
+    """The jobs of the SLURM runs that ``logs`` name which SLURM ended other than COMPLETED or
+    by a failing command: ``JobIDRaw``, ``State``, ``TimelimitRaw`` (minutes), ``Comment`` (the
+    rules). Empty for a local run, or when ``sacct`` cannot tell."""
+    ids: dict[str, None] = {}
+    for log in logs:
+        with contextlib.suppress(OSError):
+            text = Path(log).read_text(errors="replace")
+            if _RUN_ID.search(text):
+                ids.update(dict.fromkeys(_SUBMITTED.findall(text)))
+    if not ids or shutil.which("sacct") is None:
+        return []
+    fields = ["JobIDRaw", "State", "TimelimitRaw", "Comment"]
+    cmd = ["sacct", "-X", "-P", "-n", "-j", ",".join(ids), "-o", ",".join(fields)]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=60, check=False)
+    except subprocess.TimeoutExpired:
+        return []
+    rows = [dict(zip(fields, ln.split("|", 3), strict=True)) for ln in proc.stdout.splitlines()
+            if ln.count("|") >= 3]  # fmt: skip
+    return [r for r in rows if r["State"].split()[0] in _ADVICE]
+
+
+def report_failed_jobs(logs: Iterable[str | os.PathLike]) -> list[str]:
+    """Print (stderr) a line for each job of :func:`failed_jobs`: its id, rules, SLURM's state
+    and what to do; the lines."""
+    import sys
+
+    lines = []
+    for r in failed_jobs(logs):
+        state = r["State"].split()[0]
+        rules = r["Comment"].removeprefix("rule_") or "?"
+        lines.append(
+            f"pglsolver: SLURM job {r['JobIDRaw']} ({rules}) ended {state}, limit "
+            f"{r['TimelimitRaw']} min: {_ADVICE[state]} (resources in the study config or "
+            "--set-resources) and run `pgl retry <config>` (docs/cluster.md)"
+        )
+    for line in lines:
+        print(line, file=sys.stderr)
+    return lines
