@@ -43,8 +43,8 @@ SITE = next(b.code for b in DOC_BLOCKS if b.lang == "yaml")
 FAST = ["--group-components", "points=1", "--slurm-init-seconds-before-status-checks", "5"]
 
 
-#: 4 x 3 x 2 points from noise, N = 16, in batches of 5: the rule's caps (t = 8000 at b = 1,
-#: 14630 at b = 8) and dt (0.25, 0.214 at gamma = 3.8) budget 15, 16 or 19 minutes a batch, while
+#: 4 x 3 x 2 points from noise, N = 16, in batches of 9: the rule's caps (t = 8000 at b = 1,
+#: 14630 at b = 8) and dt (0.25, 0.214 at gamma = 3.8) budget 33, 33 and 22 minutes, while
 #: the label stop ends every point between t = 10 and 220 (seconds of work in all).
 ATLAS: dict = {
     "study": "slurm_atlas",
@@ -54,9 +54,9 @@ ATLAS: dict = {
     "numerics": {"stepper": "etdrk4", "dt": 0.25, "t_end": 8000.0, "steady_tol": None},
     "numerics_rule": {"enabled": True, "b_ref": 4.0, "cap_max": 40000.0},
     "convergence": {"enabled": True, "label_every": 1.0, "label_window": 2.0},
-    "theory": {"omega_points": 21, "line7_points": 2},
+    "theory": {"omega_points": 7, "line7_points": 2},
     "plot": {"dpi": 40},
-    "resources": {"batch_size": 5, "other": {"threads": 1, "mem_mb": 800, "runtime": 20}},
+    "resources": {"batch_size": 9, "other": {"threads": 1, "mem_mb": 800, "runtime": 20}},
 }  # fmt: skip
 #: the variables a cluster run must reproduce bit for bit (not wall_time, not history)
 DETERMINISTIC = ("pattern", "confidence", "status", "converged", "t_reached", "psi_re", "psi_im")
@@ -145,7 +145,7 @@ def test_study_killed_on_slurm_is_finished_by_pgl_retry(atlas_local, slurm, one_
     site = SITE.replace("myproject", ACCOUNT).replace("standard", PARTITION)
     study = Study(tmp_path / "work", ATLAS, site=site)
     cfg, extra = load_config(ATLAS), FAST
-    report = [f"study {study.name}: {len(grid(cfg))} points, batches of 5, node {slurm} CPUs"]
+    report = [f"study {study.name}: {len(grid(cfg))} points, batches of 9, node {slurm} CPUs"]
     t0 = time.monotonic()
 
     dry = study.run(DRY, *extra)
