@@ -81,10 +81,19 @@ LABEL_ENCODING: dict[str, dict[str, Any]] = {"pattern": {"_FillValue": None}}
 
 
 def not_run_label(
-    reason: str, code: int, pattern_attrs: Mapping[str, Any], status: str = Status.FAILED
+    reason: str,
+    code: int,
+    pattern_attrs: Mapping[str, Any],
+    status: str = Status.FAILED,
+    params: Mapping[str, Any] | None = None,
 ) -> xr.Dataset:
     """Label file of a point without a successful solve: pattern flag ``code`` (``not_run``,
-    attributes ``pattern_attrs`` of :mod:`pglsolver.analysis.patterns`), NaN confidence."""
+    attributes ``pattern_attrs`` of :mod:`pglsolver.analysis.patterns`), NaN confidence.
+    ``params``: the failure record's run parameters, kept as ``spec_json`` (with this
+    ``numerics_version``), as a classified label keeps its run's, so that the label can be
+    told from another point's (:func:`pglsolver.study.provenance.audit_label`)."""
+    import json
+
     ds = xr.Dataset(
         {
             "pattern": xr.DataArray(np.int8(code), attrs=dict(pattern_attrs)),
@@ -99,6 +108,10 @@ def not_run_label(
             "title": "pglsolver pattern label (not classified: no successful solve)",
             "status": Status(status).value,
             "failure_reason": reason,
+            **({} if params is None else {
+                "spec_json": json.dumps({k: np.asarray(v).tolist() for k, v in params.items()},
+                                        sort_keys=True, default=str),
+                "numerics_version": NUMERICS_VERSION}),
             "pglsolver_version": __version__,
             "history": history_line("pglsolver.study.jobs.classify_point"),
         }

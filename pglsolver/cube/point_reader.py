@@ -134,7 +134,12 @@ def _read_point(
     if rec["status"] not in STATUS_FLAGS:
         rec["failure_reason"] = f"unknown status {rec['status']!r} in {state}"
         rec["status"] = Status.FAILED.value
-    if rec["status"] not in RECORD_STATUSES and label.is_file():  # a record's label: not_run
+    if rec["status"] not in RECORD_STATUSES and not label.is_file():
+        rec["failure_reason"] = (
+            f"no {LABEL_FILE}: not classified yet, or lost (a killed job, a quarantined file); "
+            "`pgl retry` classifies it"
+        )
+    elif rec["status"] not in RECORD_STATUSES:  # a record's label: not_run
         with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
             rec["pattern"] = pattern_name(int(nc_read(lab["pattern"], attrs=False)[0]))
             rec["confidence"] = float(nc_read(lab["confidence"], attrs=False)[0])

@@ -187,9 +187,14 @@ def classify_point(
     remove_stale_temporaries(out)
     st = read_status(state)
     if st["status"] in RECORD_STATUSES:
+        from pglsolver.io import read_header
+        from pglsolver.study.run_record import file_params
+
+        kind, attrs, _ = read_header(state)
         label = not_run_label(
-            st["failure_reason"], pattern_code(NOT_RUN), flag_attrs(), status=st["status"]
-        )
+            st["failure_reason"], pattern_code(NOT_RUN), flag_attrs(), status=st["status"],
+            params=file_params(kind, attrs),
+        )  # fmt: skip
         write_atomic(label, out, encoding=LABEL_ENCODING)
         return NOT_RUN
     from pglsolver.analysis.classify import ClassifierSettings, classify_file

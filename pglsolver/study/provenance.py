@@ -114,13 +114,55 @@ def audit_state(
     return Audit(kind)
 
 
-def audit_label(path: str | os.PathLike) -> str | None:
-    """What is wrong with a label file (None: a readable label file)."""
+def audit_label(
+    path: str | os.PathLike,
+    want: Mapping[str, Any] | None = None,
+    state: str | os.PathLike | None = None,
+) -> str | None:
+    """What is wrong with a label file (None: nothing): unreadable, another kind of file, or
+    (``want``, the point's record) made from another state than the point's: a label records
+    the run parameters and numerics_version of the state it was classified from (a copy of
+    another point's label names another ω or γ). ``state``: the point's state file, whose
+    kind (a solved run or a failure record) the label's must match."""
     try:
-        kind, _, _ = read_header(path)
+        kind, attrs, _ = read_header(path)
     except PglError as exc:
         return str(exc).removeprefix(f"{path}: ")
-    return None if kind == "label" else f"is {FILE_KINDS[kind]}, not a label file"
+    if kind != "label":
+        return f"is {FILE_KINDS[kind]}, not a label file"
+    record_label = str(attrs.get("status")) in RECORD_STATUSES  # a failure record's not_run
+    if state is not None:
+        try:
+            state_kind = read_header(state)[0]
+        except PglError:
+            state_kind = None
+        if state_kind in ("run", "failure") and record_label != (state_kind == "failure"):
+            made = "a failure record" if record_label else "a solved run"
+            return f"is the label of {made}, but the state file is {FILE_KINDS[state_kind]}"
+    if want is None:
+        return None
+    params = file_params("run", attrs)  # the spec_json of the state it was made from
+    if params is None:
+        # a not_run label of an older pglsolver records no run: only its kind can be checked
+        return None if record_label else "records no run parameters (spec_json)"
+    found = str(attrs.get("numerics_version", "none"))
+    if found != str(NUMERICS_VERSION):
+        return (f"was classified from a state of numerics_version {found}, this pglsolver "
+                f"has {NUMERICS_VERSION}")  # fmt: skip
+    diff = differences(params_record(params), want)
+    if diff:
+        k, a, b = diff[0]
+        stored = params.get(k, a)
+        stored = stored.item() if hasattr(stored, "item") else stored
+        return f"was classified from a state solved with {k}={stored!r}, the config gives {b!r}"
+    return None
+
+
+def _label_key(state: Path, want: Mapping[str, Any]) -> str:
+    """The audit cache's key of a point's label: its record and its state file's identity (a
+    label found right is audited again once either changes)."""
+    st = state.stat()
+    return f"label|{record_key(want)}|{st.st_ino}|{st.st_mtime_ns}|{st.st_ctime_ns}"
 
 
 def audit_file(path: str | os.PathLike, *kinds: str) -> str | None:
@@ -215,8 +257,14 @@ def audit_points(
                     out.append(Problem(state, "state", why))
                 continue
         label = d / LABEL_FILE
-        if label.is_file() and (why := cache.check(label, "label",
-                                                   lambda: audit_label(label))):  # noqa: B023
+        if label.is_file() and state.is_file():
+            why = cache.check(label, _label_key(state, want),
+                              lambda: audit_label(label, want, state))  # noqa: B023
+        elif label.is_file():  # no state: the label's kind alone
+            why = audit_label(label)
+        else:
+            why = None
+        if why is not None:
             out.append(Problem(label, "label", why))
         if drift and (d / DRIFT_FILE).is_file():
             why = audit_file(d / DRIFT_FILE, "netcdf")
@@ -304,7 +352,8 @@ def plan_rechecks(
         problem = None if why is None else Problem(state, "state", why)
         label = d / LABEL_FILE
         if problem is None and label.is_file() and (
-            lwhy := cache.check(label, "label", lambda: audit_label(label))  # noqa: B023
+            lwhy := cache.check(label, _label_key(state, want),
+                                lambda: audit_label(label, want, state))  # noqa: B023
         ):
             problem = Problem(label, "label", lwhy)  # its point is made again, the solve linked
         if problem is not None:
@@ -364,7 +413,7 @@ def check_states(
             bad.setdefault(group, []).append((state, a))
             continue
         label = state.with_name(LABEL_FILE)
-        if label.is_file() and (why := audit_label(label)) is not None:
+        if label.is_file() and (why := audit_label(label, want, state)) is not None:
             bad.setdefault(("file", why), []).append((label, Audit("label", why)))
         if not settings and a.kind == "run":
             settings = _cube_settings(read_header(state)[1], want)
@@ -392,6 +441,7 @@ __all__ = [
     "RECHECK_KEY",
     "Audit",
     "Problem",
+    "audit_label",
     "audit_points",
     "audit_state",
     "audit_study",

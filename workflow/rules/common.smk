@@ -146,10 +146,17 @@ wildcard_constraints:
 # A hole (a point without its state file while the cube exists: a kill during --forcerun, a
 # deleted failure record) is not rerun by Snakemake on its own ("Nothing to be done"): say so.
 _holes = [d for d in RUN_DIRS if not os.path.exists(f"{d}/{STATE_FILE}")]
+_unlabelled = [d for d in RUN_DIRS if d not in _holes and not os.path.exists(f"{d}/{LABEL_FILE}")]
 if _holes and os.path.exists(CUBE):
     print(
         f"pglsolver: {len(_holes)} points of {STUDY} have no {STATE_FILE} (e.g. {_holes[0]}); "
         "`pgl retry <config>` solves them and remerges",
+        file=sys.stderr,
+    )
+if _unlabelled and os.path.exists(CUBE):
+    print(
+        f"pglsolver: {len(_unlabelled)} points of {STUDY} have no {LABEL_FILE} (e.g. "
+        f"{_unlabelled[0]}); `pgl retry <config>` classifies them and remerges",
         file=sys.stderr,
     )
 
