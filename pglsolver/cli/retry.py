@@ -17,7 +17,8 @@ theory file), in order:
 4. keeps every finished point that matches the config (:mod:`pglsolver.study.resume`: a
    batch that runs again links it back instead of solving it);
 5. runs ``snakemake --unlock``, then ``snakemake --rerun-incomplete`` (``--forcerun merge``
-   when a point lacks its state file): what was moved or deleted is made again, nothing else.
+   when a point lacks its state or label file, and the figures' rules when a theory file is
+   missing): what was moved or deleted is made again, nothing else.
 
 More Snakemake arguments: ``pgl retry CONFIG -- ARGS`` or ``--snakemake-args "ARGS"``.
 """
@@ -104,6 +105,37 @@ def snakefile(given: Path | None) -> Path:
     raise ParameterError("--snakefile", None, "no ./Snakefile and none beside pglsolver (give -s)")
 
 
+#: How `pgl retry` starts Snakemake: with this pglsolver imported first (``-P``: never a source
+#: tree in the working directory), so that the workflow plans with the pglsolver that audits,
+#: even where the Snakefile's folder (which Snakemake puts first on sys.path) holds another.
+SNAKEMAKE_MAIN = ("import sys, pglsolver; from snakemake.cli import main; "
+                  "sys.argv[0] = 'snakemake'; main()")  # fmt: skip
+
+
+def one_pglsolver(sf: Path) -> str:
+    """The pglsolver that plans and audits the study (this one), as a line to print; refuses
+    (:class:`PglError`) a Snakefile whose folder holds a pglsolver of another numerics_version
+    (a checkout not reinstalled), whose rules belong to that version."""
+    import re
+
+    ours = Path(pglsolver.__file__).resolve().parent
+    stamp = f"pglsolver {pglsolver.__version__} (numerics_version {pglsolver.NUMERICS_VERSION})"
+    theirs = sf.resolve().parent / "pglsolver"
+    init = theirs / "__init__.py"
+    if init.is_file() and theirs.resolve() != ours:
+        m = re.search(r"^NUMERICS_VERSION\s*=\s*[\"']([^\"']*)[\"']", init.read_text(), re.M)
+        found = m.group(1) if m else "unknown"
+        if found != str(pglsolver.NUMERICS_VERSION):
+            raise PglError(
+                f"the Snakefile {sf} belongs to the checkout {theirs.parent}, whose pglsolver "
+                f"has numerics_version {found}, but this pgl is {stamp} from {ours}: the study "
+                "would be planned with one and audited with the other (every point solved "
+                f"again at every retry); install that checkout (pip install -e {theirs.parent}) "
+                "or give -s the Snakefile of this one"
+            )
+    return f"pgl retry: planning and auditing with {stamp} from {ours}"
+
+
 def quarantine(problems: list, study: Path, *, dry_run: bool = False) -> Path | None:
     """Move each problem's file (and a bad state's label and drift files) to
     ``<study>/quarantine/<time>/`` (same relative paths) with ``reasons.txt``; its folder."""
@@ -153,13 +185,18 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
         print(f"(moved to {where}, reasons in {where / 'reasons.txt'})")
     bad_states = {p.path for p in problems if p.role == "state"}
     points = grid(cfg)
+    bad_labels = {p.path for p in problems if p.role == "label"}
     counts = {"finished": 0, Status.FAILED: 0, Status.NOT_APPLICABLE: 0, "missing": 0,
-              "quarantined": len(problems)}  # fmt: skip
+              "unlabelled": 0, "quarantined": len(problems),
+              "no_theory": len(missing_theory(cfg, {p.path for p in problems}))}  # fmt: skip
     for state, point in zip(layout.point_files(points, STATE_FILE), points.to_dict("records"),
                             strict=True):  # fmt: skip
         if not state.is_file() or (dry_run and state in bad_states):
             counts["missing"] += 1
             continue
+        label = state.with_name(LABEL_FILE)
+        if not label.is_file() or (dry_run and label in bad_labels):
+            counts["unlabelled"] += 1  # Snakemake alone would not classify it again
         status = read_status(state)["status"]
         if status == Status.FAILED:
             counts[Status.FAILED] += 1
@@ -171,6 +208,33 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
         if not dry_run:  # not_applicable is final too
             resume.keep(state, solve_params(cfg, point))
     return counts
+
+
+def missing_theory(cfg: dict, gone: set[Path] = frozenset()) -> list[Path]:
+    """The theory files of the study (eq1's lines, one per b) that are missing or in
+    ``gone`` (quarantined)."""
+    from pglsolver.study.config import axis_values
+    from pglsolver.study.layout import StudyLayout
+    from pglsolver.study.schema import has_eq1_lines
+
+    if not has_eq1_lines(cfg["model"]["name"]):
+        return []
+    layout = StudyLayout.of(cfg)
+    files = [layout.theory_file(b) for b in axis_values(cfg, "b")]
+    return [f for f in files if not f.is_file() or f in gone]
+
+
+def theory_readers(cfg: dict) -> list[str]:
+    """The rules of the study that read its theory files (workflow/rules/plot.smk, studies.smk):
+    forced when one is missing, since Snakemake alone does not make a missing input of an
+    up-to-date figure again (a paper study's figures: none forced)."""
+    from pglsolver.study.config import axis_values
+
+    if "paper" in cfg:
+        return []
+    atlas = len(axis_values(cfg, "b")) > 1 and "gamma" in cfg["grid"]
+    return ["phase_diagram", *["hysteresis_plot"] * bool(cfg["hysteresis"]["enabled"]),
+            *["atlas_plot"] * atlas]  # fmt: skip
 
 
 def _refuse_if_held(cfg: dict) -> None:
@@ -210,25 +274,31 @@ def run(args: argparse.Namespace) -> int:
 
     configs = list(map(str, args.config))
     sf = snakefile(args.snakefile)
+    which = one_pglsolver(sf)
     cfg = load_config(configs)
     _refuse_if_held(cfg)
     _refuse_if_read_only(cfg)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
-    holes = counts["missing"] + (0 if args.keep_failed else counts[Status.FAILED])
+    # a missing state or label file, or theory file, whose readers are up to date is not made
+    # again by Snakemake alone ("Nothing to be done"): their readers are forced to run
+    holes = counts["missing"] + counts["unlabelled"] + (
+        0 if args.keep_failed else counts[Status.FAILED])  # fmt: skip
     failed, na = counts[Status.FAILED], counts[Status.NOT_APPLICABLE]
     print(
         f"{cfg['study']}: {counts['finished']} finished points kept, {failed} failed "
         f"({'kept' if args.keep_failed else 'retried'}), {counts['missing']} without a state "
         f"file, {na} not applicable (kept: their start does not exist), "
+        f"{counts['unlabelled']} without a label file, "
         f"{counts['quarantined']} files quarantined (made again)"
     )
-    # -P: Snakemake plans with this pglsolver, not a source tree in the working directory
-    base = [sys.executable, "-P", "-m", "snakemake", "-s", str(sf), "--configfile", *configs]
+    print(which)
+    base = [sys.executable, "-P", "-c", SNAKEMAKE_MAIN, "-s", str(sf), "--configfile", *configs]
     extra = shlex.split(args.snakemake_args) + list(args.after)
     cmds = [[*base, "--unlock"]]
     main_cmd = [*base, "--cores", str(args.cores), "--rerun-incomplete", *extra]
-    if holes:
-        main_cmd += ["--forcerun", "merge"]
+    forced = (["merge"] if holes else []) + (theory_readers(cfg) if counts["no_theory"] else [])
+    if forced:
+        main_cmd += ["--forcerun", *forced]
     cmds.append(main_cmd)
     if args.dry_run:
         for c in cmds:

@@ -66,10 +66,12 @@ def assert_same_cube(a: Path, b: Path) -> None:
             assert x.attrs.get(key) == y.attrs.get(key), key
 
 
-def pgl_retry(work: Path, cfg: Path, *extra: str) -> subprocess.CompletedProcess:
+def pgl_retry(
+    work: Path, cfg: Path, *extra: str, targets: tuple[str, ...] = TARGETS
+) -> subprocess.CompletedProcess:
     """`pgl retry CONFIG -- ARGS` (the documented form) in ``work``."""
     cmd = [PGL, "retry", str(cfg), "--cores", "2",
-           "-s", str(SNAKEFILE), *extra, "--", "--scheduler", "greedy", *TARGETS]  # fmt: skip
+           "-s", str(SNAKEFILE), *extra, "--", "--scheduler", "greedy", *targets]  # fmt: skip
     return subprocess.run(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, timeout=600)  # fmt: skip
 
@@ -312,3 +314,139 @@ def test_reruns_exactly_as_the_docs_say(broken):
     proc = run_snakemake(broken, write_config(broken / "r.yaml", regrouped), *TARGETS)
     assert stage_jobs(job_counts(proc.stdout), "solve") > 0
     assert content_ids(_states(broken)) == now
+
+
+def _label_of(state: Path) -> Path:
+    return state.with_name(LABEL_FILE)
+
+
+def _copy_label_over(src: Path, dst: Path) -> None:
+    """Another point's label file copied over a point's own (a new file: no kept link)."""
+    os.unlink(dst)
+    shutil.copy(src, dst)
+
+
+def test_a_label_copied_from_another_point_is_made_again_by_snakemake(broken, clean):
+    """Issue 36:1: one point's label.nc copied over another's, nothing else broken; plain
+    Snakemake sees the label does not belong to its point and classifies that point again."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    st = _states(broken)
+    _copy_label_over(_label_of(st[5]), _label_of(st[0]))
+    proc = run_snakemake(broken, cfg, *TARGETS)
+    assert "1 points of results/rec have a state or label file that does not" in proc.stdout
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
+
+
+def test_a_label_copied_from_another_point_is_quarantined_and_made_again(broken, clean):
+    """Issue 36:1: `pgl merge` refuses the copied label; `pgl retry` quarantines it with the
+    reason (the state it was made from) and the cube is a clean run's."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    st = _states(broken)
+    _copy_label_over(_label_of(st[5]), _label_of(st[0]))
+    merge = subprocess.run([PGL, "merge", str(cfg)], cwd=broken, capture_output=True, text=True)
+    assert merge.returncode == 2, merge.stdout + merge.stderr
+    assert "label.nc: was classified from a state solved with" in merge.stderr, merge.stderr
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert "1 files quarantined" in proc.stdout, proc.stdout[-3000:]
+    reasons = next((_study(broken) / "quarantine").glob("*/reasons.txt")).read_text()
+    assert "label.nc: was classified from a state solved with" in reasons, reasons
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
+
+
+def test_a_bad_label_alone_is_made_again_by_one_retry(broken, clean):
+    """Issue 36:2: a garbage label.nc on a point whose state file is right (nothing else
+    broken): `pgl retry` quarantines it and classifies the point again."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    st = _states(broken)
+    kept = content_ids(st)
+    _label_of(st[2]).write_bytes(b"garbage, not netCDF")
+    proc = pgl_retry(broken, cfg)
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert "1 files quarantined" in proc.stdout, proc.stdout[-3000:]
+    assert _label_of(st[2]).is_file(), proc.stdout[-3000:]
+    assert content_ids(st) == kept  # no solve
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+    again = pgl_retry(broken, cfg)
+    assert "0 files quarantined" in again.stdout, again.stdout[-3000:]
+    assert "Nothing to be done" in run_snakemake(broken, cfg, "-n", *TARGETS).stdout
+
+
+def test_a_bad_theory_file_alone_is_made_again_by_one_retry(broken, clean):
+    """Issue 36:2: an empty theory file (nothing else broken): `pgl retry` quarantines it and
+    the figures' run makes it again, equal to a clean run's."""
+    cfg = write_config(broken / "rec.yaml", REC)
+    theory = next((_study(broken) / "theory").glob("*.nc"))
+    theory.write_bytes(b"")
+    proc = pgl_retry(broken, cfg, targets=())  # the whole study: the figures need the lines
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert "1 files quarantined" in proc.stdout, proc.stdout[-3000:]
+    assert theory.is_file(), proc.stdout[-3000:]
+    assert_same_cube(theory, _study(clean) / "theory" / theory.name)
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
+
+
+def _checkout(work: Path, numerics_version: str | None = None) -> None:
+    """A checkout of this repository in ``work`` (Snakefile, workflow, config, pglsolver),
+    its pglsolver of another ``numerics_version`` when given (a checkout not reinstalled)."""
+    import pglsolver
+
+    root = SNAKEFILE.parent
+    shutil.copy(SNAKEFILE, work / "Snakefile")
+    for name in ("workflow", "config"):
+        shutil.copytree(root / name, work / name, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(Path(pglsolver.__file__).parent, work / "pglsolver",
+                    ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
+    if numerics_version is not None:
+        init = work / "pglsolver" / "__init__.py"
+        text = init.read_text()
+        old = f'NUMERICS_VERSION = "{pglsolver.NUMERICS_VERSION}"'
+        assert old in text
+        init.write_text(text.replace(old, f'NUMERICS_VERSION = "{numerics_version}"'))
+
+
+def _retry_here(work: Path, cfg: Path, *extra: str) -> subprocess.CompletedProcess:
+    """`pgl retry CONFIG` in ``work`` with its ./Snakefile (the default)."""
+    cmd = [PGL, "retry", str(cfg), "--cores", "2", *extra, "--", "--scheduler", "greedy",
+           *TARGETS]  # fmt: skip
+    return subprocess.run(cmd, cwd=work, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=600)  # fmt: skip
+
+
+def test_retry_refuses_a_checkout_of_another_numerics_version(broken, clean):
+    """Issue 36:5: the working directory is a checkout whose pglsolver has another
+    numerics_version than the `pgl` that runs: `pgl retry` names both and changes nothing
+    (it used to plan with the checkout and audit with the install: every point solved again
+    at every retry)."""
+    import pglsolver
+
+    cfg = write_config(broken / "rec.yaml", REC)
+    _checkout(broken, "99")
+    before = content_ids(_states(broken))
+    proc = _retry_here(broken, cfg)
+    assert proc.returncode == 2, proc.stdout[-3000:]
+    err = [line for line in proc.stdout.splitlines() if "error:" in line]
+    assert len(err) == 1, proc.stdout[-3000:]
+    assert "numerics_version 99" in err[0], err
+    assert f"numerics_version {pglsolver.NUMERICS_VERSION}" in err[0], err
+    assert content_ids(_states(broken)) == before
+    assert not (_study(broken) / "quarantine").exists()
+
+
+def test_retry_in_a_checkout_of_the_same_version_settles(broken, clean):
+    """Issue 36:5: in a checkout of the same version `pgl retry` plans and audits with one
+    pglsolver, says which, and a second retry finds nothing to do."""
+    import pglsolver
+
+    cfg = write_config(broken / "rec.yaml", REC)
+    _checkout(broken)
+    before = content_ids(_states(broken))
+    for _ in range(2):
+        proc = _retry_here(broken, cfg)
+        assert proc.returncode == 0, proc.stdout[-3000:]
+        assert f"with pglsolver {pglsolver.__version__} (numerics_version" in proc.stdout
+        assert "0 files quarantined" in proc.stdout, proc.stdout[-3000:]
+        assert content_ids(_states(broken)) == before
+    assert_same_cube(_study(broken) / "cube.nc", _study(clean) / "cube.nc")
