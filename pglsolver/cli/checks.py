@@ -17,10 +17,10 @@ import os
 from pathlib import Path
 
 from pglsolver.errors import OutputPathError, ParameterError
-from pglsolver.io import expect_kind
+from pglsolver.io import FILE_KINDS, expect_kind
 from pglsolver.study.limits import check_size
 
-__all__ = ["add_allow_large", "finite", "input_file", "output_file", "size"]
+__all__ = ["add_allow_large", "add_force", "finite", "input_file", "output_file", "size"]
 
 
 def add_allow_large(p: argparse.ArgumentParser) -> None:
@@ -32,11 +32,35 @@ def add_allow_large(p: argparse.ArgumentParser) -> None:
     )
 
 
+#: The kinds of files (:data:`pglsolver.io.FILE_KINDS`) that are results: an existing one is
+#: replaced only when asked (``--force``).
+RESULT_KINDS = ("run", "failure", "cube", "points", "label", "theory")
+
+
+def add_force(p: argparse.ArgumentParser) -> None:
+    """The ``--force`` flag of a subcommand that writes result files."""
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing result file (run, state, label, cube, points or theory file) "
+        "at the output path; never the command's own input",
+    )
+
+
 def output_file(
-    path: str | os.PathLike, field: str = "output", suffixes: tuple[str, ...] = ()
+    path: str | os.PathLike,
+    field: str = "output",
+    suffixes: tuple[str, ...] = (),
+    *,
+    force: bool | None = None,
+    inputs: tuple[tuple[str, str | os.PathLike | None], ...] = (),
 ) -> Path:
     """``path`` if it can be written: not a directory, its directory exists and is writable
-    (and an existing file there is writable), its suffix one of ``suffixes`` (when given)."""
+    (and an existing file there is writable), its suffix one of ``suffixes`` (when given).
+
+    ``inputs``: (flag, path) of the command's inputs; the output is never one of them (the
+    same file, or a hard link of it). ``force`` (a command that writes result files): an
+    existing result file (:data:`RESULT_KINDS`) at ``path`` is refused unless it is True."""
     p = Path(path)
     if suffixes and p.suffix.lower() not in suffixes:
         raise OutputPathError(field, str(p), f"must end in {' or '.join(suffixes)}")
@@ -49,7 +73,30 @@ def output_file(
         raise OutputPathError(field, str(p), f"directory {str(parent)!r} is not writable")
     if p.exists() and not os.access(p, os.W_OK):
         raise OutputPathError(field, str(p), "exists and is not writable")
+    if p.is_file():
+        for flag, inp in inputs:
+            if inp is not None and Path(inp).exists() and os.path.samefile(p, inp):
+                raise OutputPathError(
+                    field, str(p), f"is the input {flag} too: the output would be written over "
+                    "its own input; give another file",
+                )  # fmt: skip
+        if force is False and (kind := _result_kind(p)) is not None:
+            raise OutputPathError(
+                field, str(p), f"exists and is {FILE_KINDS[kind]}; --force replaces it"
+            )
     return p
+
+
+def _result_kind(p: Path) -> str | None:
+    """The kind of the result file ``p`` (None: no readable result file)."""
+    from pglsolver.errors import RunFileError
+    from pglsolver.io import file_kind
+
+    try:
+        kind = file_kind(p)
+    except RunFileError:
+        return None  # unreadable: nothing to lose
+    return kind if kind in RESULT_KINDS else None
 
 
 def input_file(path: str | os.PathLike, field: str, *kinds: str) -> Path:

@@ -66,10 +66,11 @@ def _run(args: argparse.Namespace) -> int:
         raise RunFileError("give run files to classify, or --evaluate")
     if args.out and len(args.files) > 1:
         raise RunFileError("--out needs exactly one run file")
-    if args.out:  # before any work: a .nc file in an existing, writable folder
-        from pglsolver.cli.checks import output_file
+    from pglsolver.cli.checks import output_file
 
-        output_file(args.out, "--out", (".nc",))
+    for path in args.files:  # before any work: .nc files in existing, writable folders
+        output_file(args.out or label_path(path), "--out", (".nc",), force=args.force,
+                    inputs=(("FILE", path),))  # fmt: skip
     for i, path in enumerate(args.files):
         label = classify_file(path, out=args.out, settings=settings)
         if i:
@@ -88,6 +89,9 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument("files", nargs="*", help="run files or plain psi files (psi_re, psi_im on y, x)")
     p.add_argument("-o", "--out", help="label file (one run file only)")
+    from pglsolver.cli.checks import add_force
+
+    add_force(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a ClassifierSettings threshold (repeatable)")  # fmt: skip
     p.add_argument(

@@ -35,6 +35,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help="leave out solved points the config does not list (default: refuse; the "
         "config's cube.drop_points)",
     )
+    from pglsolver.cli.checks import add_force
+
+    add_force(p)
     p.set_defaults(func=run)
     return p
 
@@ -47,12 +50,28 @@ def run(args: argparse.Namespace) -> int:
     from pglsolver.study.layout import POINTS_FILE, StudyLayout
 
     cfg = load_config(args.config)
-    out = Path(args.output) if args.output else StudyLayout.of(cfg).cube
+    layout = StudyLayout.of(cfg)
+    out = Path(args.output) if args.output else layout.cube
     pts = None if args.points == "none" else Path(args.points or out.with_name(POINTS_FILE))
-    if args.output or out.parent.is_dir():
-        output_file(out, "output", (".nc",))
-    if pts is not None and (args.points or pts.parent.is_dir()):
-        output_file(pts, "points", (".nc",))
+    outputs = (("output", out, layout.cube, args.output), ("points", pts, layout.points,
+                                                             args.points))  # fmt: skip
+    for flag, path, own, given in outputs:
+        if path is None or not (given or path.parent.is_dir()):
+            continue  # the study's folder, made by the merge
+        _not_in_runs(flag, path, layout.runs)
+        # the study's own cube and points file are what the merge makes: replaced as asked
+        force = args.force or path.resolve() == own.resolve()
+        output_file(path, flag, (".nc",), force=force,
+                    inputs=(("output", out),) if flag == "points" else ())  # fmt: skip
     ds = merge_study(cfg, out, points_out=pts, drop_points=args.drop_points)
     print(f"{out}: {ds.attrs['comment']}")
     return 0
+
+
+def _not_in_runs(flag: str, path: Path, runs: Path) -> None:
+    """The merge reads every file under the study's ``runs/``: its outputs go elsewhere."""
+    from pglsolver.errors import OutputPathError
+
+    if runs.resolve() in path.resolve().parents:
+        raise OutputPathError(flag, str(path), f"is inside {runs}, the merge's input; give "
+                              "another file")  # fmt: skip

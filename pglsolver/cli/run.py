@@ -6,7 +6,14 @@ import argparse
 import dataclasses
 from pathlib import Path
 
-from pglsolver.cli.checks import add_allow_large, finite, input_file, output_file, size
+from pglsolver.cli.checks import (
+    add_allow_large,
+    add_force,
+    finite,
+    input_file,
+    output_file,
+    size,
+)
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics._fft import PLANNERS, PRECISIONS
@@ -208,6 +215,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         help="progress bar (default: only on a terminal)",
     )
     add_allow_large(p)
+    add_force(p)
     p.set_defaults(func=main)
 
 
@@ -228,9 +236,14 @@ def check_inputs(args: argparse.Namespace, params: dict) -> RunSpec:
     size("N", params.get("N", f"{d.Nx}x{d.Ny}"), d.Nx * d.Ny, MAX_MESH_POINTS, args)
     for key, value, n, limit in run_sizes(spec):  # steps and snapshot memory
         size(f"--{key.replace('_', '-')}", value, n, limit, args)
-    output_file(args.output, "output", (".nc",))
+    init = ("--init", spec.init.kind if spec.init.is_file else None)
+    output_file(args.output, "output", (".nc",), force=bool(getattr(args, "force", False)),
+                inputs=(init, ("--checkpoint", args.checkpoint)))  # fmt: skip
     if args.checkpoint is not None:
-        output_file(args.checkpoint, "checkpoint", (".nc",))
+        output_file(args.checkpoint, "checkpoint", (".nc",), inputs=(init,))
+        if Path(args.checkpoint).resolve() == Path(args.output).resolve():
+            raise ParameterError("checkpoint", str(args.checkpoint), "is the output file too; "
+                                 "give another file")  # fmt: skip
     if spec.init.is_file:
         input_file(spec.init.kind, "init", "run", "psi")
     return spec

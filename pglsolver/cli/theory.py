@@ -10,7 +10,7 @@ import sys
 import time
 from typing import TYPE_CHECKING
 
-from pglsolver.cli.checks import add_allow_large, finite, output_file, size
+from pglsolver.cli.checks import add_allow_large, add_force, finite, output_file, size
 from pglsolver.cli.theory_superoscillon import add_superoscillon_parser
 from pglsolver.study.limits import MAX_SAMPLES
 
@@ -39,6 +39,7 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument("-o", "--output", default="lines.nc", help="output netCDF file")
     add_allow_large(p)
+    add_force(p)
     p.set_defaults(func=_run_lines)
     sub = p.add_subparsers(dest="theory_command", metavar="SUBCOMMAND")
     q = sub.add_parser(
@@ -154,7 +155,7 @@ def _run_lines(args: argparse.Namespace) -> int:
     from pglsolver.theory.lines import parse_range, write_phase_lines
 
     _check_range(args)
-    output_file(args.output, "output", (".nc",))
+    output_file(args.output, "output", (".nc",), force=args.force)
     omega = parse_range(args.omega)
     try:
         lines = tuple(int(x) for x in str(args.lines).split(",") if x.strip())
