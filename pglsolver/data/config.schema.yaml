@@ -304,7 +304,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      dpi: {type: integer, minimum: 20, default: 150, description: "resolution of the PNG figures"}
+      dpi: {type: integer, minimum: 20, maximum: 1200, default: 150, description: "resolution of the PNG figures (at most 1200, as pgl plot --dpi)"}
   resources:
     description: "Threads and resources of the jobs (per rule group)."
     type: object

@@ -200,6 +200,10 @@ def phase_numbers(ds: xr.Dataset, source: str) -> dict[str, Any]:
             "counts": counts}  # fmt: skip
 
 
+#: The largest resolution of a figure (dots per inch), as ``pgl plot --dpi``: a config's
+#: ``plot.dpi`` and ``paper.dpi`` too (100000 dpi asks for terabytes of pixels).
+MAX_DPI = 1200
+
 #: Keys of a config's ``paper`` section (key: (type, default; None: required)).
 PAPER_KEYS: dict[str, tuple[type | tuple[type, ...], Any]] = {
     "out": (str, "docs/paper"),
@@ -239,19 +243,57 @@ def _check(mapping: Mapping[str, Any], keys: Mapping, where: str) -> dict[str, A
     return out
 
 
+#: The folders the paper's outputs may go to (relative to the working directory).
+PAPER_ROOTS = ("docs", "results")
+
+
+def check_paper_paths(cfg: Mapping[str, Any]) -> None:
+    """``paper.out`` (a folder) and ``paper.page`` (a ``.md`` file) must lie inside
+    :data:`PAPER_ROOTS` (relative, no ``..``), as ``results:`` inside results/; an existing
+    page is replaced only when pglsolver wrote it (it starts with the page's title), an
+    existing file is no folder. Raises :class:`ParameterError` naming the key and the value."""
+    from pglsolver.paper.page import HEADER
+
+    for key in ("out", "page"):
+        value = cfg[key]
+        p = Path(value)
+        if p.is_absolute() or ".." in p.parts or len(p.parts) < 2 or p.parts[0] not in PAPER_ROOTS:
+            raise ParameterError(
+                f"paper.{key}", value, "must be inside docs/ or results/ (relative, no '..')"
+            )
+    out, page = Path(cfg["out"]), Path(cfg["page"])
+    if out.is_file():
+        raise ParameterError("paper.out", cfg["out"], "is a file; give a folder for the figures")
+    if page.suffix != ".md":
+        raise ParameterError("paper.page", cfg["page"], "must end in .md")
+    if page.is_dir():
+        raise ParameterError("paper.page", cfg["page"], "is a directory; give a .md file")
+    if page.is_file():
+        with open(page, encoding="utf-8", errors="replace") as fh:
+            head = fh.read(len(HEADER.splitlines()[0]))
+        if head != HEADER.splitlines()[0]:
+            raise ParameterError(
+                "paper.page", cfg["page"], "exists and is not a page pglsolver wrote (its first "
+                f"line is not {HEADER.splitlines()[0]!r}); give another file",
+            )  # fmt: skip
+
+
 def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     """The validated ``paper`` section of a study config, defaults filled in (None when the
     config has none). Each sequence's run is checked as a RunSpec with its snapshot times
     (:func:`pglsolver.study.sequence.sequence_spec`); an error names the key path
     (``paper.sequences.interf_fig.run.gamma=...``)."""
     from pglsolver.paper.page import FIGURE_ORDER
+    from pglsolver.study.limits import check_size, sequence_sizes
     from pglsolver.study.sequence import sequence_spec
 
     if "paper" not in config:
         return None
+    allow = bool(config.get("allow_large"))
     cfg = _check(config["paper"], PAPER_KEYS, "paper")
-    if cfg["dpi"] < 20:
-        raise ParameterError("paper.dpi", cfg["dpi"], "must be at least 20")
+    check_paper_paths(cfg)
+    if not 20 <= cfg["dpi"] <= MAX_DPI:
+        raise ParameterError("paper.dpi", cfg["dpi"], f"must be in 20..{MAX_DPI}")
     seqs = {}
     for name, seq in cfg["sequences"].items():
         where = f"paper.sequences.{name}"
@@ -261,10 +303,15 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
             raise ParameterError(where, seq, "must be a mapping")
         s = _check(seq, SEQUENCE_KEYS, where)
         try:
-            sequence_spec(s["run"], s["times"])
+            spec = sequence_spec(s["run"], s["times"])
         except ParameterError as exc:
             sub = "times" if exc.field == "snapshot_times" else f"run.{exc.field}"
             raise ParameterError(f"{where}.{sub}", exc.value, exc.reason) from None
+        if not s["series_every"] > 0:
+            raise ParameterError(f"{where}.series_every", s["series_every"], "must be > 0")
+        for key, value, n, limit in sequence_sizes(spec, s["times"], s["series_every"]):
+            check_size(f"{where}.{key}", value, n, limit, allow_large=allow,
+                       override="allow_large: true")  # fmt: skip
         seqs[name] = s
     cfg["sequences"] = seqs
     return cfg

@@ -37,10 +37,12 @@ def check_size(
 def _amount(field: str, n: float) -> str:
     """A size as the message says it: bytes of snapshots in GB, steps as steps."""
     field = field.replace("-", "_")
-    if field.endswith("snapshot_every"):
+    if field.endswith(("snapshot_every", "snapshot_times")):
         return f"{n / 1e9:.3g} GB of snapshots"
-    if field.endswith("t_end"):
+    if field.endswith(("t_end", "times")):
         return f"{n:.4g} time steps"
+    if field.endswith("series_every"):
+        return f"{n:.4g} series samples"
     return f"{n:.4g}"
 
 
@@ -52,21 +54,54 @@ MAX_SNAPSHOT_BYTES = 2 * 1024**3
 MAX_LINE7_POINTS = 1000
 
 
+#: The numerics rule's box L(b)/L_ref (pglsolver.study.numerics_rule) at most this many times
+#: the validated box, or a fraction this small of it: beyond, near b ω_max = 1 where line 1's
+#: onset wavenumber goes to 0, the mesh spacing L/N leaves the resolution validated at b_ref.
+MAX_RULE_SCALE = 4.0
+#: Bytes of one YAML file read (a study config, a fragment, a --config, the notes).
+MAX_YAML_BYTES = 16 * 2**20
+#: Nodes of one YAML document with its aliases expanded (a few aliases can name 10^9 nodes).
+MAX_YAML_NODES = 1_000_000
+
+
+def steps_sizes(
+    t_end: float, dt: float, snapshot_every: float | None, cells: int, fields: int
+) -> list[tuple[str, object, float, float]]:
+    """(field, value, size, limit) of a run of ``t_end / dt`` steps on ``cells`` mesh points
+    of ``fields`` fields: its steps (``t_end``) and its snapshots' memory (``snapshot_every``)."""
+    out: list[tuple[str, object, float, float]] = [("t_end", t_end, t_end / dt, MAX_STEPS)]
+    if snapshot_every is not None:
+        n = t_end / snapshot_every + 1
+        out.append(("snapshot_every", snapshot_every, n * cells * fields * 8, MAX_SNAPSHOT_BYTES))
+    return out
+
+
 def run_sizes(spec: object) -> list[tuple[str, object, float, float]]:
     """(field, value, size, limit) of every size of one run that can exhaust time or memory
     before it ends: its steps (``t_end``) and its snapshots' memory (``snapshot_every``).
     ``spec`` is a :class:`~pglsolver.numerics.params.RunSpec`."""
-    num, dom = spec.numerics, spec.domain  # type: ignore[attr-defined]
-    out: list[tuple[str, object, float, float]] = [
-        ("t_end", num.t_end, num.t_end / num.dt, MAX_STEPS)
-    ]
-    if num.snapshot_every is not None:
-        from pglsolver.numerics.models import MODELS
+    from pglsolver.numerics.models import MODELS
 
-        fields = len(MODELS[spec.model].file_fields)  # type: ignore[attr-defined]
-        n = num.t_end / num.snapshot_every + 1
-        out.append(
-            ("snapshot_every", num.snapshot_every, n * dom.Nx * dom.Ny * fields * 8,
-             MAX_SNAPSHOT_BYTES)
-        )  # fmt: skip
+    num, dom = spec.numerics, spec.domain  # type: ignore[attr-defined]
+    fields = len(MODELS[spec.model].file_fields)  # type: ignore[attr-defined]
+    return steps_sizes(num.t_end, num.dt, num.snapshot_every, dom.Nx * dom.Ny, fields)
+
+
+def sequence_sizes(
+    spec: object, times: list[float], series_every: float | None
+) -> list[tuple[str, object, float, float]]:
+    """(field, value, size, limit) of a sequence (:mod:`pglsolver.study.sequence`): the steps
+    of its run (``times``: the last snapshot time is its end), its snapshots' memory and the
+    samples of its series (``series_every``)."""
+    from pglsolver.numerics.models import MODELS
+
+    num, dom = spec.numerics, spec.domain  # type: ignore[attr-defined]
+    fields = len(MODELS[spec.model].file_fields)  # type: ignore[attr-defined]
+    out: list[tuple[str, object, float, float]] = [
+        ("times", max(times), num.t_end / num.dt, MAX_STEPS),
+        ("snapshot_times", f"{len(times)} times", len(times) * dom.Nx * dom.Ny * fields * 8,
+         MAX_SNAPSHOT_BYTES),
+    ]  # fmt: skip
+    if series_every is not None and series_every > 0:
+        out.append(("series_every", series_every, num.t_end / series_every, MAX_SAMPLES))
     return out

@@ -18,10 +18,10 @@ SEQ = {"run": {"model": "pgle", "omega": 2.0, "gamma": 2.9, "b": 4.0, "L": 30.0,
 
 def test_a_sequence_runs_once_and_gives_its_panels_series_and_numbers(tmp_path):
     cfg = copy.deepcopy(TINY)
-    cfg["paper"] = {"out": "paper_out", "page": "paper.md", "dpi": 40,
+    cfg["paper"] = {"out": "docs/paper_out", "page": "docs/paper.md", "dpi": 40,
                     "sequences": {"interf_fig": SEQ}}  # fmt: skip
     conf = write_config(tmp_path / "paper.yaml", cfg)
-    outs = [f"paper_out/interf_fig{s}" for s in (".png", "_series.png", ".json")]
+    outs = [f"docs/paper_out/interf_fig{s}" for s in (".png", "_series.png", ".json")]
     proc = run_snakemake(tmp_path, conf, *outs)
     counts = job_counts(proc.stdout)
     assert counts.get("paper_sequence") == 1
@@ -30,7 +30,7 @@ def test_a_sequence_runs_once_and_gives_its_panels_series_and_numbers(tmp_path):
     ds = xr.load_dataset(tmp_path / "results/tiny/sequences/interf_fig.nc")
     np.testing.assert_allclose(ds["t_snap"].values, [2.0, 5.0])
     assert ds.sizes["t_series"] == 5
-    numbers = json.loads((tmp_path / "paper_out/interf_fig.json").read_text())
+    numbers = json.loads((tmp_path / "docs/paper_out/interf_fig.json").read_text())
     assert [s["t"] for s in numbers["snapshots"]] == [2.0, 5.0]
     assert numbers["start"] == "two walls"
     assert numbers["params"]["gamma"] == 2.9
