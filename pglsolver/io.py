@@ -124,6 +124,86 @@ def _yaml_error(exc: Exception) -> str:
     return f"{problem}{where}"
 
 
+def _load_yaml(path: Path, field: str) -> Any:
+    """The YAML document of ``path``, read within :data:`~pglsolver.study.limits.
+    MAX_YAML_BYTES` (a regular file only: ``/dev/zero`` never ends) and built only when its
+    aliases expand to at most :data:`~pglsolver.study.limits.MAX_YAML_NODES` nodes (a few
+    hundred bytes of nested aliases can name 10^9)."""
+    import stat
+
+    from pglsolver.errors import SizeLimitError
+    from pglsolver.study.limits import MAX_YAML_BYTES
+
+    if not stat.S_ISREG(os.stat(path).st_mode):  # before open: a FIFO would block it
+        from pglsolver.errors import ParameterError
+
+        raise ParameterError(field, str(path), "is not a regular file")
+    with open(path, "rb") as fh:
+        raw = fh.read(MAX_YAML_BYTES + 1)
+    if len(raw) > MAX_YAML_BYTES:
+        raise SizeLimitError(field, str(path), f"is larger than the limit {MAX_YAML_BYTES} "
+                             "bytes of a YAML file")  # fmt: skip
+    return yaml_document(raw.decode("utf-8", errors="replace"), field, str(path))
+
+
+def yaml_document(text: str, field: str, value: object = None) -> Any:
+    """The YAML document ``text`` (a key given twice refused), built only when its aliases
+    expand to at most :data:`~pglsolver.study.limits.MAX_YAML_NODES` nodes; else
+    :class:`~pglsolver.errors.SizeLimitError` naming ``field`` and ``value`` (default: the
+    text's length). Invalid YAML raises ``yaml.YAMLError``."""
+    from pglsolver.errors import SizeLimitError
+    from pglsolver.study.limits import MAX_YAML_NODES
+
+    value = f"{len(text)} characters" if value is None else value
+    loader = _yaml_loader()(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        n = _expanded_nodes(node, {})
+        if n > MAX_YAML_NODES:
+            raise SizeLimitError(field, value, f"expands to {n:.3g} YAML nodes through its "
+                                 f"aliases, more than the limit {MAX_YAML_NODES}")  # fmt: skip
+        return loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
+def study_config_of(attrs: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The study config a cube records (its ``study_config`` attribute) as a mapping; None
+    when it records none, or one that is not a YAML mapping (a cube of another tool, a crafted
+    or damaged one): what needs it goes without."""
+    import yaml
+
+    from pglsolver.errors import PglError
+
+    text = attrs.get("study_config")
+    if not isinstance(text, str) or not text.strip():
+        return None
+    try:
+        cfg = yaml_document(text, "study_config")
+    except (yaml.YAMLError, PglError):
+        return None
+    return cfg if isinstance(cfg, dict) else None
+
+
+def _expanded_nodes(node: Any, memo: dict[int, float]) -> float:
+    """Nodes of a composed YAML node with every alias expanded (each node counted once per
+    reference to it; memoised, so this costs one pass over the document)."""
+    key = id(node)
+    if key in memo:
+        return memo[key]
+    memo[key] = 1.0  # a recursive alias counts once
+    n = 1.0
+    for child in node.value if isinstance(node.value, list) else ():
+        if isinstance(child, tuple):  # a mapping's (key, value)
+            n += _expanded_nodes(child[0], memo) + _expanded_nodes(child[1], memo)
+        else:
+            n += _expanded_nodes(child, memo)
+    memo[key] = n
+    return n
+
+
 def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
     """The mapping in a YAML file; else :class:`ParameterError` naming ``field`` and the file
     (invalid YAML and a key given twice in one line)."""
@@ -133,7 +213,7 @@ def read_yaml_mapping(path: str | os.PathLike, field: str) -> dict:
 
     path = Path(path)
     try:
-        data = yaml.load(path.read_text(), Loader=_yaml_loader())
+        data = _load_yaml(path, field)
     except OSError as exc:
         raise ParameterError(field, str(path), f"cannot be read ({exc.strerror})") from None
     except yaml.YAMLError as exc:

@@ -97,7 +97,6 @@ def b_plane(cube: str | os.PathLike, b: float, out: Path) -> Path:
 def _draw(args: argparse.Namespace, out: Path) -> int:
     """The figures and the boundary table of the cube ``args.cube`` into ``out``."""
     import xarray as xr
-    import yaml
 
     from pglsolver.cube.boundaries import markdown_table, write_boundary_files
     from pglsolver.figures import gallery
@@ -107,6 +106,7 @@ def _draw(args: argparse.Namespace, out: Path) -> int:
         plot_hysteresis_file,
         plot_study,
     )
+    from pglsolver.io import study_config_of
     from pglsolver.study.layout import StudyLayout
     from pglsolver.study.points import SWEEP
 
@@ -116,7 +116,7 @@ def _draw(args: argparse.Namespace, out: Path) -> int:
         gallery(ds.load(), paths[2], dpi=args.dpi, scale=args.scale)
         hyst, drift = SWEEP in ds.dims, "v" in ds
         over_b = ds.sizes.get("b", 1) > 1 and "gamma" in ds.dims
-        cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
+        cfg = study_config_of(ds.attrs) or {}
     paths += [out / "boundaries.csv", out / "boundaries.md"]
     table = write_boundary_files(args.cube, args.theory, paths[-2], paths[-1])
     if hyst:  # a hysteresis cube: also hysteresis.png (swept axis from the study config)

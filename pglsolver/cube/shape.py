@@ -14,8 +14,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import xarray as xr
-import yaml
 
+from pglsolver.io import study_config_of
 from pglsolver.status import Status
 from pglsolver.study.points import ALL_AXES, DERIVED_AXES, MODEL_AXES, ONSET_AXIS, SWEEP
 
@@ -87,8 +87,8 @@ def is_point_form(ds: xr.Dataset) -> bool:
     cube of a study with extra (refined) points — a union grid whose filler is not_run."""
     if "point" in ds.dims:
         return True
-    if "study_config" in ds.attrs:
-        cfg = yaml.safe_load(ds.attrs["study_config"]) or {}
+    cfg = study_config_of(ds.attrs)
+    if cfg is not None:
         return bool(cfg.get("points") or cfg.get("point_files"))
     st = ds["status"].values  # no provenance: not_run cells beside solved ones = filler
     return bool((st == Status.NOT_RUN.flag).any() and (st != Status.NOT_RUN.flag).any())

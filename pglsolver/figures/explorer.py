@@ -23,13 +23,13 @@ import html
 import io
 import json
 import os
+import re
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
-import yaml
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS, pattern_name
 from pglsolver.cube.read import point_form
@@ -46,7 +46,7 @@ from pglsolver.figures.style import (
     panel_title,
     status_names,
 )
-from pglsolver.io import STATUS_FLAGS, Status, write_text_atomic
+from pglsolver.io import STATUS_FLAGS, Status, study_config_of, write_text_atomic
 from pglsolver.study.layout import StudyLayout
 from pglsolver.study.points import ONSET_AXIS
 from pglsolver.study.schema import has_eq1_lines
@@ -144,7 +144,7 @@ def _decider(ds: xr.Dataset) -> Callable[[Mapping[str, float]], tuple[str, str] 
     settings and box (None where the cube's config or features do not allow it)."""
     from pglsolver.analysis.rules import ClassifierSettings, decide
 
-    cfg = yaml.safe_load(ds.attrs.get("study_config", "") or "{}") or {}
+    cfg = study_config_of(ds.attrs) or {}
     try:
         st = ClassifierSettings(**dict(cfg.get("classifier") or {}))
     except TypeError:
@@ -331,13 +331,19 @@ def _plain(v: Any) -> Any:
     return v.decode() if isinstance(v, bytes) else v
 
 
+#: Characters of the page's JSON written as JSON escapes, so that no string of a cube can end
+#: the script element or open a comment in it (``</script``, ``<!--<script``), nor be read as
+#: markup or an entity, nor a line end by JavaScript (U+2028, U+2029).
+_JSON_IN_HTML = {ord(c): f"\\u{ord(c):04x}" for c in "<>&\u2028\u2029"}
+
+
 def explorer_html(data: Mapping[str, Any]) -> str:
     """The self-contained page of :func:`explorer_data` (inline style, script and data)."""
-    blob = json.dumps(data, separators=(",", ":"), allow_nan=False)
-    blob = blob.replace("</", "<\\/")  # never closes the script element
+    blob = json.dumps(data, separators=(",", ":"), allow_nan=False).translate(_JSON_IN_HTML)
     title = "pglsolver explorer" + (f" — {data['study']}" if data.get("study") else "")
     page = (Path(__file__).with_name("explorer.html")).read_text(encoding="utf-8")
-    return page.replace("@@TITLE@@", html.escape(title)).replace("@@DATA@@", blob)
+    fill = {"@@TITLE@@": html.escape(title), "@@DATA@@": blob}
+    return re.sub("@@TITLE@@|@@DATA@@", lambda m: fill[m.group(0)], page)  # one pass
 
 
 def write_explorer(

@@ -8,10 +8,13 @@ study (:func:`study_figures`), the hysteresis, drift and atlas figures.
 from __future__ import annotations
 
 import functools
+import logging
 import os
 from collections.abc import Sequence
 
 from pglsolver._lazy import lazy_import
+
+log = logging.getLogger(__name__)
 
 xr = lazy_import("xarray")  # imported on first use: a job opens its cube without dask
 
@@ -135,18 +138,20 @@ def write_explorer_file(
     """The explorer page of a cube (:func:`pglsolver.figures.explorer.write_explorer`), each
     point with the `pgl run` line of the cube's study config (none without one); its theory
     lines from ``theory`` files, else from the study's ``theory/b~*.nc`` beside the cube."""
-    import yaml
-
     from pglsolver.cli.query import run_command
+    from pglsolver.errors import PglError
     from pglsolver.figures.explorer import THUMB, write_explorer
+    from pglsolver.io import study_config_of
     from pglsolver.study.config import load_config
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:
-        text = ds.attrs.get("study_config")
+        raw = study_config_of(ds.attrs)
     command = None
-    if text:
-        cfg = load_config(yaml.safe_load(text))
-        command = functools.partial(run_command, cfg)
+    if raw is not None:  # a cube without a readable study config: a page without commands
+        try:
+            command = functools.partial(run_command, load_config(raw))
+        except PglError as exc:
+            log.warning("%s: its study_config is not a valid config (%s): no commands", cube, exc)
     if theory is None:
         from pglsolver.study.layout import StudyLayout
 

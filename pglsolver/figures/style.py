@@ -13,13 +13,12 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
-import yaml
 from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
 
 from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
 from pglsolver.cube.shape import axis_values, figure_axes
-from pglsolver.io import STATUS_FLAGS, Status
+from pglsolver.io import STATUS_FLAGS, Status, study_config_of
 
 #: One clearly distinct colour per pattern class (same order as PATTERN_FLAGS): the
 #: qualitative Okabe-Ito palette (colour-blind safe) for the main classes, extended with
@@ -246,7 +245,7 @@ def provenance(ds: xr.Dataset | None = None) -> dict[str, str]:
     from pglsolver.analysis.settings import CLASSIFIER_VERSION
 
     attrs = ds.attrs if ds is not None else {}
-    cfg = yaml.safe_load(attrs["study_config"]) if "study_config" in attrs else None
+    cfg = study_config_of(attrs)
     return {
         "Software": f"pglsolver {__version__}",
         "numerics_version": str(attrs.get("numerics_version", NUMERICS_VERSION)),

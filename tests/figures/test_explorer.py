@@ -182,3 +182,121 @@ def test_click_shows_the_point_in_chromium(study):
         dimmed = b.evaluate("document.querySelectorAll('svg.diagram g.dim').length")
         assert dimmed == sum(p["pattern"] == name for p in pts)
         assert _text(b, "summary").endswith(f"{len(pts) - dimmed} shown")
+
+
+#: Strings that break a page which trusts them: the script element closed or turned into a
+#: comment (`<!--<script`), markup with a handler, HTML entities, JavaScript's line separators.
+HOSTILE = ('</script><script>window.pwned=1</script><!--<script <img src=x '
+           'onerror="window.pwned=2"> &amp; & \u2028\u2029 >')  # fmt: skip
+#: The same without "/" (a path component: the start's name is a folder of the study).
+HOSTILE_INIT = '<!--<script <img src=x onerror="window.pwned=3"> &lt;\u2028'
+HOSTILE_FEATURE = "feature_<img src=x onerror=window.pwned=4>"
+
+
+@pytest.fixture(scope="module")
+def hostile(tmp_path_factory, study) -> tuple[Path, dict]:
+    """A copy of the study whose cube and run files hold :data:`HOSTILE` strings in every text
+    the page shows: study name, source, a start's name (panel title, point, command), a failure
+    reason, a stop reason, a label reason and a feature's name; and its page."""
+    import shutil
+
+    import netCDF4
+
+    work = tmp_path_factory.mktemp("hostile")
+    shutil.copytree(study / "results", work / "results")
+    root = work / "results" / "exptiny"
+    with xr.open_dataset(root / "cube.nc") as ds:
+        ds = ds.load()
+    inits = [HOSTILE_INIT if v == "flat" else str(v) for v in ds["init"].values]
+    ds = ds.assign_coords(init=("init", np.array(inits, dtype=object)))
+    ds.attrs.update(study=HOSTILE, source=HOSTILE)
+    reason = ds["failure_reason"].values.astype(object)
+    reason.flat[0] = HOSTILE
+    ds["failure_reason"] = (ds["failure_reason"].dims, reason)
+    ds = ds.rename({"feature_a_sat": HOSTILE_FEATURE})
+    (root / "cube.nc").unlink()
+    ds.to_netcdf(root / "cube.nc")
+    for d in sorted(root.glob("runs/**/init~flat")):
+        d.rename(d.with_name(f"init~{HOSTILE_INIT}"))
+    for state in root.glob("runs/**/state.nc"):
+        with netCDF4.Dataset(state, "a") as nc:
+            nc.setncattr("stop_reason", HOSTILE)
+        with netCDF4.Dataset(state.with_name("label.nc"), "a") as nc:
+            nc.setncattr("label_reason", HOSTILE)
+    page = work / "page.html"
+    assert main(["explore", str(root / "cube.nc"), "-o", str(page)]) == 0
+    return page, _data(page)
+
+
+def test_page_data_holds_hostile_strings_verbatim_and_escaped(hostile):
+    """The embedded JSON holds none of < > & U+2028 U+2029 raw (each escaped), and decodes to
+    the strings as they are."""
+    page, data = hostile
+    text = page.read_text(encoding="utf-8")
+    blob = re.search(r'<script id="data" type="application/json">(.*?)</script>', text, re.S)
+    assert blob is not None
+    assert not set("<>&\u2028\u2029") & set(blob.group(1))
+    assert data["study"] == HOSTILE
+    assert HOSTILE_INIT in {p["point"]["init"] for P in data["panels"] for p in P["points"]}
+
+
+@needs_browser
+def test_hostile_strings_are_shown_as_text_in_chromium(hostile):
+    """Issue 36:6: in headless Chromium the page with hostile strings in every field it shows
+    loads whole (not blank), runs none of their markup or script (on load, hover or click), and
+    shows each string verbatim as text where it belongs."""
+    page, data = hostile
+    with Browser(width=1300, height=2000) as b:  # every panel in view: hovered for real
+        b.open(page)
+        assert b.evaluate("document.body.dataset.ready") is not None  # the script ran to its end
+        assert b.evaluate("document.title") == f"pglsolver explorer \u2014 {HOSTILE}"
+        assert _text(b, "title") == f"pglsolver explorer \u2014 {HOSTILE}"
+        assert HOSTILE in _text(b, "summary")
+        titles = b.evaluate("Array.from(document.querySelectorAll('.panel h2'))"
+                            ".map(function (e) { return e.textContent; })")  # fmt: skip
+        assert any(HOSTILE_INIT in t for t in titles), titles
+        for ip, P in enumerate(data["panels"]):
+            for k, p in enumerate(P["points"]):
+                b.hover(*_cell_centre(b, f"cell-{ip}-{k}"))
+                assert f"init={p['point']['init']}" in _text(b, "d-where")
+                assert _text(b, "d-stop") == HOSTILE
+                assert _text(b, "d-rule").startswith(HOSTILE)
+                assert HOSTILE_FEATURE[8:] + " = " in _text(b, "d-features")
+                assert _text(b, "d-cmd") == p["cmd"]
+                if p["failure"]:
+                    assert _text(b, "d-status") == f"{p['status']}: {p['failure']}"
+        ip, k = next((ip, k) for ip, P in enumerate(data["panels"])
+                     for k, p in enumerate(P["points"]) if p["failure"] == HOSTILE)  # fmt: skip
+        b.click(*_cell_centre(b, f"cell-{ip}-{k}"))
+        assert _text(b, "d-status").endswith(f": {HOSTILE}")
+        assert b.evaluate("window.pwned === undefined")
+        assert b.evaluate("document.querySelectorAll('img').length") == 1  # d-img alone
+        assert b.evaluate("document.querySelectorAll('script').length") == 2
+        assert b.evaluate("document.querySelectorAll('[onerror]').length") == 0
+
+
+@pytest.mark.parametrize(
+    "text", ["{[ not: yaml", "- a list\n- not a mapping\n",
+             "a: &a [x, x, x, x, x, x, x, x, x, x]\n" + "".join(
+                 f"{n}: &{n} [{', '.join(['*' + p] * 10)}]\n"
+                 for p, n in zip("abcdefg", "bcdefgh", strict=True))],  # 10^8 nodes
+    ids=["not-yaml", "not-a-mapping", "alias-bomb"],
+)
+def test_a_cube_whose_study_config_is_unreadable_gets_a_page_without_commands(
+    study, tmp_path, text
+):
+    """Issue 36:9: `pgl explore` of a cube whose recorded study config is not a YAML mapping
+    (or expands to 10^8 nodes) writes the page, every point on it, without `pgl run` lines."""
+    import shutil
+
+    cube = tmp_path / "cube.nc"
+    shutil.copy(study / "results/exptiny/cube.nc", cube)
+    with xr.open_dataset(cube) as ds:
+        ds = ds.load()
+    ds.attrs["study_config"] = text
+    cube.unlink()
+    ds.to_netcdf(cube)
+    assert main(["explore", str(cube), "-o", str(tmp_path / "page.html")]) == 0
+    pts = [p for P in _data(tmp_path / "page.html")["panels"] for p in P["points"]]
+    assert len(pts) == ds["pattern"].size
+    assert not any("cmd" in p for p in pts)
