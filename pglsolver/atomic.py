@@ -8,6 +8,7 @@ of live ones. Part of :mod:`pglsolver.io` (which re-exports every name here).
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import shutil
 import socket
@@ -56,10 +57,27 @@ def _replacing(path: Path) -> Iterator[str]:
             os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; results are shared files
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputPathError) and (
+            exc.filename == tmp or exc.errno in _FULL
+        ):  # say what failed to be written, not the hidden temporary, and how full the disk is
+            raise _not_written(path, exc.strerror or str(exc)) from None
         raise
+
+
+#: errno values of a full disk or quota (HDF5 reports a full disk as EACCES on its file).
+_FULL = (errno.ENOSPC, errno.EDQUOT)
+
+
+def _not_written(path: Path, why: str) -> OutputPathError:
+    """The error of a write of ``path`` that failed: the reason and the free space there."""
+    free = shutil.disk_usage(path.parent).free
+    return OutputPathError(
+        "output", str(path), f"could not be written ({why}; {free / 1e6:.3g} MB free on its "
+        "disk): free space there (or choose another folder) and run it again",
+    )  # fmt: skip
 
 
 def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | None = None) -> Path:
@@ -82,11 +100,7 @@ def write_atomic(ds: xr.Dataset, path: str | os.PathLike, encoding: Mapping | No
         except RuntimeError as exc:  # the HDF5 library says "HDF error" when the disk is full
             if "HDF error" not in str(exc):
                 raise
-            free = shutil.disk_usage(path.parent).free
-            raise OutputPathError(
-                "output", str(path), f"could not be written ({exc}; {free / 1e6:.3g} MB free "
-                "on its disk): free space there (or choose another folder) and run it again",
-            ) from None  # fmt: skip
+            raise _not_written(path, str(exc)) from None
     return path
 
 

@@ -20,7 +20,15 @@ from pglsolver.errors import OutputPathError, ParameterError
 from pglsolver.io import FILE_KINDS, expect_kind
 from pglsolver.study.limits import check_size
 
-__all__ = ["add_allow_large", "add_force", "finite", "input_file", "output_file", "size"]
+__all__ = [
+    "add_allow_large",
+    "add_force",
+    "disk_room",
+    "finite",
+    "input_file",
+    "output_file",
+    "size",
+]
 
 
 def add_allow_large(p: argparse.ArgumentParser) -> None:
@@ -85,6 +93,18 @@ def output_file(
                 field, str(p), f"exists and is {FILE_KINDS[kind]}; --force replaces it"
             )
     return p
+
+
+def disk_room(path: str | os.PathLike, need: float, field: str = "output") -> None:
+    """Refuse before any work an output of at least ``need`` bytes whose disk has less free:
+    the write would fail only after the whole computation."""
+    import shutil
+
+    parent = Path(path).parent if str(Path(path).parent) else Path(".")
+    free = shutil.disk_usage(parent).free
+    if need > free:
+        raise OutputPathError(field, str(path), f"needs at least {need / 1e6:.3g} MB and its "
+                              f"disk has {free / 1e6:.3g} MB free")  # fmt: skip
 
 
 def _result_kind(p: Path) -> str | None:

@@ -9,6 +9,7 @@ from pathlib import Path
 from pglsolver.cli.checks import (
     add_allow_large,
     add_force,
+    disk_room,
     finite,
     input_file,
     output_file,
@@ -239,6 +240,8 @@ def check_inputs(args: argparse.Namespace, params: dict) -> RunSpec:
     init = ("--init", spec.init.kind if spec.init.is_file else None)
     output_file(args.output, "output", (".nc",), force=bool(getattr(args, "force", False)),
                 inputs=(init, ("--checkpoint", args.checkpoint)))  # fmt: skip
+    fields = len(MODELS[spec.model].file_fields)  # the final fields at least, uncompressed
+    disk_room(args.output, fields * d.Nx * d.Ny * 8)
     if args.checkpoint is not None:
         output_file(args.checkpoint, "checkpoint", (".nc",), inputs=(init,))
         if Path(args.checkpoint).resolve() == Path(args.output).resolve():

@@ -92,6 +92,8 @@ def _add_branch_parser(sub) -> None:
 
 #: Largest radial grid accepted by ``superoscillon-branch`` (cells).
 MAX_RADIAL_CELLS = 20000
+#: Largest radial cell radius/n of ``superoscillon-branch`` (the default is 0.05).
+MAX_RADIAL_STEP = 1.0
 
 
 def _run_branch(args: argparse.Namespace) -> int:
@@ -112,6 +114,12 @@ def _run_branch(args: argparse.Namespace) -> int:
         raise TheoryError(f"radius={args.radius!r}: must be positive")
     if not 16 <= args.n <= MAX_RADIAL_CELLS:
         raise TheoryError(f"n={args.n!r}: must be between 16 and {MAX_RADIAL_CELLS}")
+    if args.radius / args.n > MAX_RADIAL_STEP:  # a core O(1) wide needs cells below 1
+        raise TheoryError(
+            f"radius={args.radius!r}: gives the radial cell radius/n = {args.radius / args.n:.3g}, "
+            f"more than the limit {MAX_RADIAL_STEP:g} (a super-oscillon's core is O(1) wide); "
+            "give a smaller --radius or a larger --n"
+        )
     if args.every < 0:
         raise TheoryError(f"every={args.every!r}: must be >= 0")
     output_file(args.output, "output", (".nc",))
@@ -119,8 +127,10 @@ def _run_branch(args: argparse.Namespace) -> int:
     g7 = float(np.ravel(line7(args.so_omega, args.so_b))[0])
     gamma0 = args.gamma0
     if gamma0 is None:
-        if not np.isfinite(g7):
-            raise TheoryError(f"omega={args.so_omega!r}: no line 7 here; give --gamma0")
+        if not np.isfinite(g7):  # line 7 needs an interface of the flat states at (omega, b)
+            raise TheoryError(f"b={args.so_b!r}: line 7 does not exist at omega="
+                              f"{args.so_omega!r}, b={args.so_b!r} (no interface found); "
+                              "give --gamma0")  # fmt: skip
         gamma0 = g7 + 0.012
     finite("gamma0", gamma0)
     br = superoscillon_branch(args.so_omega, args.so_b, gamma0, radius=args.radius, n=args.n)

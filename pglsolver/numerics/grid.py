@@ -9,10 +9,16 @@ import numpy as np
 from pglsolver.errors import ParameterError
 from pglsolver.numerics.validate import integer, positive, set_field
 
+#: The mesh spacing L/N a run accepts: eq1's lengths (a pattern's wavelength 2π/k, an
+#: interface's width) are O(1), so a spacing of 10^3 resolves none and one of 10^-4 only asks
+#: for an absurdly small time step (L = 1e308 or 1e-300 gave infinities or a blow-up).
+SPACING_RANGE = (1e-4, 1e3)
+
 
 @dataclass(frozen=True)
 class Domain:
-    """Periodic box ``Lx × Ly`` on an ``Nx × Ny`` mesh (any even N ≥ 8)."""
+    """Periodic box ``Lx × Ly`` on an ``Nx × Ny`` mesh (any even N ≥ 8), its mesh spacing
+    within :data:`SPACING_RANGE`."""
 
     Lx: float
     Ly: float
@@ -27,6 +33,14 @@ class Domain:
             if n % 2:
                 raise ParameterError(name, n, "must be even")
             set_field(self, name, n)
+        lo, hi = SPACING_RANGE
+        for side, n in (("Lx", self.Nx), ("Ly", self.Ny)):
+            dx = getattr(self, side) / n
+            if not lo <= dx <= hi:
+                raise ParameterError(
+                    side, getattr(self, side), f"gives the mesh spacing {side}/N{side[1]} = "
+                    f"{dx:.3g}, outside the limits {lo:g} to {hi:g} (the model's lengths are O(1))",
+                )  # fmt: skip
 
 
 @dataclass(frozen=True)

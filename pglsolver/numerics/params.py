@@ -26,6 +26,8 @@ from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 from pglsolver.numerics.validate import choice, integer, nonneg, positive, set_field
 
 INIT_KINDS = ("noise", "flat", "interface", "spot", "hexagons")
+#: The largest seed: 2^63 - 1, the largest int64 (a run file's attribute, a study's seed axis).
+MAX_SEED = 2**63 - 1
 
 
 @dataclass(frozen=True)
@@ -124,6 +126,8 @@ class InitSpec:
         if not isinstance(self.kind, str) or not self.kind:
             raise ParameterError("init", self.kind, "must be a name or a file path")
         set_field(self, "seed", integer("seed", self.seed, minimum=0))
+        if self.seed > MAX_SEED:  # a netCDF attribute and a study's int64 axis hold it
+            raise ParameterError("seed", self.seed, f"must be at most {MAX_SEED} (2^63 - 1)")
         set_field(self, "noise", nonneg("noise", self.noise))
         set_field(self, "perturb", nonneg("perturb", self.perturb))
         if self.sign not in (1, -1):
@@ -192,17 +196,26 @@ class RunSpec:
             positive("L", d["L"])
         if "N" in d and (integer("N", d["N"], minimum=8) % 2):
             raise ParameterError("N", d["N"], "must be even")
-        domain = Domain(
-            Lx=d.get("Lx", d.get("L")),
-            Ly=d.get("Ly", d.get("L")),
-            Nx=d.get("Nx", d.get("N")),
-            Ny=d.get("Ny", d.get("N")),
-        )
+        try:
+            domain = Domain(
+                Lx=d.get("Lx", d.get("L")),
+                Ly=d.get("Ly", d.get("L")),
+                Nx=d.get("Nx", d.get("N")),
+                Ny=d.get("Ny", d.get("N")),
+            )
+        except ParameterError as exc:  # name the key the user gave: L for a side it sets
+            if exc.field in ("Lx", "Ly") and exc.field not in d and "L" in d:
+                raise ParameterError("L", d["L"], exc.reason) from None
+            raise
         for key in ("dt", "t_end"):
             if key not in d:
                 raise ParameterError(key, None, "is required")
         numerics = Numerics(**take(f.name for f in fields(Numerics)))
         init = InitSpec(**{v: d[k] for k, v in _INIT_KEYS.items() if k in d})
+        for name in ("noise", "perturb"):  # a start above the blow-up bound has blown up
+            if getattr(init, name) >= numerics.max_amplitude:
+                raise ParameterError(name, getattr(init, name), "must be below max_amplitude="
+                                     f"{numerics.max_amplitude:g}, the blow-up bound on |psi|")
         return cls(model, params, domain, numerics, init)
 
     def to_dict(self) -> dict[str, Any]:

@@ -25,7 +25,7 @@ import pandas as pd
 from pglsolver.errors import ParameterError
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.models import MODELS, is_eq1
-from pglsolver.numerics.params import RunSpec
+from pglsolver.numerics.params import MAX_SEED, RunSpec
 from pglsolver.study.layout import StudyLayout
 from pglsolver.study.limits import (
     MAX_GRID_POINTS,
@@ -95,6 +95,9 @@ def axis_values(config: Mapping[str, Any], name: str) -> list[Any]:
     if name == "seed":
         out = []
         for v in vals:
+            if (v if isinstance(v, int) else float(v)) > MAX_SEED:
+                raise ParameterError(f"grid.{name}", v, f"is above the largest seed {MAX_SEED} "
+                                     "(2^63 - 1)")  # fmt: skip
             if not float(v).is_integer():
                 raise ParameterError(
                     f"grid.{name}",
@@ -173,6 +176,7 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     """
     cfg = read_config(source)
     cfg = validate_schema(cfg)
+    _check_finite(cfg, "")
     _check_results(cfg["results"])
     check_grid_axes(cfg)  # gamma or epsilon, model axes of the model only
     for name in grid_axes(cfg):
@@ -186,18 +190,96 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
     try:
         spec = RunSpec.from_dict(run_params(cfg, first))
     except ParameterError as exc:
-        path = _FIELD_PATHS.get(exc.field, exc.field)
-        raise ParameterError(path, exc.value, exc.reason) from None
+        raise _config_error(cfg, first, exc) from None
     allow = bool(cfg.get("allow_large"))
-    if rule_enabled(cfg):  # the longest run the rule can give
-        rule = cfg["numerics_rule"]
-        cap = rule["cap_max"] or 2.0 * cfg["numerics"]["t_end"]
-        spec = RunSpec.from_dict({**run_params(cfg, first), "t_end": cap})
-    for key, value, n, limit in run_sizes(spec):  # every point's: the numerics are the study's
-        check_size(f"numerics.{key}", value, n, limit, allow_large=allow,
-                   override="allow_large: true")  # fmt: skip
+    if rule_enabled(cfg):  # each point's own box, step and cap
+        _check_rule_points(cfg)
+    else:
+        for key, value, n, limit in run_sizes(spec):  # every point's: the study's numerics
+            check_size(f"numerics.{key}", value, n, limit, allow_large=allow,
+                       override="allow_large: true")  # fmt: skip
     _check_dt(cfg)
     return cfg
+
+
+#: The run settings a numerics rule sets point by point (pglsolver.study.numerics_rule).
+_RULE_KEYS = ("L", "Lx", "Ly", "dt", "t_end")
+
+
+def _rule_point(point: Mapping[str, Any]) -> str:
+    """A point as a rule's message names it."""
+    return ", ".join(f"{a}={point[a]:g}" for a in ("omega", "gamma", "b") if a in point)
+
+
+def _config_error(
+    cfg: Mapping[str, Any], point: Mapping[str, Any], exc: ParameterError
+) -> ParameterError:
+    """A RunSpec error of a study point, named by its config key (``mesh.L``), or by the
+    numerics rule where the rule set the value at that point."""
+    if rule_enabled(cfg) and exc.field in _RULE_KEYS:
+        return ParameterError(
+            "numerics_rule", _rule_point(point), f"gives {exc.field}={exc.value!r} there: "
+            f"{exc.reason}",
+        )  # fmt: skip
+    return ParameterError(_FIELD_PATHS.get(exc.field, exc.field), exc.value, exc.reason)
+
+
+def _check_finite(value: Any, path: str) -> None:
+    """Every number of the config finite (NaN and inf pass the schema's bounds): refused with
+    its key path, e.g. ``numerics_rule.cap_growth_times=nan``."""
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ParameterError(path, value, "must be a finite number")
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _check_finite(v, f"{path}.{k}" if path else str(k))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_finite(v, f"{path}[{i}]")
+
+
+def _check_rule_points(cfg: Mapping[str, Any]) -> None:
+    """Every point of a study under the numerics rule: its box within
+    :data:`~pglsolver.study.limits.MAX_RULE_SCALE` of the validated one and a valid run (once
+    per plane b), its steps and snapshots within the limits (each point's dt and cap differ)."""
+    from pglsolver.errors import SizeLimitError
+    from pglsolver.study.limits import MAX_RULE_SCALE, steps_sizes
+
+    allow = bool(cfg.get("allow_large"))
+    mesh, rule = cfg["mesh"], cfg["numerics_rule"]
+    omega_max = _omega_max(cfg)
+    fields = len(MODELS[cfg["model"]["name"]].file_fields)
+    nx = mesh.get("Nx") or mesh["N"]
+    cells = nx * (mesh.get("Ny") or mesh["N"])
+    snap = cfg["numerics"].get("snapshot_every")
+    planes: set[float] = set()
+    for point in grid(cfg).to_dict("records"):
+        num = point_numerics(cfg, point, omega_max)
+        if point["b"] not in planes:
+            planes.add(point["b"])
+            scale = box_scale(float(point["b"]), float(rule["b_ref"]), omega_max)
+            if not 1 / MAX_RULE_SCALE <= scale <= MAX_RULE_SCALE and not allow:
+                side = "Lx" if mesh.get("Lx") is not None else "L"
+                raise SizeLimitError(
+                    "numerics_rule", f"b={point['b']:g}", f"gives the box {side}="
+                    f"{num[side]:.4g}, {scale:.3g} times the validated mesh.{side}="
+                    f"{mesh[side]:g} (mesh spacing {num[side] / nx:.3g}), outside the limits "
+                    f"1/{MAX_RULE_SCALE:g} to {MAX_RULE_SCALE:g} times (line 1's onset "
+                    "wavelength at the largest omega grows without bound near b omega = 1); "
+                    "allow_large: true lifts it",
+                )  # fmt: skip
+            try:
+                RunSpec.from_dict(run_params(cfg, point))
+            except ParameterError as exc:
+                raise _config_error(cfg, point, exc) from None
+        for key, _, n, limit in steps_sizes(num["t_end"], num["dt"], snap, cells, fields):
+            if n > limit and not allow:
+                what = f"{n:.3g} time steps" if key == "t_end" else f"{n / 1e9:.3g} GB of snapshots"
+                most = f"{limit:.3g} time steps" if key == "t_end" else f"{limit / 1e9:.3g} GB"
+                raise SizeLimitError(
+                    "numerics_rule", _rule_point(point), f"gives dt={num['dt']:.3g} and "
+                    f"t_end={num['t_end']:.4g} there: {what}, more than "
+                    f"the limit {most}; allow_large: true lifts it",
+                )  # fmt: skip
 
 
 def _check_dt(cfg: Mapping[str, Any]) -> None:

@@ -38,9 +38,16 @@ def _prepare(case, study: Path, tmp: Path) -> list[str]:
         (study / f"fragment-{cid}.yaml").write_text(yaml.dump({"points": [{**point, **bad}]}))
     (tmp / "dup.yaml").write_text(cfg.read_text() + "study: again\n")
     runs = sorted((study / "results" / "clitiny" / "runs").rglob("state.nc"))
+    pairs = zip("abcdefgh", "bcdefghi", strict=True)
+    bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"{n}: &{n} [{', '.join(['*' + p] * 9)}]\n" for p, n in pairs)
+    (tmp / "bomb.yaml").write_text(bomb)  # 9^9 = 3.9e8 x's, 306 bytes
+    (tmp / "other").mkdir()
+    (tmp / "other" / "cube.nc").write_bytes(cube.read_bytes())
     names = {"cube": cube, "run": runs[0], "corrupt": corrupt, "cfg": cfg, "tmp": tmp,
-             "dir_nc": tmp / "d.nc", "n_string": tmp / "n.yaml",
-             "dup": tmp / "dup.yaml"}  # fmt: skip
+             "dir_nc": tmp / "d.nc", "n_string": tmp / "n.yaml", "label": runs[0].with_name(
+                 "label.nc"), "cube2": tmp / "other" / "cube.nc",
+             "dup": tmp / "dup.yaml", "bomb": tmp / "bomb.yaml"}  # fmt: skip
     return [a.format(**{k: str(v) for k, v in names.items()}) for a in case.argv]
 
 
@@ -133,3 +140,31 @@ def test_allow_large_lifts_a_limit(solved_study, tmp_path, monkeypatch):
     with pytest.raises(SystemExit) as info:
         main(["theory", "--omega", "0:3:1000000000", "--allow-large", "-o", str(tmp_path / "l.nc")])
     assert info.value.code == 7  # got past the size check to the parsing
+
+
+def _all_parsers():
+    """(name, parser) of every subcommand and sub-subcommand of `pgl`."""
+    import argparse
+
+    from pglsolver.cli import build_parser
+
+    out = []
+
+    def walk(name, parser):
+        out.append((name, parser))
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for sub, p in action.choices.items():
+                    walk(f"{name} {sub}".strip(), p)
+
+    walk("", build_parser())
+    return out
+
+
+def test_every_help_is_plain_text():
+    """No `pgl ... --help` shows reST markup (a role such as :func:`x`, or ``literal``)."""
+    import re
+
+    for name, parser in _all_parsers():
+        text = parser.format_help()
+        assert not re.search(r"``|:(func|mod|class|data|meth|attr):`", text), (name, text)

@@ -198,3 +198,40 @@ def test_auto_compiles_only_meshes_where_it_pays(monkeypatch):
     _, st = _step(spec, "split", "float64", "auto")
     assert np.prod(Grid(spec.domain).shape) < big
     assert st.kern is None
+
+
+def test_a_corrupt_cache_is_compiled_again(tmp_path):
+    """Issue 36:9: every file of numba's cache garbage (a disk that filled, a killed writer):
+    the next compiled run warns, compiles its kernels again and gives the run of the numpy
+    kernels (to round-off, as above); the run after it loads the repaired cache."""
+    import os
+    import subprocess
+
+    import xarray as xr
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONWARNINGS": "ignore"}
+    base = [sys.executable, "-m", "pglsolver.cli", "run", "--omega", "1", "--gamma", "2.5",
+            "--b", "4", "--L", "20", "--N", "16", "--dt", "0.1", "--t-end", "1", "--seed", "3"]
+
+    def pgl_run(name: str, kernels_: str) -> subprocess.CompletedProcess:
+        return subprocess.run([*base, "--kernels", kernels_, "-o", str(tmp_path / name)],
+                              env=env, capture_output=True, text=True, timeout=600)  # fmt: skip
+
+    assert pgl_run("ref.nc", "numpy").returncode == 0
+    assert pgl_run("first.nc", "numba").returncode == 0  # fills the cache
+    files = [p for p in (tmp_path / "cache").rglob("*") if p.is_file()]
+    assert any(p.suffix == ".nbi" for p in files)
+    for p in files:
+        p.write_bytes(b"garbage, not a pickle")
+    again = pgl_run("again.nc", "numba")
+    assert again.returncode == 0, again.stderr[-2000:]
+    assert "is compiled again" in again.stderr
+    last = pgl_run("last.nc", "numba")
+    assert last.returncode == 0, last.stderr[-2000:]
+    assert "is compiled again" not in last.stderr
+    with xr.open_dataset(tmp_path / "ref.nc") as ref:
+        for name in ("again.nc", "last.nc"):
+            with xr.open_dataset(tmp_path / name) as ds:
+                scale = float(np.abs(ref["psi_re"]).max())
+                for f in ("psi_re", "psi_im"):
+                    assert float(np.abs(ds[f] - ref[f]).max()) <= 1e-12 * scale, (name, f)

@@ -124,7 +124,7 @@ def test_retry_keeps_not_applicable_points(study, tmp_path, monkeypatch):
     before = {p: (p / STATE_FILE).stat().st_mtime_ns for p in na}
     counts = prepare(load_config("study.yaml"))
     assert counts == {"finished": 6, "failed": 0, "not_applicable": 2, "missing": 0,
-                      "quarantined": 0}
+                      "unlabelled": 0, "quarantined": 0, "no_theory": 1}  # no theory made
     for p in na:
         assert (p / STATE_FILE).stat().st_mtime_ns == before[p]
         assert read_status(p / STATE_FILE)["status"] == "not_applicable"

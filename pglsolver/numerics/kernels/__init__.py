@@ -21,6 +21,7 @@ is imported only when the compiled path is used, and its machine code is cached 
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import logging
 import os
@@ -111,8 +112,45 @@ def compiled() -> ModuleType:
             os.environ.setdefault("NUMBA_CACHE_DIR", str(where))
             if "numba" in sys.modules:  # imported by someone else: its config is already read
                 sys.modules["numba"].config.CACHE_DIR = str(where)
-        _COMPILED = importlib.import_module("pglsolver.numerics.kernels._compiled")
+        module = importlib.import_module("pglsolver.numerics.kernels._compiled")
+        for obj in vars(module).values():
+            if getattr(obj, "_cache", None) is not None and hasattr(obj, "py_func"):
+                _tolerate_bad_cache(obj._cache, obj.py_func.__name__)
+        _COMPILED = module
     return _COMPILED
+
+
+def _tolerate_bad_cache(cache: object, name: str) -> None:
+    """Make a kernel's on-disk cache (numba's FunctionCache) skip a file it cannot read: a
+    truncated or corrupt index or data file (a full disk, a killed writer, another numba)
+    would otherwise fail every run of the kernel until the cache is deleted by hand. The bad
+    index is removed and the kernel compiled (and cached) again, with a warning."""
+    load, save = cache.load_overload, cache.save_overload  # type: ignore[attr-defined]
+
+    def forget(exc: BaseException) -> None:
+        index = Path(cache._cache_file._index_path)  # type: ignore[attr-defined]
+        log.warning("numba's cache of kernel %s is unreadable (%s: %s): removed %s, the kernel "
+                    "is compiled again", name, type(exc).__name__, exc, index)  # fmt: skip
+        with contextlib.suppress(OSError):
+            index.unlink()
+
+    def load_overload(sig: object, target_context: object) -> object:
+        try:
+            return load(sig, target_context)
+        except Exception as exc:  # numba raises what unpickling raises
+            forget(exc)
+            return None
+
+    def save_overload(sig: object, data: object) -> None:
+        try:
+            save(sig, data)
+        except Exception as exc:  # the index it merges into is unreadable
+            forget(exc)
+            with contextlib.suppress(Exception):
+                save(sig, data)
+
+    cache.load_overload = load_overload  # type: ignore[attr-defined]
+    cache.save_overload = save_overload  # type: ignore[attr-defined]
 
 
 def load(requested: str = "auto", points: int | None = None) -> ModuleType | None:
