@@ -12,6 +12,7 @@ import argparse
 import importlib
 import logging
 import os
+import re
 import sys
 
 from pglsolver import __version__
@@ -35,8 +36,24 @@ _UNITS = (
 )
 
 
+#: reST in a docstring used as help: a role (:func:`x`) and literal text (``x``).
+_REST = re.compile(r":(?:func|mod|class|data|meth|attr|obj):`~?([^`]*)`|``([^`]*)``")
+
+
+def plain_text(text: str) -> str:
+    """``text`` without reST markup: ``:func:`x``` and ````x```` become ``x``."""
+    return _REST.sub(lambda m: m.group(1) if m.group(1) is not None else m.group(2), text)
+
+
 class HelpFormatter(argparse.RawDescriptionHelpFormatter):
-    """Help that shows each option's default (unless it is None/False or the text says it)."""
+    """Help that shows each option's default (unless it is None/False or the text says it), in
+    plain text (docstrings used as descriptions lose their reST markup)."""
+
+    def _format_text(self, text: str) -> str:
+        return super()._format_text(plain_text(text))
+
+    def _expand_help(self, action: argparse.Action) -> str:
+        return plain_text(super()._expand_help(action))
 
     def _get_help_string(self, action: argparse.Action) -> str | None:
         text = action.help or ""

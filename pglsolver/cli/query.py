@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import shlex
 import sys
 from collections.abc import Mapping
@@ -130,11 +131,13 @@ def _recorded_config(cube: str, text: str | None) -> dict[str, Any]:
     without one, or with one that is not a YAML mapping, raises :class:`QueryError` saying so."""
     import yaml
 
+    from pglsolver.io import yaml_document
+
     fix = "re-make the cube with `snakemake` (or `pgl merge`) from the study's config"
     if not text:
         raise QueryError(f"{cube} records no study_config: --as-command needs it; {fix}")
     try:
-        raw = yaml.safe_load(text)
+        raw = yaml_document(text, "study_config")
     except yaml.YAMLError as exc:
         where = getattr(exc, "problem_mark", None)
         at = f" (line {where.line + 1})" if where is not None else ""
@@ -155,24 +158,30 @@ def run(args: argparse.Namespace) -> int:
         df = query(ds, sel, pattern=args.pattern, status=args.status, nearest=args.nearest)
         study_config = ds.attrs.get("study_config")
         axes = cube_axes(ds)
+    for note in df.attrs.get("notes", []):
+        print(f"pgl query: note: {note}", file=sys.stderr)
     df["run_file"] = run_files(df, args.cube, axes)
     if args.as_command and len(df):
         from pglsolver.study.config import load_config
 
         cfg = load_config(_recorded_config(args.cube, study_config))
+        cmds = []
         for _, row in df.iterrows():
             point = {a: row[a] for a in (*ALL_AXES, SWEEP) if a in row.index}  # K: its zeta
-            print(run_command(cfg, point))
-        return 0
-    if not args.features:
+            cmds.append(run_command(cfg, point))
+        if args.format == "table":  # the lines as they are, to paste into a shell
+            print("\n".join(cmds))
+            return 0
+        df = df[[a for a in axes if a in df.columns]].assign(command=cmds)
+    elif not args.features:
         df = essentials(df)
     if not len(df):
         print(f"pgl query: no point of {args.cube} matches", file=sys.stderr)
         return 1
     if args.format == "csv":
         df.to_csv(sys.stdout, index=False)
-    elif args.format == "json":
-        print(df.to_json(orient="records", indent=1))
+    elif args.format == "json":  # JSON as json.dumps writes it: "/" not escaped as pandas does
+        print(json.dumps(json.loads(df.to_json(orient="records")), indent=1, ensure_ascii=False))
     else:
         print(df.to_string(index=False))
     return 0

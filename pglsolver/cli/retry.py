@@ -38,13 +38,34 @@ import pglsolver
 from pglsolver.errors import ParameterError, PglError
 from pglsolver.io import DRIFT_FILE, LABEL_FILE, STATE_FILE, Status, read_status
 
+#: ``pgl retry --help``: what it does, for users.
+DESCRIPTION = """\
+Finish a study after a crash or a kill, a changed setting, failed solves, or a bad or foreign
+file (a truncated, empty or garbage state.nc or label.nc, a file of another point or kind, NaN
+fields, an older numerics_version, a truncated cube or theory file). In order it:
+
+1. refuses to run while a live Snakemake holds the study (it would write the same files);
+2. checks every file of the study against the config and moves each one that does not match
+   to <results>/<study>/quarantine/<time>/, with its reason in reasons.txt (a bad state file
+   takes its label and drift files along);
+3. deletes the failure records of failed points (--keep-failed keeps them); not applicable
+   points stay (their start does not exist there: nothing to retry);
+4. keeps every finished point that matches the config (a batch that runs again links it
+   back instead of solving it again);
+5. runs snakemake --unlock, then snakemake --rerun-incomplete: what was moved or deleted is
+   made again, nothing else.
+
+It plans and audits with the pglsolver it runs from (it says which) and refuses a Snakefile
+beside a pglsolver of another numerics_version. More Snakemake arguments: pgl retry CONFIG
+-- ARGS, or --snakemake-args "ARGS"."""
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     """Register ``pgl retry``."""
     p = subparsers.add_parser(
         "retry",
         help="finish a study after a crash, a kill, a changed setting or a bad file",
-        description=__doc__.split("\n\n", 1)[1],
+        description=DESCRIPTION,
     )
     p.add_argument(
         "config",
@@ -177,7 +198,7 @@ def prepare(cfg: dict, *, retry_failed: bool = True, dry_run: bool = False) -> d
 
     layout = StudyLayout.of(cfg)
     study = layout.root
-    problems = audit_study(cfg)
+    problems = audit_study(cfg, keep=not dry_run)  # a dry run writes nothing
     where = quarantine(problems, study, dry_run=dry_run)
     for p in problems:
         print(f"quarantined {p}" if not dry_run else f"would quarantine {p}")
@@ -277,7 +298,8 @@ def run(args: argparse.Namespace) -> int:
     which = one_pglsolver(sf)
     cfg = load_config(configs)
     _refuse_if_held(cfg)
-    _refuse_if_read_only(cfg)
+    if not args.dry_run:  # a dry run changes nothing: a read-only study can be looked at
+        _refuse_if_read_only(cfg)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
     # a missing state or label file, or theory file, whose readers are up to date is not made
     # again by Snakemake alone ("Nothing to be done"): their readers are forced to run

@@ -4,6 +4,7 @@ file or as a point of a cube."""
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 #: accepted --dpi range (as pgl plot)
@@ -29,7 +30,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "-o",
         "--output",
         help="figure to write (.png, .pdf or .svg; default: "
-        "FILE with .png for a run file, show_<point>.png for a cube point)",
+        "FILE with .png for a run file, show_<point>.png beside the cube for a cube point)",
     )
     add_axis_flags(p)
     p.add_argument("--nearest", action="store_true", help="take the nearest grid value")
@@ -155,6 +156,8 @@ def show_cube_point(
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:
         df = query(ds, sel, nearest=nearest)
+        for note in df.attrs.get("notes", []):
+            print(f"pgl show: note: {note}", file=sys.stderr)
         if len(df) != 1:
             axes = [a for a in figure_axes(ds) if a in df.columns and df[a].nunique() > 1]
             raise QueryError(f"{len(df)} points of {cube} match; pick one (also give "
@@ -162,7 +165,8 @@ def show_cube_point(
         row = df.iloc[0]
         point = {a: row[a] for a in figure_axes(ds) if a in df.columns}
         name = point_path(point).replace("/", "_").replace("~", "")
-        out = output_file(output or f"show_{name}.png", "--output", (".png", ".pdf", ".svg"))
+        out = output_file(output or Path(cube).with_name(f"show_{name}.png"), "--output",
+                          (".png", ".pdf", ".svg"))  # beside the cube, as a run file's figure
         state = StudyLayout.of_cube(cube).state(point)
         where = f"{cube}: {', '.join(f'{k}={v}' for k, v in point.items())}"
         if state.is_file() and str(row["status"]) in SOLVED_STATUSES:

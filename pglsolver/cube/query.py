@@ -28,14 +28,19 @@ ESSENTIALS: tuple[str, ...] = (
 )  # fmt: skip
 
 
-def _match(ds: xr.Dataset, name: str, value: Any, nearest: bool) -> Any:
-    """The coordinate value of axis ``name`` that ``value`` selects (QueryError otherwise)."""
+def _match(
+    ds: xr.Dataset, name: str, value: Any, nearest: bool, notes: list[str] | None = None
+) -> Any:
+    """The coordinate value of axis ``name`` that ``value`` selects (QueryError otherwise).
+    A number axis (the grid axes, and model axes such as a density cube's K) takes the nearest
+    value with ``nearest``; an exact tie takes the smaller value and says so in ``notes``."""
     if name not in ds.dims:
         raise QueryError(
             f"{name}={value!r}: the cube has no axis {name!r} (axes: {', '.join(cube_axes(ds))})"
         )
     coord = ds[name].values
-    if name not in FLOAT_AXES and name != "seed":
+    numeric = name in FLOAT_AXES or name == "seed" or coord.dtype.kind in "fiu"
+    if not numeric:
         if str(value) not in [str(c) for c in coord]:
             raise QueryError(
                 f"{name}={value!r}: not in the cube (values: {', '.join(map(str, coord))})"
@@ -52,19 +57,36 @@ def _match(ds: xr.Dataset, name: str, value: Any, nearest: bool) -> Any:
     tol = 1e-9 * max(1.0, abs(v))
     if v < lo - tol or v > hi + tol:
         raise QueryError(f"{name}={value!r}: outside the cube's range [{lo:g}, {hi:g}]")
-    i = int(np.argmin(np.abs(c - v)))
-    if abs(c[i] - v) > tol and not nearest:
+    d = np.abs(c - v)
+    i = int(np.argmin(d))
+    if d[i] > tol and not nearest:
         raise QueryError(
             f"{name}={value!r}: not a grid value (nearest: {c[i]:g}); "
             "use --nearest (nearest=True) to take the nearest point"
         )
+    tied = np.flatnonzero(np.abs(d - d[i]) <= 1e-12 * max(1.0, abs(v)))
+    if d[i] > tol and len(tied) > 1:
+        i = int(tied[np.argmin(c[tied])])
+        if notes is not None:
+            notes.append(f"{name}={value!r} lies halfway between the grid values "
+                         f"{' and '.join(f'{c[j]:g}' for j in sorted(tied, key=lambda j: c[j]))}"
+                         f": took the smaller, {c[i]:g}")  # fmt: skip
     return coord[i]
 
 
-def select(ds: xr.Dataset, sel: Mapping[str, Any], *, nearest: bool = False) -> xr.Dataset:
-    """The sub-cube at the given axis values (exact grid values, or the nearest ones)."""
+def select(
+    ds: xr.Dataset,
+    sel: Mapping[str, Any],
+    *,
+    nearest: bool = False,
+    notes: list[str] | None = None,
+) -> xr.Dataset:
+    """The sub-cube at the given axis values (exact grid values, or the nearest ones; a tie
+    broken is said in ``notes``)."""
     idx = {
-        name: _match(ds, name, value, nearest) for name, value in sel.items() if value is not None
+        name: _match(ds, name, value, nearest, notes)
+        for name, value in sel.items()
+        if value is not None
     }
     return ds.sel({k: [v] for k, v in idx.items()})
 
@@ -80,9 +102,10 @@ def query(
     """The matching points as a table: axes, pattern and status names, scalar variables.
 
     ``sel`` picks axis values (see :func:`select`); ``pattern``/``status`` keep the points of
-    one class/status.
+    one class/status. A tie that ``nearest`` broke is said in the table's ``attrs["notes"]``.
     """
-    sub = select(ds, sel or {}, nearest=nearest)
+    notes: list[str] = []
+    sub = select(ds, sel or {}, nearest=nearest, notes=notes)
     axes = cube_axes(sub)
     scalars = [n for n, v in sub.data_vars.items() if set(v.dims) <= set(axes)]
     df = sub[scalars].to_dataframe().reset_index()
@@ -100,7 +123,9 @@ def query(
             raise QueryError(f"status={status!r}: unknown; one of {', '.join(STATUS_FLAGS)}")
         df = df[df["status"] == status]
     lead = [*axes, "pattern", "confidence", "status"]
-    return df[lead + [c for c in df.columns if c not in lead]].reset_index(drop=True)
+    out = df[lead + [c for c in df.columns if c not in lead]].reset_index(drop=True)
+    out.attrs["notes"] = notes
+    return out
 
 
 def run_files(df: pd.DataFrame, cube: str | os.PathLike, axes: list[str]) -> list[str]:

@@ -274,9 +274,10 @@ def audit_points(
 
 
 def audit_study(
-    config: Mapping[str, Any], *, data: bool = True, states: bool = True
+    config: Mapping[str, Any], *, data: bool = True, states: bool = True, keep: bool = True
 ) -> list[Problem]:
-    """:func:`audit_points` of a study, and its cube, points file and theory files."""
+    """:func:`audit_points` of a study, and its cube, points file and theory files;
+    ``keep``: keep what was found right in the audit cache (False: write nothing)."""
     from pglsolver.study.config import grid
     from pglsolver.study.schema import has_eq1_lines
 
@@ -284,7 +285,8 @@ def audit_study(
     cache = AuditCache(layout.root)
     out = audit_points(config, grid(config), layout.runs, data=data, states=states,
                        cache=cache)  # fmt: skip
-    cache.save()
+    if keep:
+        cache.save()
     for path, kind in ((layout.cube, "cube"), (layout.points, "points")):
         if path.is_file() and (why := audit_file(path, kind)):
             out.append(Problem(path, kind, why))

@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 import netCDF4
+import pytest
 
 from pglsolver.cli import main
 from pglsolver.io import file_kind
@@ -62,3 +63,72 @@ def test_merge_rebuilds_its_own_cube_without_force(solved_study, tmp_path, monke
     plain.write_bytes(b"not a result file")
     assert main(["merge", "study.yaml", "-o", str(plain), "--points", "none"]) == 0
     assert file_kind(plain) == "cube"
+
+
+def _error_lines(capsys) -> list[str]:
+    return [line for line in capsys.readouterr().err.splitlines() if ": error: " in line]
+
+
+def test_a_full_disk_names_the_output_not_a_hidden_temporary(tmp_path, monkeypatch, capsys):
+    """Issue 36:11: a write that fails as a full disk does (HDF5 says "Permission denied" on
+    its file) names the output and the free space, not the temporary; none is left behind."""
+    import xarray as xr
+
+    def full(self, path, *args, **kwargs):
+        Path(path).write_bytes(b"\\x89HDF")  # a few bytes, then the disk is full
+        raise PermissionError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", full)
+    for argv, out in (([*RUN, "-o", str(tmp_path / "r.nc")], tmp_path / "r.nc"),
+                      (["theory", "--omega", "0:1:3", "--lines", "1", "-o",
+                        str(tmp_path / "l.nc")], tmp_path / "l.nc")):  # fmt: skip
+        capsys.readouterr()
+        assert main(argv) == 2
+        errors = _error_lines(capsys)
+        assert len(errors) == 1, errors
+        assert f"output={str(out)!r}: could not be written (Permission denied; " in errors[0]
+        assert "MB free on its disk" in errors[0]
+        assert ".tmp" not in errors[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == []  # no temporary, no partial file
+
+
+def test_pgl_run_refuses_a_disk_without_room_before_solving(tmp_path, monkeypatch, capsys):
+    """Issue 36:11: a disk without room for the run file's fields is refused before the solve
+    (it used to fail after the whole run)."""
+    import collections
+    import shutil as sh
+
+    import pglsolver.cli.run as cli_run
+
+    usage = collections.namedtuple("usage", "total used free")
+    monkeypatch.setattr(sh, "disk_usage", lambda p: usage(10**6, 10**6 - 1000, 1000))
+    monkeypatch.setattr(cli_run, "run", lambda *a, **k: pytest.fail("solved"))
+    assert main([*RUN, "-o", str(tmp_path / "r.nc")]) == 2
+    errors = _error_lines(capsys)
+    assert len(errors) == 1
+    assert "needs at least 0.0041 MB and its disk has 0.001 MB free" in errors[0]
+
+
+def test_retry_dry_run_writes_nothing_even_on_a_read_only_study(
+    solved_study, tmp_path, monkeypatch, capsys
+):
+    """Issue 36:13: `pgl retry -n` says what it would do and writes nothing (no audit cache),
+    also where the study cannot be written; without -n such a study is refused."""
+    import os
+
+    from tests.cli.conftest import snapshot
+
+    work = _copy_study(solved_study, tmp_path)
+    monkeypatch.chdir(work)
+    for f in Path("results").rglob(".audit_cache.json"):
+        f.unlink()
+    before = snapshot(work)
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode, **k: False if mode & os.W_OK
+                        else real(p, mode, **k))  # fmt: skip
+    assert main(["retry", "study.yaml", "-n"]) == 0
+    out = capsys.readouterr().out
+    assert "2 finished points kept" in out
+    assert snapshot(work) == before
+    assert main(["retry", "study.yaml"]) == 2
+    assert "is not writable" in capsys.readouterr().err

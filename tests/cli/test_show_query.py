@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -174,3 +176,61 @@ def test_run_help_marks_the_required_flags_and_says_the_equation(capsys):
         i = options.index(flag + " ")
         assert options[i + len(flag) :].lstrip().startswith("REQUIRED"), flag
     assert "gamma psi* - (1 - i omega) psi + (1 + i b) lap psi - |psi|^2 psi" in text
+
+
+def test_nearest_takes_a_density_cubes_K_and_says_when_it_breaks_a_tie(density_study, capsys):
+    """Issue 36:13: --nearest is honoured on a model axis (K = 0.8, 1.2 here; it was compared
+    as text), and a value halfway between two grid values takes the smaller one and says so."""
+    cube = density_study / "cube.nc"
+    def ks(out: str) -> set[float]:
+        head, *rows = out.strip().splitlines()
+        return {float(r.split(",")[head.split(",").index("K")]) for r in rows}
+
+    assert main(["query", str(cube), "--K", "0.85", "--nearest", "--format", "csv"]) == 0
+    cap = capsys.readouterr()
+    assert ks(cap.out) == {0.8}
+    assert "note" not in cap.err
+    assert main(["query", str(cube), "--K", "1.0", "--nearest", "--format", "csv"]) == 0
+    cap = capsys.readouterr()
+    assert ks(cap.out) == {0.8}
+    assert "pgl query: note: K=1.0 lies halfway between the grid values 0.8 and 1.2: took " \
+        "the smaller, 0.8" in cap.err  # fmt: skip
+
+
+def test_json_is_plain_and_format_applies_to_as_command(density_study, capsys):
+    """JSON output writes paths with plain slashes; --as-command honours --format (a JSON
+    record or CSV row per point with its command; the table form is the bare lines)."""
+    import json
+
+    cube = density_study / "cube.nc"
+    assert main(["query", str(cube), "--K", "1.2", "--format", "json"]) == 0
+    text = capsys.readouterr().out
+    assert "\\/" not in text
+    assert all(r["run_file"].endswith("/state.nc") for r in json.loads(text))
+    assert main(["query", str(cube), "--K", "1.2", "--as-command"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert len(lines) == 2
+    assert all(line.startswith("pgl run ") for line in lines)
+    assert main(["query", str(cube), "--K", "1.2", "--as-command", "--format", "json"]) == 0
+    recs = json.loads(capsys.readouterr().out)
+    assert [r["command"] for r in recs] == lines
+    assert {r["K"] for r in recs} == {1.2}
+    assert main(["query", str(cube), "--K", "1.2", "--as-command", "--format", "csv"]) == 0
+    csv = capsys.readouterr().out.strip().splitlines()
+    assert csv[0].split(",")[-1] == "command"
+    assert len(csv) == 3
+
+
+def test_show_of_a_cube_point_writes_beside_the_cube(density_study, tmp_path, monkeypatch,
+                                                    capsys):  # fmt: skip
+    """`pgl show CUBE --K ... --epsilon ...` without -o writes show_<point>.png beside the cube
+    (not in the working directory)."""
+    monkeypatch.chdir(tmp_path)
+    cube = density_study / "cube.nc"
+    assert main(["show", str(cube), "--K", "0.8", "--epsilon", "0.02"]) == 0
+    out = Path(capsys.readouterr().out.split(":", 1)[0])
+    assert out.parent == cube.parent
+    assert out.name.startswith("show_")
+    assert out.is_file()
+    assert not list(tmp_path.iterdir())
+    out.unlink()
