@@ -104,6 +104,7 @@ def audit_state(
         k, a, b = diff[0]
         stored = params.get(k, a)
         stored = stored.item() if hasattr(stored, "item") else stored
+        b = _like(stored, b)
         more = f" (and {len(diff) - 1} more)" if len(diff) > 1 else ""
         why = f"was solved with {k}={stored!r}, the config gives {b!r}{more}"
         return Audit(kind, why, "setting", k, stored, b)
@@ -112,6 +113,27 @@ def audit_state(
             if not np.all(np.isfinite(arr)):
                 return Audit(kind, f"{name} holds NaN or infinite values")
     return Audit(kind)
+
+
+def _like(stored: Any, want: Any) -> Any:
+    """The expected value of a record (numbers normalised to floats) written as the file's
+    value is: an integer setting (N, seed) as an integer, not 32.0."""
+    if isinstance(stored, int) and not isinstance(stored, bool) and isinstance(want, float) \
+            and want.is_integer():  # fmt: skip
+        return int(want)
+    return want
+
+
+def cube_records_config(cube: str | os.PathLike, config: Mapping[str, Any]) -> bool:
+    """Whether the cube ``cube`` was merged from exactly ``config`` (its ``study_config``):
+    then Snakemake alone does not merge again, and a point without its files stays so."""
+    import yaml
+
+    try:
+        _, attrs, _ = read_header(cube)
+    except PglError:
+        return False
+    return attrs.get("study_config") == yaml.safe_dump(dict(config), sort_keys=False)
 
 
 def audit_label(
@@ -154,7 +176,8 @@ def audit_label(
         k, a, b = diff[0]
         stored = params.get(k, a)
         stored = stored.item() if hasattr(stored, "item") else stored
-        return f"was classified from a state solved with {k}={stored!r}, the config gives {b!r}"
+        return (f"was classified from a state solved with {k}={stored!r}, the config gives "
+                f"{_like(stored, b)!r}")  # fmt: skip
     return None
 
 

@@ -27,6 +27,7 @@ from pglsolver.io import (
     read_status,
     write_atomic,
 )
+from pglsolver.study.jobs import classify_point
 
 from .conftest import (
     SNAKEFILE,
@@ -123,7 +124,10 @@ def test_retry_fills_holes_and_retries_failed_points(tiny_copy):
         params = json.loads(ds.attrs["spec_json"])
     when = failed[0].stat().st_mtime_ns  # the record is as old as the solve that left it
     write_atomic(failure_record(params, BlowUpError("blew up (test)"), 0.0), failed[0])
+    label = failed[0].with_name(LABEL_FILE)  # and its not_run label, as classify makes it
+    classify_point(failed[0], label)
     os.utime(failed[0], ns=(when, when))
+    os.utime(label, ns=(when + 1, when + 1))
     hole.unlink()
     others = [p for p in states if p not in failed and p != hole]  # incl. the not_applicable
     kept = file_ids(others)
@@ -225,3 +229,16 @@ def test_sigkill_at_random_moments_then_one_restart(tmp_path):
     for kept in study.rglob(".solved.*"):  # each kept solve is its point's state: no disk
         assert kept.samefile(kept.with_name(STATE_FILE)), msg
     assert "Nothing to be done" in run_snakemake(tmp_path, cfg, "-n").stdout, msg
+
+
+def test_a_study_solving_its_new_points_does_not_send_the_user_to_retry(tiny_copy):
+    """Issue 36:11: a grid value added (its points have no state file yet, the cube exists):
+    this run solves them, and says nothing of `pgl retry`; a real hole still gets the hint."""
+    more = {**TINY, "grid": {**TINY["grid"], "gamma": [1.2, 2.0, 2.5]}}
+    proc = run_snakemake(tiny_copy, write_config(tiny_copy / "more.yaml", more), "-n")
+    assert stage_jobs(job_counts(proc.stdout), "solve") == 2
+    assert "pgl retry" not in proc.stdout, proc.stdout[-2000:]
+    next(_runs(tiny_copy).glob(f"**/{STATE_FILE}")).unlink()
+    proc = run_snakemake(tiny_copy, write_config(tiny_copy / "tiny.yaml", TINY), "-n")
+    assert "Nothing to be done" in proc.stdout
+    assert "`pgl retry <config>` solves them" in proc.stdout

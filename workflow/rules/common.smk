@@ -41,7 +41,7 @@ from pglsolver.study.config import axis_values, grid, load_config, solve_params,
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
 from pglsolver.study.layout import StudyLayout, UnlistedPointsError
-from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
+from pglsolver.study.provenance import RECHECK_KEY, audit_study, cube_records_config, plan_rechecks
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.resources import study_solve_resources
 from pglsolver.study.numerics_rule import rule_enabled
@@ -144,9 +144,13 @@ wildcard_constraints:
 
 
 # A hole (a point without its state file while the cube exists: a kill during --forcerun, a
-# deleted failure record) is not rerun by Snakemake on its own ("Nothing to be done"): say so.
+# deleted failure record) is not rerun by Snakemake on its own ("Nothing to be done"): say so,
+# unless the cube was merged from another config (a grid value added): then this run merges
+# again and solves them.
 _holes = [d for d in RUN_DIRS if not os.path.exists(f"{d}/{STATE_FILE}")]
 _unlabelled = [d for d in RUN_DIRS if d not in _holes and not os.path.exists(f"{d}/{LABEL_FILE}")]
+if (_holes or _unlabelled) and not cube_records_config(CUBE, config):
+    _holes = _unlabelled = []
 if _holes and os.path.exists(CUBE):
     print(
         f"pglsolver: {len(_holes)} points of {STUDY} have no {STATE_FILE} (e.g. {_holes[0]}); "
