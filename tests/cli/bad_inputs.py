@@ -189,6 +189,9 @@ CASES: list[Case] = [
          config={"grid": {"omega": {"start": 0.5, "stop": 1, "num": 1000000000}}}),
     Case("merge-stale-mesh", "mesh.N changed after the solves", ("merge", "{cfg}"), "Nx=16",
          config={"mesh": {"N": 32}}),
+    Case("merge-stale-mesh-int", "mesh.N changed after the solves (N was printed as 32.0)",
+         ("merge", "{cfg}"), "but the config gives 32: those solves are stale",
+         config={"mesh": {"N": 32}}),
     Case("merge-stale-t-end", "numerics.t_end changed after the solves", ("merge", "{cfg}"),
          "t_end=0.5", config={"numerics": {"t_end": 1.0}}),
     Case("merge-t-end-huge", "t_end: 1e12 (10^13 steps)", ("merge", "{cfg}"),
@@ -276,14 +279,35 @@ OTHER_SUITES = [
      "exactly the affected solves rerun; refused before any job; `pgl retry` finishes"),
     ("tests/workflow/test_recovery.py", "a setting older state files lack turned on (steady_tol); "
      "truncated, empty, garbage, swapped, foreign-kind (label or cube as state.nc), NaN-field "
-     "and old-numerics_version point files, a truncated cube and theory file; a source tree "
-     "of another numerics_version in the working directory; `pgl retry` beside a running "
+     "and old-numerics_version point files, a truncated cube and theory file; alone: another "
+     "point's label.nc copied over a point's, a garbage label, an empty theory file; a source "
+     "tree of another numerics_version in the working directory, a checkout (Snakefile and "
+     "pglsolver) of another or the same numerics_version there; `pgl retry` beside a running "
      "Snakemake; SIGKILL during `pgl plot --dpi 600`",
      "`pgl retry` quarantines bad files with their reason (plain Snakemake re-solves bad "
      "state and label files too), solves only what does not match, and ends with the cube of "
      "a clean run (variable by variable); a retry beside a live run names its pid and changes "
-     "nothing; every job imports the pglsolver that planned the study; a figure is the old "
-     "one or a whole new one"),
+     "nothing; every job imports the pglsolver that planned the study; a checkout of another "
+     "numerics_version is refused in one line; a figure is the old one or a whole new one"),
+    ("tests/workflow/test_failure_paths.py::test_a_study_solving_its_new_points_does_not_send_"
+     "the_user_to_retry", "a grid value added while the cube exists",
+     "no `pgl retry` hint (the run solves them); a real hole still gets it"),
+    ("tests/cli/test_outputs.py", "--force over a label and a run file, a full disk (HDF5's "
+     "\"Permission denied\"), a disk without room, `pgl retry -n` on a read-only study",
+     "replaced only with --force; the output and the free space named, no temporary left; "
+     "refused before the solve; nothing written"),
+    ("tests/figures/test_explorer.py", "hostile strings (`</script>`, `<!--<script`, markup "
+     "with handlers, entities, U+2028/9) in the study name, source, a start's name, a failure, "
+     "stop and label reason and a feature's name; a study config that is not YAML, not a "
+     "mapping, or an alias bomb", "escaped in the page's JSON, shown as text in Chromium, no "
+     "script run; a page without commands"),
+    ("tests/paper/test_paper_settings.py", "paper.out/page outside docs/ or results/ (../, "
+     "absolute, README.md, a page not written by pglsolver), sequences of 1e12 time units, "
+     "series_every 0 or 1e-9, 4000 snapshots at N = 256, paper.dpi 100000",
+     "ParameterError naming the key, the value and the limit"),
+    ("tests/numerics/test_kernels.py::test_a_corrupt_cache_is_compiled_again",
+     "every file of numba's cache garbage", "a warning, the kernels compiled again, the run "
+     "equal to the numpy kernels'"),
     ("tests/study/test_provenance.py", "a key an older state file lacks, swapped and "
      "foreign files, a kept solve of other settings, bad refinement fragments, a down-sweep "
      "from a start that does not exist, sizes of steps and theory samples",

@@ -132,3 +132,26 @@ def test_retry_dry_run_writes_nothing_even_on_a_read_only_study(
     assert snapshot(work) == before
     assert main(["retry", "study.yaml"]) == 2
     assert "is not writable" in capsys.readouterr().err
+
+
+def test_a_solved_point_without_a_label_is_not_run_with_its_reason(
+    solved_study, tmp_path, monkeypatch
+):
+    """Issue 36:2: `pgl merge` of a study whose point lost its label.nc (a killed classify, a
+    quarantined file) marks it not_run with the reason, not pattern not_run beside status ok
+    with no word; the other point is as before."""
+    import xarray as xr
+
+    work = _copy_study(solved_study, tmp_path)
+    monkeypatch.chdir(work)
+    states = sorted(Path("results/clitiny/runs").rglob("state.nc"))
+    states[0].with_name("label.nc").unlink()
+    assert main(["merge", "study.yaml"]) == 0
+    with xr.open_dataset("results/clitiny/points.nc") as pts:
+        reasons = [str(r) for r in pts["failure_reason"].values]
+        patterns = [int(p) for p in pts["pattern"].values]
+    assert reasons[0].startswith("no label.nc: not classified yet")
+    assert "`pgl retry` classifies it" in reasons[0]
+    assert patterns[0] == -1  # not_run
+    assert reasons[1] == ""
+    assert patterns[1] != -1
