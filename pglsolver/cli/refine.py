@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 
 from pglsolver.cli.checks import add_allow_large
-from pglsolver.errors import ParameterError
+from pglsolver.errors import OutputPathError, ParameterError
 
 
 def add_parser(subparsers) -> None:
@@ -28,6 +29,8 @@ def add_parser(subparsers) -> None:
     )
     p.add_argument("-o", "--output", default="refine.yaml", help="fragment to write")
     add_allow_large(p)
+    p.add_argument("--force", action="store_true",
+                   help="replace an existing fragment at the output path (a round's points)")
     p.set_defaults(func=_run)
 
 
@@ -41,6 +44,9 @@ def _run(args: argparse.Namespace) -> int:
         raise ParameterError("levels", args.levels, "must be >= 1")
     size("levels", args.levels, 2**args.levels - 1, 1023, args)  # new points per edge
     output_file(args.output, "output", (".yaml", ".yml"))
+    if Path(args.output).is_file() and not args.force:  # a refinement round's points
+        raise OutputPathError("output", str(args.output), "exists (a fragment of a refinement "
+                              "round?); --force replaces it")  # fmt: skip
     cube = open_cube(args.cube)
     try:
         edges = boundary_edges(cube)

@@ -90,6 +90,8 @@ CASES: list[Case] = [
          ("refine", "{cube}", "--levels", "40", "-o", "{tmp}/r.yaml"), "--allow-large"),
     Case("refine-output-missing-dir", "-o into a missing folder",
          ("refine", "{cube}", "-o", "{tmp}/no/r.yaml"), "does not exist"),
+    Case("refine-output-over-fragment", "-o naming an existing fragment (a round's points)",
+         ("refine", "{cube}", "-o", "{n_string}"), "exists (a fragment of a refinement round?)"),
     # --- pgl classify
     Case("classify-out-suffix", "-o not ending in .nc", ("classify", "{run}", "-o", "{tmp}/x.txt"),
          "must end in .nc"),

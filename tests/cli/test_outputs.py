@@ -155,3 +155,15 @@ def test_a_solved_point_without_a_label_is_not_run_with_its_reason(
     assert patterns[0] == -1  # not_run
     assert reasons[1] == ""
     assert patterns[1] != -1
+
+
+def test_refine_replaces_a_fragment_only_with_force(solved_study, tmp_path, capsys):
+    """An existing fragment (a refinement round's points) is refused as -o (bad_inputs.py),
+    and replaced with --force."""
+    cube = solved_study / "results" / "clitiny" / "cube.nc"
+    out = tmp_path / "round1.yaml"
+    out.write_text("points: []\n# a round's points\n")
+    assert main(["refine", str(cube), "-o", str(out)]) == 2
+    assert out.read_text().endswith("# a round's points\n")
+    assert main(["refine", str(cube), "-o", str(out), "--force"]) == 0
+    assert out.read_text().startswith("# pgl refine:")

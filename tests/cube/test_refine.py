@@ -164,8 +164,9 @@ def test_cli_refine(coarse, tmp_path, capsys):
     assert main(["refine", src, "--levels", "1", "-o", str(out)]) == 0
     assert f"{len(refine_points(coarse))} new points" in capsys.readouterr().out
     assert len(read_fragment(out)) == len(refine_points(coarse))
-    assert main(["refine", str(tmp_path / "none.nc"), "-o", str(out)]) == 2
+    assert main(["refine", str(tmp_path / "none.nc"), "-o", str(tmp_path / "s.yaml")]) == 2
     assert "pgl refine: error:" in capsys.readouterr().err
+
 
 
 def test_bad_levels(coarse):
