@@ -61,8 +61,11 @@ def run(args: argparse.Namespace) -> int:
         _not_in_runs(flag, path, layout.runs)
         # the study's own cube and points file are what the merge makes: replaced as asked
         force = args.force or path.resolve() == own.resolve()
-        output_file(path, flag, (".nc",), force=force,
-                    inputs=(("output", out),) if flag == "points" else ())  # fmt: skip
+        output_file(path, flag, (".nc",), force=force)
+    if pts is not None and pts.resolve() == out.resolve():
+        from pglsolver.errors import OutputPathError
+
+        raise OutputPathError("points", str(pts), "is the cube's path too; give another file")
     ds = merge_study(cfg, out, points_out=pts, drop_points=args.drop_points)
     print(f"{out}: {ds.attrs['comment']}")
     return 0

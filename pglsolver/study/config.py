@@ -95,7 +95,8 @@ def axis_values(config: Mapping[str, Any], name: str) -> list[Any]:
     if name == "seed":
         out = []
         for v in vals:
-            if (v if isinstance(v, int) else float(v)) > MAX_SEED:
+            v = v if isinstance(v, int) else float(v)
+            if v > MAX_SEED:
                 raise ParameterError(f"grid.{name}", v, f"is above the largest seed {MAX_SEED} "
                                      "(2^63 - 1)")  # fmt: skip
             if not float(v).is_integer():
