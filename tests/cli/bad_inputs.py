@@ -90,11 +90,26 @@ CASES: list[Case] = [
          ("refine", "{cube}", "--levels", "40", "-o", "{tmp}/r.yaml"), "--allow-large"),
     Case("refine-output-missing-dir", "-o into a missing folder",
          ("refine", "{cube}", "-o", "{tmp}/no/r.yaml"), "does not exist"),
+    Case("refine-output-over-fragment", "-o naming an existing fragment (a round's points)",
+         ("refine", "{cube}", "-o", "{n_string}"), "exists (a fragment of a refinement round?)"),
     # --- pgl classify
     Case("classify-out-suffix", "-o not ending in .nc", ("classify", "{run}", "-o", "{tmp}/x.txt"),
          "must end in .nc"),
     Case("classify-out-missing-dir", "-o into a missing folder",
          ("classify", "{run}", "-o", "{tmp}/no/x.nc"), "does not exist"),
+    # --- outputs: never over a result file unless --force, never over the command's own input
+    Case("classify-out-over-input", "-o naming the run file it classifies",
+         ("classify", "{run}", "-o", "{run}"), "is the input FILE too"),
+    Case("classify-out-over-input-forced", "-o naming its own input, with --force",
+         ("classify", "{run}", "-o", "{run}", "--force"), "is the input FILE too"),
+    Case("classify-out-over-label", "-o naming a study's label file",
+         ("classify", "{run}", "-o", "{label}"), "exists and is a label file"),
+    Case("merge-out-over-state", "-o naming a study's state file (its input)",
+         ("merge", "{cfg}", "-o", "{run}", "--force"), "the merge's input"),
+    Case("merge-out-over-cube", "-o naming another study's cube",
+         ("merge", "{cfg}", "-o", "{cube2}"), "exists and is a result cube"),
+    Case("theory-out-over-cube", "-o naming a study's cube",
+         ("theory", "--omega", "0:1:3", "-o", "{cube}"), "--force replaces it"),
     # --- pgl run
     *[
         Case(f"run-{cid}", what, ("run", "--omega", "1", "--gamma", "2", "--b", "4", "--L", "20",
@@ -122,6 +137,22 @@ CASES: list[Case] = [
              "GB of snapshots"),
             ("config-missing", "--config naming a missing file",
              ("--config", "{tmp}/none.yaml", "-o", "{tmp}/x.nc"), "cannot be read"),
+            ("output-over-state", "-o naming a study's state file", ("-o", "{run}"),
+             "exists and is a run file"),
+            ("L-huge", "--L 1e308 (infinite wavenumbers)", ("--L", "1e308", "-o", "{tmp}/x.nc"),
+             "L=1e+308: gives the mesh spacing"),
+            ("L-tiny", "--L 1e-300 (a blow-up blamed on dt)",
+             ("--L", "1e-300", "-o", "{tmp}/x.nc"), "L=1e-300: gives the mesh spacing"),
+            ("noise-huge", "--noise 1e308 (a blow-up blamed on dt)",
+             ("--noise", "1e308", "-o", "{tmp}/x.nc"), "noise=1e+308: must be below"),
+            ("seed-huge", "--seed 2^63 (beyond int64)",
+             ("--seed", "9223372036854775808", "-o", "{tmp}/x.nc"), "seed=9223372036854775808"),
+            ("config-dev-zero", "--config /dev/zero (read forever)",
+             ("--config", "/dev/zero", "-o", "{tmp}/x.nc"), "is not a regular file"),
+            ("config-alias-bomb", "--config: 300 bytes of YAML aliases (4.9e8 nodes)",
+             ("--config", "{bomb}", "-o", "{tmp}/x.nc"), "YAML nodes through its aliases"),
+            ("output-over-init", "-o naming its own --init file, with --force",
+             ("--init", "{run}", "-o", "{run}", "--force"), "is the input --init too"),
         ]
     ],
     Case("run-missing-flags", "only --omega: every required flag missing",
@@ -138,6 +169,12 @@ CASES: list[Case] = [
          ("theory", "--omega", "0:1:3", "-o", "{tmp}/no/l.nc"), "does not exist"),
     Case("theory-interface-nan", "interface at omega = NaN",
          ("theory", "interface", "--omega", "nan", "--gamma", "2"), "omega=nan"),
+    Case("theory-branch-b-negative", "superoscillon-branch --b -1 (blamed omega)",
+         ("theory", "superoscillon-branch", "--b", "-1", "-o", "{tmp}/s.nc"),
+         "b=-1.0: line 7 does not exist"),
+    Case("theory-branch-radius-huge", "superoscillon-branch --radius 1e9 (blamed gamma)",
+         ("theory", "superoscillon-branch", "--radius", "1e9", "-o", "{tmp}/s.nc"),
+         "radius=1000000000.0: gives the radial cell"),
     # --- pgl merge (the study config; the workflow reads it the same way)
     Case("merge-range-without-num", "a range without num",
          ("merge", "{cfg}"), "grid.omega.num",
@@ -157,6 +194,9 @@ CASES: list[Case] = [
          config={"grid": {"omega": {"start": 0.5, "stop": 1, "num": 1000000000}}}),
     Case("merge-stale-mesh", "mesh.N changed after the solves", ("merge", "{cfg}"), "Nx=16",
          config={"mesh": {"N": 32}}),
+    Case("merge-stale-mesh-int", "mesh.N changed after the solves (N was printed as 32.0)",
+         ("merge", "{cfg}"), "but the config gives 32: those solves are stale",
+         config={"mesh": {"N": 32}}),
     Case("merge-stale-t-end", "numerics.t_end changed after the solves", ("merge", "{cfg}"),
          "t_end=0.5", config={"numerics": {"t_end": 1.0}}),
     Case("merge-t-end-huge", "t_end: 1e12 (10^13 steps)", ("merge", "{cfg}"),
@@ -165,6 +205,40 @@ CASES: list[Case] = [
          "theory.omega_points=1000000000", config={"theory": {"omega_points": 10**9}}),
     Case("merge-line7-points-huge", "theory.line7_points: 100000", ("merge", "{cfg}"),
          "theory.line7_points=100000", config={"theory": {"line7_points": 100000}}),
+    Case("merge-rule-steps", "numerics_rule at gamma = 1e6 (dt 6e-7 there; the first point "
+         "alone was checked)", ("merge", "{cfg}"), "gamma=1e+06, b=4': gives dt=6e-07",
+         config={"grid": {"gamma": [2.0, 1e6]}, "numerics": {"t_end": 100.0},
+                 "numerics_rule": {"enabled": True}}),
+    Case("merge-rule-box", "numerics_rule at b = 2.0001 (a box of 1534 at N = 16)",
+         ("merge", "{cfg}"), "numerics_rule='b=2.0001': gives the box L=1534",
+         config={"grid": {"b": [2.0001]}, "numerics_rule": {"enabled": True}}),
+    Case("merge-rule-cap-nan", "numerics_rule.cap_growth_times: NaN", ("merge", "{cfg}"),
+         "numerics_rule.cap_growth_times=nan",
+         config={"numerics_rule": {"enabled": True, "cap_growth_times": float("nan")}}),
+    Case("merge-rule-cap-inf", "numerics_rule.cap_growth_times: inf", ("merge", "{cfg}"),
+         "numerics_rule.cap_growth_times=inf",
+         config={"numerics_rule": {"enabled": True, "cap_growth_times": float("inf")}}),
+    Case("merge-rule-t-end", "numerics_rule's cap below dt (named as the rule's, not "
+         "numerics.t_end)", ("merge", "{cfg}"), "numerics_rule='omega=0.5, gamma=2, b=4': "
+         "gives dt=", config={"numerics": {"dt": 0.5, "t_end": 0.5},
+                              "numerics_rule": {"enabled": True, "cap_max": 0.25}}),
+    Case("merge-mesh-L-huge", "mesh.L: 1e308 (every point failed)", ("merge", "{cfg}"),
+         "mesh.L=1e+308", config={"mesh": {"L": 1e308}}),
+    Case("merge-mesh-L-tiny", "mesh.L: 1e-300", ("merge", "{cfg}"), "mesh.L=1e-300",
+         config={"mesh": {"L": 1e-300}}),
+    Case("merge-noise-huge", "initial.noise: 1e308", ("merge", "{cfg}"),
+         "initial.noise=1e+308", config={"initial": {"noise": 1e308}}),
+    Case("merge-dpi-huge", "plot.dpi: 100000 (MemoryError after the old figures went)",
+         ("merge", "{cfg}"), "plot.dpi=100000", config={"plot": {"dpi": 100000}}),
+    Case("merge-seed-huge", "grid.seed: [2^63] (wrapped to -2^63)", ("merge", "{cfg}"),
+         "grid.seed=9223372036854775808", config={"grid": {"seed": [2**63]}}),
+    Case("merge-point-files-dev-zero", "point_files: [/dev/zero] (15.9 GB read)",
+         ("merge", "{cfg}"), "point_files='/dev/zero': is not a regular file",
+         config={"point_files": ["/dev/zero"]}),
+    Case("merge-config-dev-zero", "a config /dev/zero", ("merge", "/dev/zero"),
+         "configfile='/dev/zero': is not a regular file"),
+    Case("merge-config-alias-bomb", "a config of 300 bytes of YAML aliases (4.9e8 nodes)",
+         ("merge", "{bomb}"), "YAML nodes through its aliases, more than the limit"),
     *[
         Case(f"merge-fragment-{cid}", f"a refinement fragment with {what}", ("merge", "{cfg}"),
              expect, config={"point_files": [f"fragment-{cid}.yaml"]})
@@ -210,14 +284,35 @@ OTHER_SUITES = [
      "exactly the affected solves rerun; refused before any job; `pgl retry` finishes"),
     ("tests/workflow/test_recovery.py", "a setting older state files lack turned on (steady_tol); "
      "truncated, empty, garbage, swapped, foreign-kind (label or cube as state.nc), NaN-field "
-     "and old-numerics_version point files, a truncated cube and theory file; a source tree "
-     "of another numerics_version in the working directory; `pgl retry` beside a running "
+     "and old-numerics_version point files, a truncated cube and theory file; alone: another "
+     "point's label.nc copied over a point's, a garbage label, an empty theory file; a source "
+     "tree of another numerics_version in the working directory, a checkout (Snakefile and "
+     "pglsolver) of another or the same numerics_version there; `pgl retry` beside a running "
      "Snakemake; SIGKILL during `pgl plot --dpi 600`",
      "`pgl retry` quarantines bad files with their reason (plain Snakemake re-solves bad "
      "state and label files too), solves only what does not match, and ends with the cube of "
      "a clean run (variable by variable); a retry beside a live run names its pid and changes "
-     "nothing; every job imports the pglsolver that planned the study; a figure is the old "
-     "one or a whole new one"),
+     "nothing; every job imports the pglsolver that planned the study; a checkout of another "
+     "numerics_version is refused in one line; a figure is the old one or a whole new one"),
+    ("tests/workflow/test_failure_paths.py::test_a_study_solving_its_new_points_does_not_send_"
+     "the_user_to_retry", "a grid value added while the cube exists",
+     "no `pgl retry` hint (the run solves them); a real hole still gets it"),
+    ("tests/cli/test_outputs.py", "--force over a label and a run file, a full disk (HDF5's "
+     "\"Permission denied\"), a disk without room, `pgl retry -n` on a read-only study",
+     "replaced only with --force; the output and the free space named, no temporary left; "
+     "refused before the solve; nothing written"),
+    ("tests/figures/test_explorer.py", "hostile strings (`</script>`, `<!--<script`, markup "
+     "with handlers, entities, U+2028/9) in the study name, source, a start's name, a failure, "
+     "stop and label reason and a feature's name; a study config that is not YAML, not a "
+     "mapping, or an alias bomb", "escaped in the page's JSON, shown as text in Chromium, no "
+     "script run; a page without commands"),
+    ("tests/paper/test_paper_settings.py", "paper.out/page outside docs/ or results/ (../, "
+     "absolute, README.md, a page not written by pglsolver), sequences of 1e12 time units, "
+     "series_every 0 or 1e-9, 4000 snapshots at N = 256, paper.dpi 100000",
+     "ParameterError naming the key, the value and the limit"),
+    ("tests/numerics/test_kernels.py::test_a_corrupt_cache_is_compiled_again",
+     "every file of numba's cache garbage", "a warning, the kernels compiled again, the run "
+     "equal to the numpy kernels'"),
     ("tests/study/test_provenance.py", "a key an older state file lacks, swapped and "
      "foreign files, a kept solve of other settings, bad refinement fragments, a down-sweep "
      "from a start that does not exist, sizes of steps and theory samples",

@@ -139,7 +139,7 @@ big_dt = {"study": "p", "grid": {"omega": [1.0], "gamma": [4.0]},
           "numerics": {"stepper": "lie", "dt": 0.5}}
 out["lie_big_dt"] = load_config(big_dt)["numerics"]["dt"]
 from pglsolver.analysis.patterns import PATTERN_FLAGS
-out["codes"] = PATTERN_FLAGS
+out["codes"] = dict(PATTERN_FLAGS)
 print(json.dumps(out))
 """
 
