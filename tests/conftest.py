@@ -1,10 +1,43 @@
-"""Shared test settings: headless plotting, strict floating point, a seeded rng."""
+"""Shared test settings: headless plotting, strict floating point, a seeded rng, and no wait
+for an absent SLURM controller."""
+
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
 
 import matplotlib
 import numpy as np
 import pytest
 
 matplotlib.use("Agg")
+
+
+def _controller_down() -> bool:
+    """SLURM's client is installed here but no slurmctld runs on this machine."""
+    if shutil.which("scontrol") is None:
+        return False
+    return subprocess.run(["pgrep", "-x", "slurmctld"], capture_output=True).returncode != 0
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _no_slurm_wait():
+    """Where SLURM's client is installed without a controller (the test cluster of
+    tests/cluster is down), the SLURM executor plugin's ``scontrol show config`` waits 9 s for
+    its timeout at every Snakemake start; an ``scontrol`` that fails at once, as on a machine
+    without SLURM, takes its place on PATH for the session's subprocesses."""
+    if not _controller_down():
+        yield
+        return
+    with tempfile.TemporaryDirectory(prefix="pgl-no-slurm-") as shim:
+        fake = Path(shim) / "scontrol"
+        fake.write_text("#!/bin/sh\necho 'slurm_load_ctl_conf error: no controller' >&2\nexit 1\n")
+        fake.chmod(0o755)
+        old = os.environ["PATH"]
+        os.environ["PATH"] = f"{shim}{os.pathsep}{old}"
+        yield
+        os.environ["PATH"] = old
 
 
 @pytest.fixture(autouse=True)

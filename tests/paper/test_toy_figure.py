@@ -50,14 +50,14 @@ def test_the_workflow_makes_a_registered_figure_and_the_page_its_section(toy, tm
     path = os.pathsep.join(p for p in (str(site), os.environ.get("PYTHONPATH")) if p)
     monkeypatch.setenv("PYTHONPATH", path)
     cfg = copy.deepcopy(TINY)
-    cfg["paper"] = {"out": "paper_out", "page": "paper.md", "dpi": 40}
+    cfg["paper"] = {"out": "results/paper_out", "page": "results/paper.md", "dpi": 40}
     conf = write_config(tmp_path / "paper.yaml", cfg)
 
     paper = paper_settings(cfg)
-    layout = PaperLayout(tmp_path / "paper_out", tmp_path / "paper.md")
+    layout = PaperLayout(tmp_path / "results/paper_out", tmp_path / "results/paper.md")
     (job,) = [j for j in figure_jobs(paper, PaperLayout.of({"results": "r", "study": "s"}, paper),
                                      "cube.nc", []) if j.label == "toy"]  # fmt: skip
-    assert job.pictures == ["paper_out/toy.png"]
+    assert job.pictures == ["results/paper_out/toy.png"]
     assert job.params == {"n": 5}
     proc = run_snakemake(tmp_path, conf, *job.pictures, job.numbers)
     assert job_counts(proc.stdout) == {"paper_figure_toy": 1}  # the toy's rule, nothing else
