@@ -52,6 +52,13 @@ class Interface:
         """Grid step (uniform grids only)."""
         return float(self.x[1] - self.x[0])
 
+    @property
+    def walls(self) -> int:
+        """Number of sign changes of A: 1 for a single straight wall, 3, 5, ... for the bound
+        states of several walls that int_s also has near line 3 (docs/theory.md)."""
+        sign = np.sign(self.A[self.A != 0.0])
+        return int(np.count_nonzero(sign[1:] != sign[:-1]))
+
 
 def _check(omega, gamma, b):
     omega = finite_scalar("omega", omega)
@@ -234,11 +241,15 @@ def interface_fd(
     half_width: float | None = None,
     h: float | None = None,
     guess: Interface | None = None,
+    fallback: bool = True,
 ) -> Interface:
     """Interface of int_s by Newton's method with 4th-order finite differences (int_s).
 
     Starts from ``guess`` (interpolated, e.g. a neighbouring parameter point) or from the b = 0
-    tanh solution continued in b. Raises :class:`TheoryError` if Newton does not converge.
+    tanh solution continued in b; with ``fallback=False`` a guess that does not converge is an
+    error instead of a restart from tanh (continuation along one branch: near line 3 the tanh
+    restart can land on a bound state of three walls). Raises :class:`TheoryError` if Newton
+    does not converge.
     """
     omega, gamma, b, s = _check(omega, gamma, b)
     x = _default_grid(omega, gamma, b, half_width, h)
@@ -251,6 +262,11 @@ def interface_fd(
         A, B, ok = _newton(fd, A, B)
         if ok:
             return _fd_result(fd, A, B)
+        if not fallback:
+            raise TheoryError(
+                f"gamma={gamma!r}: Newton iteration for the interface did not converge from the "
+                f"guess at gamma={guess.gamma!r} (omega={omega!r}, b={b!r})"
+            )
     A, B = _tanh_guess(xi, s, 0.0)
     ok = False
     for bb in _continuation_values(b):

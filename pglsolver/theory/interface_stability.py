@@ -9,8 +9,6 @@ slip). coef3 as printed is the solvability condition of the corrected equation.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 from scipy.optimize import brentq
 from scipy.sparse.linalg import eigs, splu
@@ -84,89 +82,96 @@ def surface_tension(iface: Interface) -> float:
 
 
 def line7(
-    omega, b: float, gamma_max: float | None = None, n_scan: int = 12, min_decay: float = 0.1
+    omega, b: float, gamma_max: float | None = None, min_decay: float = 0.1, ratio: float = 0.75
 ) -> np.ndarray:
-    """Line 7: gamma where the surface tension vanishes, sigma(omega, gamma, b) = 0 (coef3).
+    """Line 7: gamma where the surface tension of the straight wall vanishes, sigma = 0 (coef3).
 
-    Interfaces are unstable (sigma < 0) below it. For each omega the search runs over gamma from
-    just above max(line 2, line 3) (where the flat state decays spatially at rate >= min_decay) to
-    ``gamma_max`` (default: that lower end + 4); it starts at the previous omega's root
-    (continuation) and uses brentq. NaN where sigma does not change sign in that range.
+    Interfaces are unstable (sigma < 0) below it. Near line 3 int_s has more than one interface
+    solution: the single wall, and past a fold of its branch just above line 3 bound states of
+    three and more walls, unstable in 1-D (docs/theory.md, "Interface branches at small b").
+    Line 7 is the zero of sigma of the single wall, the state a straight-wall start relaxes to.
+    For each omega that wall is solved at ``gamma_max`` (default: 4 above the lowest gamma where
+    the flat state decays spatially at rate >= ``min_decay``) and followed down in gamma by
+    continuation, each profile from the one above, at gamma - g0 = ratio^i (gamma_max - g0)
+    (g0 = max(line 2, line 3): the steps shrink towards line 3, where the wall changes fastest),
+    until sigma changes sign; brentq solves sigma = 0 between those two points, each evaluation
+    continued from the upper one. NaN where sigma > 0 down to the lowest gamma or down to the end
+    of the single wall's branch.
     """
     om = finite_array("omega", omega)
     b = finite_scalar("b", b)
+    if not 0.0 < ratio < 1.0:
+        raise TheoryError(f"ratio={ratio!r}: must lie in (0, 1)")
     flat = np.atleast_1d(om)
     out = np.full(flat.shape, np.nan)
-    prev_root = None
-    cache: dict = {}
     for i, w in enumerate(flat):
         w = float(w)
         lo = _gamma_low(w, b, min_decay)
         g_hi = lo + 4.0 if (gamma_max is None and lo is not None) else gamma_max
         if lo is None or lo >= g_hi:
             continue
-
-        memo: dict[float, float] = {}
-
-        def sig(g, w=w, memo=memo):
-            # Memoised: the interface continues from the last solution, so a re-evaluation at a
-            # bracket end could land on another value; brentq must see the bracketing values.
-            g = float(g)
-            if g not in memo:
-                memo[g] = _sigma_at(w, g, b, cache)
-            return memo[g]
-
-        root = None
-        if prev_root is not None and lo < prev_root < g_hi:
-            steps = np.array([0.0, -0.02, 0.02, -0.06, 0.06, -0.15, 0.15, -0.4, 0.4])
-            vals: dict[float, float] = {}
-            for g in np.clip(prev_root + steps, lo, g_hi):
-                vals[float(g)] = sig(g)
-                root = _bracket(vals)
-                if root:
-                    break
-        if root is None:
-            # The global scan solves each point afresh: continuing across the coarse scan can
-            # land on another branch of int_s and fake a sign change (seen at omega=1.25, b=4).
-            grid = lo + (g_hi - lo) * np.linspace(0.0, 1.0, n_scan) ** 2
-            fresh = {float(g): _sigma_at(w, float(g), b, {}) for g in grid}
-            root = _bracket(fresh)
-            if root is not None:
-                memo.clear()
-                memo.update({k: fresh[k] for k in root})
-                cache.clear()
-        if root is None:
-            prev_root = None
-            continue
-        g = brentq(sig, root[0], root[1], xtol=1e-6)
-        out[i] = g
-        prev_root = g
+        out[i] = _wall_root(w, b, lo, float(g_hi), _gamma_floor(w, b), ratio)
     return out.reshape(om.shape) if om.ndim else out[0]
 
 
-def _sigma_at(w: float, g: float, b: float, cache: dict) -> float:
-    """σ at (w, g, b), continuing from the last interface in ``cache``; NaN where FD fails."""
+def _wall_root(w: float, b: float, lo: float, hi: float, g0: float, ratio: float) -> float:
+    """sigma = 0 of the single wall followed down from ``hi`` to ``lo`` (see :func:`line7`)."""
     try:
-        iface = interface_fd(w, g, b, guess=cache.get("last"))
+        upper = interface_fd(w, hi, b)
     except TheoryError:
         return np.nan
-    cache["last"] = iface
-    return surface_tension(iface)
+    if upper.walls != 1:  # pragma: no cover - the tanh start far above line 3 is one wall
+        return np.nan
+    if surface_tension(upper) <= 0:  # line 7 lies above the range
+        return np.nan
+    while upper.gamma > lo:
+        g = max(lo, g0 + ratio * (upper.gamma - g0))
+        lower = None
+        for _ in range(4):  # halve the step where the continuation does not converge
+            lower = _continued(w, g, b, upper)
+            if lower is not None:
+                break
+            g = 0.5 * (g + upper.gamma)
+        if lower is None:  # the single wall's branch ends (a fold just above line 3)
+            return np.nan
+        s_lo = surface_tension(lower)
+        if s_lo < 0:
+            return _root_below(w, b, g, upper)
+        upper = lower
+    return np.nan
 
 
-def _bracket(vals: dict[float, float]) -> tuple[float, float] | None:
-    """First adjacent pair of the sorted sample points where the finite values change sign."""
-    for g1, g2 in itertools.pairwise(sorted(vals)):
-        v1, v2 = vals[g1], vals[g2]
-        if np.isfinite(v1) and np.isfinite(v2) and v1 * v2 < 0:
-            return g1, g2
-    return None
+def _root_below(w: float, b: float, g: float, upper: Interface) -> float:
+    """brentq on sigma between ``g`` and ``upper.gamma``, each wall continued from ``upper``."""
+
+    def sig(gg: float) -> float:
+        got = _continued(w, gg, b, upper)
+        if got is None:
+            raise TheoryError(f"gamma={gg!r}: the wall did not continue inside the bracket")
+        return surface_tension(got)
+
+    return float(brentq(sig, g, upper.gamma, xtol=1e-7))
+
+
+def _continued(w: float, g: float, b: float, guess: Interface) -> Interface | None:
+    """The single wall at gamma ``g`` from Newton started at ``guess``; None if Newton does not
+    converge or lands on a state of several walls."""
+    try:
+        iface = interface_fd(w, g, b, guess=guess, fallback=False)
+    except TheoryError:
+        return None
+    return iface if iface.walls == 1 else None
+
+
+def _gamma_floor(omega: float, b: float) -> float:
+    """max(line 2, line 3): where the flat states appear or (above line 3) become stable."""
+    g3 = float(line3(omega, b))
+    return max(float(line2(omega, b)), g3 if np.isfinite(g3) else 0.0)
 
 
 def _gamma_low(omega, b, min_decay=0.1):
     """Lowest gamma where the flat state decays spatially at rate >= min_decay (above 2 and 3)."""
-    g3 = float(line3(omega, b))
-    g = max(float(line2(omega, b)), g3 if np.isfinite(g3) else 0.0)
+    g = _gamma_floor(omega, b)
 
     def f(gg):
         return decay_rate(omega, gg, b)[0] - min_decay

@@ -24,7 +24,8 @@ LINE_DESCRIPTIONS: dict[int, str] = {
     4: "s=s_c-eps_R: stripes stable below (eq14, coef, improved estimate)",
     5: "s=s_c-eps_B: hexagons stable above (eq14, coef, improved estimate)",
     6: "s=s_c-eps_A: hexagons exist below (eq14, coef, improved estimate)",
-    7: "sigma=0: interfaces unstable below (coef3)",
+    7: "sigma=0 of the single straight wall: interfaces unstable below (coef3); near line 3 "
+    "int_s also has bound states of three or more walls, unstable in 1-D, not used here",
 }
 
 
@@ -32,7 +33,8 @@ def phase_lines(omega, b: float, lines: tuple[int, ...] = (1, 2, 3, 4, 5, 6, 7))
     """Dataset with ``gamma(line, omega)`` of the lines of Fig. phase at dispersion ratio b.
 
     ``gamma`` is NaN where a line does not exist. Lines 4-6 use the improved estimate of
-    :func:`pglsolver.theory.amplitude.hexagon_line`; line 7 is the zero of coef3's sigma.
+    :func:`pglsolver.theory.amplitude.hexagon_line`; line 7 is the zero of coef3's sigma on the
+    single straight wall (:func:`pglsolver.theory.interface.line7`).
     CF-1.10 attributes; a string coordinate ``line_description`` names each line.
     """
     om = finite_array("omega", omega)
