@@ -82,7 +82,7 @@ def surface_tension(iface: Interface) -> float:
 
 
 def line7(
-    omega, b: float, gamma_max: float | None = None, min_decay: float = 0.1, ratio: float = 0.75
+    omega, b: float, gamma_max: float | None = None, min_decay: float = 0.1, ratio: float = 0.5
 ) -> np.ndarray:
     """Line 7: gamma where the surface tension of the straight wall vanishes, sigma = 0 (coef3).
 
