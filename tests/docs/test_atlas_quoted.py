@@ -68,7 +68,8 @@ def test_boundaries_above_lines_3_and_7() -> None:
     begin = re.search(r"They begin (.*?) above line 7", DOC).group(1)
     for v in enter:
         assert f"{v:.2f}" in begin
-    # b = 0.5 has no line 7: no theory value for its to_flat and super-oscillon rows
+    # the committed tables were drawn with a line 7 that missed b = 0.5 (docs/atlas.md): no
+    # theory value for its to_flat rows; redrawn, they get line 7 at omega >= 2.2
     assert _family("to_flat")[lambda d: d.b == 0.5].gamma_theory.isna().all()
 
 
