@@ -54,8 +54,9 @@ def damped_newton(
     """Newton's method with step halving for a discretised pair (A, B) of profiles.
 
     ``residual(A, B)`` returns the stacked residual, ``operator(A, B)`` its sparse Jacobian.
-    Returns ``(A, B, converged)``: converged when the max residual fell below ``tol``, or, after
-    ``maxit`` iterations, below ``accept`` (None: not converged).
+    Returns ``(A, B, converged)``: converged when the max residual fell below ``tol``, or below
+    ``accept`` (None: not converged) once a full step no longer reduces it (the residual is at
+    rounding level) or after ``maxit`` iterations.
     """
     from scipy.sparse.linalg import splu
 
@@ -71,6 +72,8 @@ def damped_newton(
             An, Bn = A + t * step[:n], B + t * step[n:]
             if np.max(abs(residual(An, Bn))) < nr:
                 break
+            if t == 1.0 and accept is not None and nr < accept:
+                return A, B, True  # a full Newton step no longer helps: rounding level
             t /= 2
         A, B = An, Bn
     ok = accept is not None and np.max(abs(residual(A, B))) < accept

@@ -5,7 +5,7 @@ The reference is written here:
 
 * the straight wall of int_s is odd, (A, B)(-x) = -(A, B)(x), and is solved by Chebyshev
   collocation on the half line [0, L] (A = B = 0 at x = 0; A = sqrt(s-1), B = 0 at x = L) with
-  dense Newton, followed down in gamma from line 3 + 0.6 by continuation;
+  Newton's method, followed down in gamma from above line 7 by continuation;
 * sigma comes from the translation mode: the right and left null vectors v, w of the even-parity
   collocation matrix of L (Neumann at x = 0) give the solvability condition of coef3,
   ``sigma = w.K v / w.v`` with ``K = [[1, -b], [b, 1]]`` (corrected eq16); the direct growth
@@ -14,8 +14,9 @@ The reference is written here:
   2 x 2 linear part) from two tanh walls of the atlas's width sqrt(2)/sqrt(s-1).
 
 Near line 3 int_s has several wall solutions: the single wall (one zero of A) and bound states
-of three walls, unstable in 1-D. A fresh Newton solve from the b = 0 tanh lands on the
-three-wall state there, which is why line 7 was missed at b = 0.5 and misplaced at b = 1.
+of three walls, the tight ones unstable in 1-D. A fresh Newton solve from the b = 0 tanh lands
+on the tight three-wall state there, which is why line 7 was missed at b = 0.5 and misplaced at
+b = 1 (docs/theory.md, "Interface branches at small b").
 """
 
 import numpy as np
@@ -202,7 +203,8 @@ def test_line7_matches_the_reference(key, reference):
     """pglsolver's line 7 (4th-order finite differences, h <= 0.2) against the reference.
 
     Tolerance 2e-5: the reference grids agree to 1e-7, so this bounds the finite-difference
-    error of the project's wall (largest at b = 4, omega = 3, the sharpest wall here: 8e-6).
+    error of the project's wall (the largest of these cases: 8e-6 at b = 4, omega = 3, the
+    sharpest wall; 1.4e-5 at b = 1, omega = 3 over the atlas's b and omega).
     Before the fix line 7 was NaN at b = 0.5 (omega = 2.2, 2.6, 3.0) and 2.30912 at b = 1,
     omega = 2; at b = 4 it was, and is, 1.7883, 3.1125, 4.4636 at omega = 1, 2, 3
     (docs/theory.md).
