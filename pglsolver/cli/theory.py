@@ -28,7 +28,8 @@ def add_parser(subparsers) -> None:
         help="analytic phase-diagram lines 1-7 and interface properties",
         description="Write the phase-diagram lines 1-7 (Fig. phase) of the PGLE at given b to a "
         "CF netCDF file, or (subcommand 'interface') print sigma, alpha and Phi0 of the interface. "
-        "Line 7 solves an interface BVP search per omega (~0.2 s each): progress goes to stderr.",
+        "Line 7 follows the straight interface down in gamma at each omega (under a second "
+        "each): progress goes to stderr.",
     )
     p.add_argument("--b", type=float, default=4.0, help="dispersion ratio b (default 4)")
     p.add_argument(

@@ -15,7 +15,7 @@ log = logging.getLogger(__name__)
 def sampled_phase_lines(omega: np.ndarray, b: float, line7_points: int = 9) -> xr.Dataset:
     """:func:`pglsolver.theory.lines.phase_lines` at ``omega``, line 7 from fewer samples.
 
-    Line 7 (σ = 0) needs an interface BVP per ω (about a second each), so it is computed at
+    Line 7 (σ = 0) follows an interface in γ per ω (under a second each), so it is computed at
     ``line7_points`` values across the range and interpolated linearly onto ``omega``
     (NaN outside its outermost finite samples); lines 1–6 are evaluated at every ``omega``.
     """
