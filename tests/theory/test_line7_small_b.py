@@ -276,7 +276,13 @@ def _fourier_at(f, P, xq):
 
 @pytest.mark.parametrize(
     ("omega", "b", "gamma", "n", "L"),
-    [(2.0, 1.0, 2.37, 60, 60.0), (2.2, 0.5, 2.4205, 80, 90.0), (2.2, 0.5, 2.4235, 80, 90.0)],
+    [
+        (2.0, 1.0, 2.30, 60, 60.0),
+        (2.0, 1.0, 2.37, 60, 60.0),
+        (2.0, 1.0, 2.43, 60, 60.0),
+        (2.2, 0.5, 2.4205, 80, 90.0),
+        (2.2, 0.5, 2.4235, 80, 90.0),
+    ],
 )
 def test_straight_walls_relax_to_the_single_wall(omega, b, gamma, n, L):
     """A 1-D run of eq1 from tanh walls ends on the single wall continued down from large gamma
@@ -293,6 +299,17 @@ def test_straight_walls_relax_to_the_single_wall(omega, b, gamma, n, L):
     assert np.max(abs(_fourier_at(A, P, xq) - Aw)) < 1e-6
     assert np.max(abs(_fourier_at(B, P, xq) - Bw)) < 1e-6
     assert (wall.sigma(u) < 0) == (gamma < {1.0: 2.43382, 0.5: 2.42198}[b])
+
+
+def test_no_straight_wall_below_the_fold():
+    """At b = 1, omega = 2 the single wall's branch folds at gamma = 2.28735, 0.014 above line 3
+    (scripts/interface_branches.py): at 2.28, between line 3 and the fold, the 1-D run from tanh
+    walls does not settle on walls but fills the box with stripes, and the Chebyshev
+    continuation of the single wall does not reach it."""
+    A, _, _ = _run_1d(2.0, 2.28, 1.0, t_max=500.0)
+    assert np.count_nonzero(np.diff(np.sign(A)) != 0) > 20
+    with pytest.raises(AssertionError, match="did not converge"):
+        _branch(2.0, 1.0, 60, 60.0, 2.28)
 
 
 @pytest.mark.parametrize(
