@@ -73,12 +73,13 @@ from pglsolver.analysis.classify import (
     theta_from_attrs,
 )
 from pglsolver.analysis.features import FEATURE_INFO
-from pglsolver.analysis.patterns import flag_attrs, pattern_code, pattern_name
+from pglsolver.analysis.patterns import PATTERN_CLASSES, flag_attrs, pattern_code, pattern_name
 from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import Series, fields
 from pglsolver.numerics.trackers import OnDiagnostics, RunState, Tracker
 from pglsolver.status import Status
+from pglsolver.theory._common import has_flat_states
 from pglsolver.theory.linear import flat_growth_rate, trivial_growth_rate
 
 log = logging.getLogger(__name__)
@@ -98,16 +99,20 @@ SETTLE_FEATURES: dict[str, str] = {
     "frac_minor": "absolute",
     "k_dom": "relative",
 }
-#: Classes whose other features describe decaying noise, not a pattern: only these are compared.
-NOISE_CLASSES: dict[str, tuple[str, ...]] = {
-    "none": ("mean_abs2",),
-    "flat": ("mean_abs2", "a_sat", "plateau_fraction", "frac_minor"),
-}
 
 
-def _has_flat_states(p: Any) -> bool:
-    """Whether eq1 has flat states at the point: s² = γ² − ω² > 1."""
-    return p.gamma**2 - p.omega**2 > 1
+def compared_features(name: str) -> tuple[str, ...]:
+    """The features of :data:`SETTLE_FEATURES` the stop compares for class ``name``: its
+    declared :attr:`~pglsolver.analysis.patterns.PatternClass.settle` (none and flat compare
+    fewer: their other features are decaying noise), all of them for a class that declares
+    none; ValueError naming the class for a feature that is not one of them."""
+    settle = PATTERN_CLASSES[name].settle
+    if settle is None:
+        return tuple(SETTLE_FEATURES)
+    unknown = [f for f in settle if f not in SETTLE_FEATURES]
+    if unknown:
+        raise ValueError(f"{name}: settle={settle!r}: {unknown} not in {list(SETTLE_FEATURES)}")
+    return settle
 
 
 def linear_rate(spec: RunSpec) -> float | None:
@@ -123,7 +128,7 @@ def linear_rate(spec: RunSpec) -> float | None:
     mx = 2 * math.pi * np.arange(d.Nx // 2 + 1) / d.Lx
     my = 2 * math.pi * np.arange(d.Ny // 2 + 1) / d.Ly
     k = np.unique(np.hypot(*np.meshgrid(mx, my)))
-    flat = _has_flat_states(p)
+    flat = has_flat_states(p.omega, p.gamma)
     rate = (flat_growth_rate if flat else trivial_growth_rate)(k, p.omega, p.gamma, p.b)
     return float(np.max(rate))
 
@@ -164,7 +169,7 @@ def interface_rate(spec: RunSpec) -> InterfaceRate | None:
     """
     if not is_eq1(spec.model) or spec.init.kind != "interface":
         return None
-    if not _has_flat_states(spec.params):
+    if not has_flat_states(spec.params.omega, spec.params.gamma):
         return None
     from pglsolver.theory import TheoryError
     from pglsolver.theory.interface_profile import interface_fd
@@ -223,7 +228,7 @@ class LabelStability(OnDiagnostics):
 
     Settled at time t: the observations over [t − W, t] (the earliest at or before t − W) have
     one class, and their confidence and :data:`SETTLE_FEATURES` (those of
-    :data:`NOISE_CLASSES` for ``none`` and ``flat``) stayed within ``label_tol``, and the
+    :func:`compared_features` for the class) stayed within ``label_tol``, and the
     minority phase is not shrinking at a rate that would empty it before the run's end.
     ``settings``: the classifier's (default ``ClassifierSettings()``; the study's overrides
     apply to the final label of the classify stage, not to this stop).
@@ -277,7 +282,8 @@ class LabelStability(OnDiagnostics):
         t0 = time.perf_counter()
         f = fields(run.spec, run.X)
         psi = f["psi_re"] + 1j * f["psi_im"]
-        label = classify(psi, self.box, settings=self.settings, **self.point)
+        # only the features its rules and SETTLE_FEATURES read (the same values as in full)
+        label = classify(psi, self.box, settings=self.settings, lazy=True, **self.point)
         row = {LABEL_DIM: run.time(step), "label_pattern": np.int8(pattern_code(label.pattern)),
                "label_confidence": label.confidence}  # fmt: skip
         row.update({f"label_{k}": float(label.features.get(k, math.nan)) for k in SETTLE_FEATURES})
@@ -297,7 +303,7 @@ class LabelStability(OnDiagnostics):
         codes = set(data["label_pattern"][win])
         same = len(codes) == 1
         same = same and _spread_ok(data["label_confidence"][win], "absolute", self.tol)
-        names = NOISE_CLASSES.get(pattern_name(codes.pop()), tuple(SETTLE_FEATURES))
+        names = compared_features(pattern_name(codes.pop()))
         for name in names:
             values, kind = data[f"label_{name}"][win], SETTLE_FEATURES[name]
             same = same and _spread_ok(values, kind, self.tol, self.slack.get(name, 0.0))
@@ -367,10 +373,10 @@ def trackers_for(spec: RunSpec, settings: ClassifierSettings | None = None) -> l
 __all__ = [
     "INTERFACE_K_MAX",
     "LABEL_DIM",
-    "NOISE_CLASSES",
     "SETTLE_FEATURES",
     "InterfaceRate",
     "LabelStability",
+    "compared_features",
     "interface_rate",
     "linear_rate",
     "settle_window",

@@ -9,6 +9,7 @@ import logging
 import numpy as np
 import xarray as xr
 
+from pglsolver.cf import CONVENTIONS
 from pglsolver.cli.checks import finite, output_file
 
 log = logging.getLogger("pglsolver.cli")
@@ -38,7 +39,7 @@ def add_superoscillon_parser(sub) -> None:
 
 
 def states_dataset(states: list[dict]) -> xr.Dataset:
-    """The states of :func:`pglsolver.study.paper.superoscillon_states` as a CF Dataset."""
+    """The states of :func:`pglsolver.paper.numbers.superoscillon_states` as a CF Dataset."""
     from pglsolver import __version__
 
     r = np.asarray(states[0]["r"])
@@ -57,7 +58,7 @@ def states_dataset(states: list[dict]) -> xr.Dataset:
                    {"long_name": "leading eigenvalue of azimuthal number m (m = 1: next to the "
                     "translation mode)", "units": "1"})  # fmt: skip
     s0 = states[0]
-    ds.attrs = {"Conventions": "CF-1.10", "omega": s0["omega"], "gamma": s0["gamma"],
+    ds.attrs = {"Conventions": CONVENTIONS, "omega": s0["omega"], "gamma": s0["gamma"],
                 "b": s0["b"], "source": f"pglsolver {__version__} theory superoscillon",
                 "title": "Stable super-oscillons of eq1 (Fig. sup_osc)"}  # fmt: skip
     return ds
@@ -65,7 +66,7 @@ def states_dataset(states: list[dict]) -> xr.Dataset:
 
 def run_superoscillon(args: argparse.Namespace) -> int:
     from pglsolver.io import write_atomic
-    from pglsolver.study.paper import superoscillon_states
+    from pglsolver.paper.numbers import superoscillon_states
     from pglsolver.theory import TheoryError
 
     for name in ("su_omega", "su_gamma", "su_b"):

@@ -2,7 +2,7 @@
 
 It takes the cube alone (plus, optionally, the theory lines per ``b``), so it can be redrawn
 without any solve (``snakemake phase_diagram`` or ``pgl plot cube.nc``). The plane is
-:func:`pglsolver.figures.style.plane_axes`: (ω, γ), or e.g. (K, ε) in a study over model
+:func:`pglsolver.cube.shape.plane_axes`: (ω, γ), or e.g. (K, ε) in a study over model
 parameters. Lines 1–7 are eq1's and drawn on the (ω, γ) plane of a pgle cube only; a density
 cube gets the density theory's lines instead (:func:`density_lines`: K = 1 rolls | squares,
 K = 9/5 squares subcritical, the onset ε = 0 or γ = γ_c), any other plane none. The study's
@@ -29,6 +29,8 @@ from matplotlib.colors import to_rgba
 from scipy.spatial import cKDTree
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
+from pglsolver.cube.read import point_form
+from pglsolver.cube.shape import is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
     BELOW_GRID_COLOR,
     FADE,
@@ -41,28 +43,22 @@ from pglsolver.figures.style import (
     PATTERN_COLORS,
     STATUS_HATCH,
     edges,
-    is_point_form,
-    is_sweep,
     legend_patterns,
     line_handle,
     line_number_bbox,
     mark_cells,
     mark_handles,
     panel_title,
-    panels,
     pattern_cmap,
     pattern_handles,
-    plane_axes,
     provenance,
     save,
-    select,
     study_suffix,
 )
 from pglsolver.figures.sweep import sweep_figure
 from pglsolver.io import STATUS_FLAGS, Status
 from pglsolver.numerics.models import model_class
-from pglsolver.study.cube import point_form
-from pglsolver.study.points import ONSET_AXIS
+from pglsolver.study.points import ONSET_AXIS, axis_param
 from pglsolver.study.schema import has_eq1_lines
 from pglsolver.theory import density as density_theory
 from pglsolver.theory.sampling import sampled_phase_lines
@@ -76,7 +72,7 @@ _RASTER = 400
 _NOT_RUN = Status.NOT_RUN.flag
 _FAILED = Status.FAILED.flag
 _NOT_APPLICABLE = Status.NOT_APPLICABLE.flag
-#: Axis labels of the plane.
+#: Axis labels of the plane (others: :func:`axis_label`).
 AXIS_LABELS = {
     "omega": r"detuning $\omega$",
     "gamma": r"forcing amplitude $\gamma$",
@@ -97,6 +93,12 @@ DENSITY_LINE_STYLES: dict[float | str, dict[str, str]] = {
 }
 
 
+def axis_label(axis: str, model: str | None) -> str:
+    """The label of a plane's axis: :data:`AXIS_LABELS`, else the long name of its
+    declaration (:func:`~pglsolver.study.axes.axis_param`: a new model's axes)."""
+    return AXIS_LABELS.get(axis) or axis_param(axis, model).long_name
+
+
 def _theory_lines(b_values: Sequence[float], omega: np.ndarray) -> dict[float, xr.Dataset]:
     """Lines 1–7 from pglsolver.theory (used when no theory files are given)."""
     return {float(b): sampled_phase_lines(omega, float(b)) for b in b_values}
@@ -111,7 +113,7 @@ def phase_diagram(
 ) -> plt.Figure:
     """Classes of a cube (or point form) on its plane, theory lines over them.
 
-    The plane is :func:`~pglsolver.figures.style.plane_axes` ((ω, γ); (K, ε) in a density
+    The plane is :func:`~pglsolver.cube.shape.plane_axes` ((ω, γ); (K, ε) in a density
     study). On the (ω, γ) plane of a pgle cube the lines are 1–7: ``theory`` maps b to a Dataset
     with ``gamma(line, omega)`` (see :func:`pglsolver.theory.phase_lines`), None computes it. A
     density cube (attribute ``model``) gets :func:`density_lines` and never lines 1–7 (``theory``
@@ -169,8 +171,8 @@ def phase_diagram(
             marks.add("below_grid")
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
-        ax.set_xlabel(AXIS_LABELS.get(x, x))
-        ax.set_ylabel(AXIS_LABELS.get(y, y))
+        ax.set_xlabel(axis_label(x, model))
+        ax.set_ylabel(axis_label(y, model))
         ax.set_title(panel_title(sel, ds))
     for ax in list(axs.flat)[len(sels) :]:
         ax.set_visible(False)

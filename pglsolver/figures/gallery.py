@@ -2,7 +2,7 @@
 
 Layout: a regular grid whose panels have at most :data:`MAX_COLUMNS` ω values keeps one block
 per panel with the tiles on the (ω, γ) grid (γ upwards; the plane of
-:func:`~pglsolver.figures.style.plane_axes`, e.g. (K, ε) in a density study), the blocks
+:func:`~pglsolver.cube.shape.plane_axes`, e.g. (K, ε) in a density study), the blocks
 stacked; any other study
 (refined points, 1-D sweeps, drift studies) lists its points in reading order,
 wrapped into rows of at most :data:`MAX_COLUMNS` tiles, each titled with its coordinates.
@@ -33,24 +33,19 @@ import numpy as np
 import pandas as pd
 import xarray as xr
 
-from pglsolver.analysis.patterns import NOT_RUN, PATTERN_FLAGS
+from pglsolver.analysis.patterns import NOT_RUN, pattern_classes
+from pglsolver.cube.read import point_form
+from pglsolver.cube.shape import figure_axes, is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
     NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
-    figure_axes,
-    is_point_form,
-    is_sweep,
     panel_title,
-    panels,
-    plane_axes,
     provenance,
     save,
-    select,
     status_names,
     study_suffix,
 )
 from pglsolver.io import Status
-from pglsolver.study.cube import point_form
 
 #: Most tiles in one row.
 MAX_COLUMNS = 8
@@ -71,7 +66,6 @@ _TILE = 1.3
 TILE_FONT = 7.0
 #: Frame of a tile drawn on its own colour scale.
 OWN_SCALE_COLOR = "#ff7f0e"
-_NAMES = {v: k for k, v in PATTERN_FLAGS.items()}
 #: How an axis is written in a tile's title.
 _SYMBOLS = {"omega": "ω", "gamma": "γ", "Phi": "Φ", "epsilon": "ε", "zeta": "ζ", "beta": "β",
             "rho0": "ρ0"}  # fmt: skip
@@ -82,7 +76,8 @@ _NO_STATE = (Status.NOT_RUN.flag, Status.FAILED.flag, Status.NOT_APPLICABLE.flag
 def _tile_title(p: xr.Dataset, coords: str) -> str:
     """``[coords]\\nclass\\nconf status`` of one point (short lines, readable at a tile's
     width)."""
-    name = _NAMES.get(int(p["pattern"]), "?").replace("_", " ")
+    legends = {c.flag: c.legend for c in pattern_classes()}
+    name = legends.get(int(p["pattern"]), "?")
     conf = float(p["confidence"]) if "confidence" in p else float("nan")
     status = str(status_names(np.asarray(int(p["status"]))))
     c = f"{conf:.2f}" if np.isfinite(conf) else "–"
@@ -236,7 +231,7 @@ def _draw_tile(
 
 def _grid_tiles(ds: xr.Dataset, sels: list[Mapping[str, Any]]) -> list[tuple[str, list]]:
     """Per panel: (title, rows of (point, coords, ylabel, xlabel)) on the (ω, γ) grid (the
-    plane of :func:`~pglsolver.figures.style.plane_axes`: (K, ε) in a density study)."""
+    plane of :func:`~pglsolver.cube.shape.plane_axes`: (K, ε) in a density study)."""
     x, y = plane_axes(ds)
     om, ga = ds[x].values, ds[y].values
     sx, sy = _SYMBOLS.get(x, x), _SYMBOLS.get(y, y)

@@ -14,7 +14,7 @@ run`` uses them and a study config's schema gets its defaults from them
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import MISSING, asdict, dataclass, field, fields
 from typing import Any
 
 from pglsolver.errors import ParameterError
@@ -26,6 +26,8 @@ from pglsolver.numerics.steppers import DEFAULT_STEPPER, SCHEMES
 from pglsolver.numerics.validate import choice, integer, nonneg, positive, set_field
 
 INIT_KINDS = ("noise", "flat", "interface", "spot", "hexagons")
+#: The largest seed: 2^63 - 1, the largest int64 (a run file's attribute, a study's seed axis).
+MAX_SEED = 2**63 - 1
 
 
 @dataclass(frozen=True)
@@ -124,6 +126,8 @@ class InitSpec:
         if not isinstance(self.kind, str) or not self.kind:
             raise ParameterError("init", self.kind, "must be a name or a file path")
         set_field(self, "seed", integer("seed", self.seed, minimum=0))
+        if self.seed > MAX_SEED:  # a netCDF attribute and a study's int64 axis hold it
+            raise ParameterError("seed", self.seed, f"must be at most {MAX_SEED} (2^63 - 1)")
         set_field(self, "noise", nonneg("noise", self.noise))
         set_field(self, "perturb", nonneg("perturb", self.perturb))
         if self.sign not in (1, -1):
@@ -179,31 +183,51 @@ class RunSpec:
             return {n: d[n] for n in names if n in d}
 
         pnames = [f.name for f in fields(pcls)]
-        missing = [
-            f.name for f in fields(pcls) if f.default is f.default_factory and f.name not in d
-        ]
-        for name in missing:
-            raise ParameterError(name, None, f"is required for model {model!r}")
+        missing = cls.missing({"model": model, **d})
+        if missing:
+            key, more = missing[0], ", ".join(missing[1:])
+            reason = (f"is required for model {model!r}" if key in pnames else
+                      "is required (or both of its x and y forms)" if key in ("L", "N") else
+                      "is required")  # fmt: skip
+            raise ParameterError(key, None, reason + (f" (also missing: {more})" if more else ""))
         params = pcls(**take(pnames))
-        for key in ("L", "N"):
-            if key not in d and (key + "x" not in d or key + "y" not in d):
-                raise ParameterError(key, None, "is required (or both of its x and y forms)")
         if "L" in d:  # name the key the user gave, not the derived Lx/Ly
             positive("L", d["L"])
         if "N" in d and (integer("N", d["N"], minimum=8) % 2):
             raise ParameterError("N", d["N"], "must be even")
-        domain = Domain(
-            Lx=d.get("Lx", d.get("L")),
-            Ly=d.get("Ly", d.get("L")),
-            Nx=d.get("Nx", d.get("N")),
-            Ny=d.get("Ny", d.get("N")),
-        )
-        for key in ("dt", "t_end"):
-            if key not in d:
-                raise ParameterError(key, None, "is required")
+        try:
+            domain = Domain(
+                Lx=d.get("Lx", d.get("L")),
+                Ly=d.get("Ly", d.get("L")),
+                Nx=d.get("Nx", d.get("N")),
+                Ny=d.get("Ny", d.get("N")),
+            )
+        except ParameterError as exc:  # name the key the user gave: L for a side it sets
+            if exc.field in ("Lx", "Ly") and exc.field not in d and "L" in d:
+                raise ParameterError("L", d["L"], exc.reason) from None
+            raise
         numerics = Numerics(**take(f.name for f in fields(Numerics)))
         init = InitSpec(**{v: d[k] for k, v in _INIT_KEYS.items() if k in d})
+        for name in ("noise", "perturb"):  # a start above the blow-up bound has blown up
+            if getattr(init, name) >= numerics.max_amplitude:
+                raise ParameterError(name, getattr(init, name), "must be below max_amplitude="
+                                     f"{numerics.max_amplitude:g}, the blow-up bound on |psi|")
         return cls(model, params, domain, numerics, init)
+
+    @staticmethod
+    def missing(d: Mapping[str, Any]) -> list[str]:
+        """The required keys the flat mapping ``d`` lacks (None counts as absent), every one:
+        the coefficients of its model without a default (its parameters declared
+        ``required``), ``L`` unless ``Lx`` and ``Ly``, ``N`` unless ``Nx`` and ``Ny``, ``dt``,
+        ``t_end``."""
+        d = {k: v for k, v in d.items() if v is not None}
+        model = MODELS.get(d.get("model", DEFAULT_MODEL))
+        out = [] if model is None else [
+            f.name for f in fields(model.params_class)
+            if f.default is MISSING and f.default_factory is MISSING and f.name not in d
+        ]  # fmt: skip
+        out += [k for k in ("L", "N") if k not in d and (k + "x" not in d or k + "y" not in d)]
+        return out + [k for k in ("dt", "t_end") if k not in d]
 
     def to_dict(self) -> dict[str, Any]:
         """Flat mapping that :meth:`from_dict` reads back (None values dropped)."""
