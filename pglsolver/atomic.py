@@ -174,3 +174,17 @@ def remove_stale_temporaries(out: str | os.PathLike) -> list[Path]:
                 p.unlink()
             stale.append(p)
     return stale
+
+
+def remove_stale_temporaries_under(folder: str | os.PathLike) -> list[Path]:
+    """Delete every temporary ``.<name>.<host>.<pid>.*.tmp`` below ``folder`` whose writer is
+    gone (as :func:`remove_stale_temporaries`, for files that are not written again: a figure
+    killed in mid-write that a later run finds up to date)."""
+    stale = []
+    for p in Path(folder).rglob(f".*{_TMP_SUFFIX}"):
+        parts = p.name[1 : -len(_TMP_SUFFIX)].rsplit(".", 3)
+        if len(parts) == 4 and p.is_file() and _writer_gone(parts[1], parts[2], p):
+            with contextlib.suppress(FileNotFoundError):
+                p.unlink()
+            stale.append(p)
+    return stale

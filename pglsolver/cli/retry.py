@@ -304,6 +304,17 @@ def _refuse_if_read_only(cfg: dict) -> None:
             )  # fmt: skip
 
 
+def _remove_stale_temporaries(cfg: dict) -> None:
+    """What killed writers left in the study folder (a figure that the rerun finds up to
+    date is not written again, so its writer's temporary would stay)."""
+    from pglsolver.atomic import remove_stale_temporaries_under
+    from pglsolver.study.layout import StudyLayout
+
+    root = StudyLayout.of(cfg).root
+    if root.is_dir() and (stale := remove_stale_temporaries_under(root)):
+        print(f"removed {len(stale)} temporaries of killed writers (e.g. {stale[0]})")
+
+
 def run(args: argparse.Namespace) -> int:
     """Check the holder, prepare the run directories, unlock, rerun; Snakemake's exit code."""
     from pglsolver.study.config import load_config
@@ -315,6 +326,7 @@ def run(args: argparse.Namespace) -> int:
     _refuse_if_held(cfg)
     if not args.dry_run:  # a dry run changes nothing: a read-only study can be looked at
         _refuse_if_read_only(cfg)
+        _remove_stale_temporaries(cfg)
     _cancel_leftover_jobs(cfg, dry_run=args.dry_run)
     counts = prepare(cfg, retry_failed=not args.keep_failed, dry_run=args.dry_run)
     # a missing state or label file, or theory file, whose readers are up to date is not made

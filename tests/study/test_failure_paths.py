@@ -131,6 +131,28 @@ def test_temporaries_of_live_writers_are_kept(tmp_path):
                                                                  other_host.name])  # fmt: skip
 
 
+def test_a_folder_sweep_removes_dead_writers_temporaries_at_any_depth(tmp_path):
+    """What `pgl retry` runs on the study folder: a figure killed in mid-write that the rerun
+    finds up to date is never written again, so only the sweep removes its temporary."""
+    from pglsolver.atomic import remove_stale_temporaries_under
+    from pglsolver.io import _host
+
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True).stdout.strip()  # fmt: skip
+    deep = tmp_path / "runs" / "omega~1.0"
+    deep.mkdir(parents=True)
+    gone = [tmp_path / f".gallery.png.{_host()}.{dead}.f09gf5eo.tmp",
+            deep / f".state.nc.{_host()}.{dead}.x_1.tmp"]  # fmt: skip
+    kept = [tmp_path / f".cube.nc.{_host()}.{os.getpid()}.abc.tmp",  # a live writer
+            tmp_path / f".cube.nc.otherhost.{dead}.abc.tmp",  # another host's, recent
+            tmp_path / "notes.tmp"]  # not a temporary of pglsolver's  # fmt: skip
+    for p in gone + kept:
+        p.write_text("x")
+    assert sorted(remove_stale_temporaries_under(tmp_path)) == sorted(gone)
+    assert all(p.exists() for p in kept)
+    assert not any(p.exists() for p in gone)
+
+
 def test_write_atomic_refuses_a_directory(tmp_path):
     (tmp_path / "d.nc").mkdir()
     with pytest.raises(OutputPathError, match="is a directory"):
