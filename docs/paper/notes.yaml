@@ -14,8 +14,8 @@ interf_fig: >-
   The paper's four stages at its four times: (a) a slightly undulating pair of walls, (b)
   fingers grown from them across the box, (c) a labyrinth, (d) a labyrinth whose wall length
   changed by 2 % since (c). The start's noise 0.1 is ten times the default: at 226 time units
-  per e-fold that brings the stages ln 10 × 226 ≈ 520 time units earlier, the delay issue 21
-  found with the default noise.
+  per e-fold that brings the stages ln 10 × 226 ≈ 520 time units earlier, the delay seen in a run
+  with the default noise.
   The series shows the labels interface → decorated interface → mixed → labyrinth and the
   wall length growing eightfold between t ≈ 1000 and 2300, then flat.
 supos_a: >-
@@ -32,7 +32,7 @@ supos_b: >-
   (γ = 2.047 at ω = 1.2), where a wall's line tension is negative: continued in γ, the
   isolated super-oscillon of local eq1 at ω = 1.2 is stable only for 2.05 ≤ γ ≤ 2.345, its
   radius growing without bound as γ falls to line 7, and at γ = 1.75 the only localised state
-  is unstable (λ0 = +0.237; test_no_stable_superoscillon_at_supos_b). The service's runs agree:
+  is unstable (λ0 = +0.237; test_no_stable_superoscillon_at_supos_b). Direct runs agree:
   a spot of radius 10 with eq. w (`w_norm: none`, L = 100, t = 2000) grows into a four-armed
   finger domain at γ = 1.75 and into a large round domain at γ = 1.85 instead of shrinking to a
   super-oscillon (`pgl run --omega 1.2 --gamma 1.75 --b 4 --eps 0.002 --r0 40 --w-norm none

@@ -3,17 +3,19 @@
 A result cube (:mod:`pglsolver.cube.merge`) classifies every solved point. :func:`boundary_edges`
 walks each grid line of the cube — omega varying at fixed (gamma, b, q, Phi, init, seed), and
 gamma varying at fixed (omega, b, q, Phi, init, seed) — and pairs consecutive *solved* points
-(status ok or not_converged) whose pattern classes differ. :func:`refine_points` puts new points
-on each such edge: ``--levels n`` gives the ``2^n − 1`` equally spaced interior points
-``lo + k (hi − lo) / 2^n``, k = 1 … 2^n − 1, i.e. the edge subdivided n times in one round.
+(status ok, not_converged or provisional) whose pattern classes differ. :func:`refine_points`
+puts new points on each such edge: ``--levels n`` gives the ``2^n − 1`` equally spaced
+interior points ``lo + k (hi − lo) / 2^n``, k = 1 … 2^n − 1, i.e. the edge subdivided n times in
+one round.
 Repeating rounds of ``levels = 1`` is bisection (one point per boundary edge and round), the
 cheapest way to the same resolution; larger ``levels`` trade points for fewer rounds.
 
 Rules:
 
 * Points with status ``not_run`` are absent (a cube merged from a refined point list is a union
-  grid with most cells not_run); failed points (status ``failed``) are on the line but have no
-  class: an edge touching one is not refined, and no edge reaches across it.
+  grid with most cells not_run); failed and not applicable points (status ``failed``,
+  ``not_applicable``) are on the line but have no class: an edge touching one is not refined,
+  and no edge reaches across it.
 * New values are canonically rounded with :func:`pglsolver.study.points.canonical` (10
   significant digits of the axis's largest magnitude, the same rounding as the grid), so equal
   points give equal paths; a new point equal to a solved point of the cube, or to another new

@@ -167,7 +167,7 @@ properties:
       kernels:
         # enum and default injected from pglsolver.numerics (kernels.KERNELS, Numerics.kernels)
         type: string
-        description: "pointwise work of the steppers: auto (compiled with numba where installed, unless PGLSOLVER_KERNELS=numpy), numpy (the reference) or numba; the two agree to round-off"
+        description: "pointwise work of the steppers: auto (compiled with numba where installed on meshes of N = 128 and more, numpy below, unless PGLSOLVER_KERNELS=numpy), numpy (the reference) or numba; the two agree to round-off"
       steady_tol:
         description: "stop once ||d_t psi||/||psi|| < steady_tol for steady_window; null: run to t_end"
         type: [number, "null"]

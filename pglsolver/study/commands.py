@@ -17,8 +17,8 @@ from typing import Any, NamedTuple
 
 from pglsolver.errors import ParameterError
 from pglsolver.numerics._fft import PLANNERS, PRECISIONS
+from pglsolver.numerics.kernels import AUTO_MIN_POINTS, KERNELS
 from pglsolver.numerics.kernels import ENV as KERNELS_ENV
-from pglsolver.numerics.kernels import KERNELS
 from pglsolver.numerics.models import DEFAULT_MODEL, MODELS
 from pglsolver.numerics.models.parameters import Param
 from pglsolver.numerics.params import INIT_KINDS, InitSpec, Numerics, RunSpec
@@ -58,7 +58,9 @@ RUN_FLAGS: tuple[tuple[str, type, str], ...] = (
      f"{Numerics.precision}; float32 uses single-precision FFTW)"),
     ("kernels", str,
      f"pointwise work: {', '.join(KERNELS)} (default {Numerics.kernels}: compiled with numba "
-     f"where installed, unless {KERNELS_ENV}=numpy; equal to round-off)"),
+     f"where installed on meshes of at least {AUTO_MIN_POINTS} points (N = "
+     f"{round(AUTO_MIN_POINTS ** 0.5)}), numpy below, unless {KERNELS_ENV}=numpy; equal to "
+     "round-off)"),
     ("diag_every", float, "time between diagnostics samples (default 1)"),
     ("steady_tol", float, "stop once ||d_t psi||/||psi|| < tol (default: off)"),
     ("steady_window", float,

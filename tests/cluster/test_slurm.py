@@ -1,5 +1,5 @@
 """The cluster path on a real SLURM (tests/cluster/slurm-up: one node, this machine), through the
-commands of docs/cluster.md and README.md as written (``<study>`` replaced, :data:`FAST`
+commands of docs/cluster.md as written (``<study>`` replaced, :data:`FAST`
 added): jobs through sbatch with the requests the study computed, Snakemake killed and the
 study finished by ``pgl retry`` with no point solved twice, the cube of a local run, and a job
 killed for its time limit."""
@@ -29,7 +29,7 @@ from tests.workflow.conftest import run_snakemake, write_config
 
 RUN_BY = "tests/cluster/test_slurm.py"
 DOC_BLOCKS = [b for doc in DOCS for b in blocks(doc) if b.run_by == RUN_BY]
-#: every command of the docs and README run here
+#: every command of the docs run here
 DOC_COMMANDS = {c for b in DOC_BLOCKS if b.lang == "bash" for c, _ in commands(b.code)}
 #: docs/cluster.md's, in the order it has them
 DRY, RUN, RETRY = (c for b in DOC_BLOCKS if b.lang == "bash" and b.doc.name == "cluster.md"
@@ -120,10 +120,10 @@ def _finished(root) -> dict[str, tuple[int, str]]:
 
 
 def test_docs_name_three_commands_and_a_site_profile():
-    """The run-by blocks (docs/cluster.md, README.md) are a dry run, a run and a retry of one
+    """The run-by blocks (docs/cluster.md) are a dry run, a run and a retry of one
     study, all through the slurm workflow profile and the site profile, whose account and
     partition the tests replace."""
-    assert {DRY, RUN, RETRY} == DOC_COMMANDS  # README's too
+    assert {DRY, RUN, RETRY} == DOC_COMMANDS
     assert DRY.endswith(" -n")
     assert DRY.removesuffix(" -n") == RUN
     assert RETRY.startswith("pgl retry config/<study>.yaml -- ")

@@ -172,3 +172,24 @@ def test_cli_refine(coarse, tmp_path, capsys):
 def test_bad_levels(coarse):
     with pytest.raises(ParameterError, match="levels"):
         refine_points(coarse, levels=0)
+
+
+def test_provisional_points_count_as_solved(tmp_path):
+    """A provisional point (its label still changing at the cap) has a final field and a class:
+    its edges are refined like an ok point's (docs/drift_and_refine.md says so); a not
+    applicable point (no start state) is on the line without a class, like a failed one."""
+    pts = grid_points(OMEGA, GAMMA, bs=(4.0,), seeds=(1,))
+    # along gamma = 2.5 the class changes between omega = 1.5 (stripes) and 2.0 (flat)
+    sel = dict(omega=1.5, gamma=2.5, b=4.0, q=0.0, Phi=0.0, init="noise", seed=1)
+    ok = refine_points(cube_of(pts))
+    assert 1.75 in set(ok[ok.gamma == 2.5].omega)
+    prov = cube_of(pts)
+    prov["status"].loc[sel] = STATUS_FLAGS["provisional"]
+    new = refine_points(prov)
+    assert 1.75 in set(new[new.gamma == 2.5].omega)
+    pd.testing.assert_frame_equal(new, ok)
+    na = cube_of(pts)
+    na["status"].loc[sel] = STATUS_FLAGS["not_applicable"]
+    na["pattern"].loc[sel] = -1
+    row = refine_points(na)
+    assert not {1.25, 1.75} & set(row[row.gamma == 2.5].omega)

@@ -26,9 +26,22 @@ def _family(name: str, edge: str = "enter") -> pd.DataFrame:
     return FAMILIES[(FAMILIES.family == name) & (FAMILIES.edge == edge)]
 
 
+def _above_line_7(b: float, cls: str) -> str:
+    """Points of class ``cls`` above line 7 in plane b ("—" where line 7 exists nowhere)."""
+    lines = pd.read_csv(ROOT / "docs/atlas/lines.csv")
+    pts = POINTS[POINTS.b == b].merge(lines[lines.b == b], on=["b", "omega"])
+    if pts.line7.isna().all():
+        return "—"
+    return str(int(((pts.gamma > pts.line7) & (pts.pattern == cls)).sum()))
+
+
 def test_class_counts_per_plane() -> None:
+    """Flat and interface points above line 7 and in the whole plane, per b (the table's two
+    pairs of columns: the whole plane adds the points where line 7 does not exist)."""
     for b in B:
-        assert f"| {b:g} | {_count(b, 'flat')} | {_count(b, 'interface')} |" in DOC
+        row = (f"| {b:g} | {_above_line_7(b, 'flat')} | {_above_line_7(b, 'interface')} | "
+               f"{_count(b, 'flat')} | {_count(b, 'interface')} |")  # fmt: skip
+        assert row in DOC, row
     stripes = ", ".join(f"{_count(b, 'stripes')} at b = {b:g}" for b in B[1:-1])
     first, last = B[0], B[-1]
     assert (f"{_count(first, 'stripes')} point at b = {first:g}, {stripes} and "

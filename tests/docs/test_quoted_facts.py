@@ -97,7 +97,7 @@ def test_config_hash_ignores_settings_left_at_their_defaults() -> None:
     assert config_hash(single) != config_hash(cfg)
 
 
-# --- the default study: README's region-by-region text against docs/default/*.csv ---------
+# --- the default study: docs/default.md's region-by-region text against docs/default/*.csv -
 
 
 def _lines(omega: float) -> dict[int, float]:
@@ -107,7 +107,7 @@ def _lines(omega: float) -> dict[int, float]:
 
 def test_default_counts_and_provisional_points() -> None:
     """112 points, 6 provisional (5 %), all within 0.1 of line 1 or line 3; two mixed cells."""
-    readme = text("README.md")
+    readme = text("docs/default.md")
     cfg = load_config(str(ROOT / "config" / "config.yaml"))
     assert len(POINTS) == 8 * 14 == cfg["grid"]["omega"]["num"] * cfg["grid"]["gamma"]["num"]
     prov = POINTS[POINTS.status == "provisional"]
@@ -124,8 +124,8 @@ def test_default_counts_and_provisional_points() -> None:
 
 def test_default_below_and_just_above_line_1() -> None:
     """Every point below line 1 is none; the first change along γ lies 0.005–0.09 from line 1,
-    to the classes the README names."""
-    readme = text("README.md")
+    to the classes docs/default.md names."""
+    readme = text("docs/default.md")
     below = [p for _, p in POINTS.iterrows() if p.gamma < _lines(p.omega)[1]]
     assert below
     assert {p.pattern for p in below} == {"none"}
@@ -148,7 +148,7 @@ def test_default_stripes_to_labyrinth_above_line_6() -> None:
     assert sorted(six.omega) == [1.0, 1.25, 1.5, 2.0]
     above = -six.distance  # distance = line - midpoint
     assert (above > 0).all()
-    assert f"lies {above.min():.1g}–{above.max():.2g} above line 6" in text("README.md")
+    assert f"lies {above.min():.1g}–{above.max():.2g} above line 6" in text("docs/default.md")
     lab = POINTS[(POINTS.pattern == "labyrinth") & POINTS.omega.isin([0.5, 0.75])]
     for _, p in lab.iterrows():
         assert 0 < p.gamma - float(line7(np.array([p.omega]), 4.0)[0]) < 0.2
@@ -164,10 +164,10 @@ def test_paper_b4_line_1_distances() -> None:
     s = b[(b.class_lo == "none") & (b.class_hi == "stripes") & (b.init == "noise")]
     d = s.distance
     signed = f"{np.median(d):.3f}".replace("-", "−")
-    phrase = (f"{len(s)} boundaries, median absolute distance {np.median(d.abs()):.2g}, as many "
-              f"above the line as below: signed median {signed}")  # fmt: skip
-    assert phrase in text("README.md")
-    assert f"all within {d.abs().max():.2g}" in text("README.md")
+    phrase = (f"{len(s)} boundaries, median absolute distance {np.median(d.abs()):.2g} (as many "
+              f"above the line as below: signed median {signed}), all within "
+              f"{d.abs().max():.2g}")  # fmt: skip
+    assert phrase in text("docs/paper_b4.md")
     assert f"{int(s.inside.sum())} of {len(s)} within one grid step" in text("docs/paper_b4.md")
 
 
@@ -199,8 +199,7 @@ def test_paper_b4_counts_are_the_committed_points() -> None:
     # above line 7, and at small ω where lines 3-7 do not exist
     above = iface[(iface.gamma > iface.line7) | iface.line7.isna()]
     assert set(above.pattern) == {"interface"}
-    for d in (doc, text("README.md")):
-        assert f"all {len(above)} points keep their straight walls" in d
+    assert f"all {len(above)} points keep their straight walls" in doc
     same = noise.merge(above[["omega", "gamma"]], on=["omega", "gamma"])
     assert f"From noise the same points end {_counts(same)}." in doc
     mid = iface[(iface.gamma > iface.line3) & (iface.gamma <= iface.line7)]
@@ -222,9 +221,9 @@ def test_paper_b4_counts_are_the_committed_points() -> None:
 
 
 def _listings() -> list[str]:
-    """The ``ncdump -h`` excerpts of a cube quoted in README.md and docs/workflow.md."""
+    """The ``ncdump -h`` excerpts of a cube quoted in README.md and docs/*.md."""
     out = []
-    for doc in ("README.md", "docs/workflow.md"):
+    for doc in ("README.md", *sorted(str(p.relative_to(ROOT)) for p in ROOT.glob("docs/*.md"))):
         raw = (ROOT / doc).read_text()
         out += [m for m in re.findall(r"```text\n(.*?)```", raw, re.S)
                 if "pattern:flag_meanings" in m]  # fmt: skip
@@ -239,7 +238,7 @@ def test_cube_listings_are_the_default_cube_of_this_code() -> None:
     dims = (f"omega = {cfg['grid']['omega']['num']} ; gamma = {cfg['grid']['gamma']['num']} ; "
             f"b = 1 ; q = 1 ; Phi = 1 ; init = 1 ; seed = 1 ; y = {n} ; x = {n} ;")  # fmt: skip
     listings = _listings()
-    assert len(listings) == 2
+    assert len(listings) == 1  # docs/workflow.md's
     counts = dict.fromkeys(STATUS_FLAGS, 0)
     counts.update(POINTS.status.value_counts().to_dict())
     for listing in listings:
@@ -250,19 +249,19 @@ def test_cube_listings_are_the_default_cube_of_this_code() -> None:
         assert f'status:flag_meanings = "{" ".join(STATUS_FLAGS)}"' in flat
         if "status counts" in flat:
             assert f"status counts: {json.dumps(counts)}" in flat
-    assert f':numerics_version = "{NUMERICS_VERSION}"' in text("README.md")
+    assert f':numerics_version = "{NUMERICS_VERSION}"' in text("docs/cli.md")  # a run file's
 
 
 def test_study_times_agree_wherever_quoted() -> None:
     """The paper_b4 study's cost is the one measured in docs/paper_b4.md, wherever it is
-    quoted; the default study's time is the same range in the quickstart and under Speed."""
+    quoted; the default study's time is the same in the quickstart and in docs/performance.md."""
     measured = re.search(r"\*\*(\d+ min \d+ s)\*\* wall", text("docs/paper_b4.md")).group(1)
     for doc in ("README.md", "docs/workflow.md"):
         assert f"{measured} on" in text(doc), doc
         assert "about 13 minutes" not in text(doc)
     readme = text("README.md")
     quick = re.search(r"The study alone took (\d+(?:–\d+)?) s on 2 cores", readme).group(1)
-    assert f"The default study takes {quick} s on 2 cores" in readme
+    assert f"The default study takes {quick} s on 2 cores" in text("docs/performance.md")
 
 
 def test_quoted_test_count_is_the_collected_count() -> None:
@@ -279,7 +278,6 @@ def test_quoted_test_count_is_the_collected_count() -> None:
 def test_quoted_bad_input_count_is_the_suite_s() -> None:
     from tests.cli.bad_inputs import CASES
 
-    assert f"{len(CASES)} bad command lines" in text("README.md")
     assert f"**{len(CASES)} command lines**" in text("docs/bad_inputs.md")
 
 
@@ -291,14 +289,12 @@ def test_paper_b4_labyrinth_boundaries() -> None:
     sl = b[(b.class_lo == "stripes") & (b.class_hi == "labyrinth")]
     assert set(sl.line) == {6}
     up = -sl.distance  # distance = line - midpoint: negative above the line
-    for doc in ("README.md", "docs/paper_b4.md"):
-        assert f"{up.min():.1g}–{up.max():.2g} " in text(doc), doc
+    assert f"{up.min():.1g}–{up.max():.2g} " in text("docs/paper_b4.md")
     assert f"(median {np.median(up):.2g}) above line 6" in text("docs/paper_b4.md")
     ls = b[(b.class_lo == "labyrinth") & (b.class_hi == "super_oscillons")]
     assert set(ls.line) == {7}
     up = -ls.distance
     phrase = f"{up.min():.1g}–{up.max():.2g} (median {np.median(up):.2g}) above line 7"
-    assert phrase in text("README.md")
     assert phrase in text("docs/paper_b4.md")
     where = f"in {len(ls)} columns (ω = {ls.omega.min():g}–{ls.omega.max():g})"
     assert where in text("docs/paper_b4.md")

@@ -44,15 +44,22 @@ def grid_numbers(cfg: dict) -> dict:
     }  # fmt: skip
 
 
-def paper_b4_cpu_hours() -> int:
-    """CPU hours of config/paper_b4.yaml if every point runs to t_end, by the cost model of
-    pglsolver.study.resources without its safety factor, to two significant figures."""
+def paper_b4_cpu_minutes(starts: int | None = None) -> int:
+    """As :func:`paper_b4_cpu_hours`, in minutes as the cost model returns them."""
     cfg = config("paper_b4.yaml")
     g = grid_numbers(cfg)
     n = cfg["numerics"]
-    minutes = solve_resources(g["N"], n["t_end"], n["dt"], n["stepper"],
-                              points=g["no"] * g["ng"], time_safety=1.0)["runtime"]  # fmt: skip
-    hours = minutes / 60
+    starts = len(axis_values(cfg, "init")) if starts is None else starts
+    return solve_resources(g["N"], n["t_end"], n["dt"], n["stepper"], time_safety=1.0,
+                           points=g["no"] * g["ng"] * starts)["runtime"]  # fmt: skip
+
+
+def paper_b4_cpu_hours(starts: int | None = None) -> int:
+    """CPU hours of config/paper_b4.yaml if every point runs to t_end, by the cost model of
+    pglsolver.study.resources without its safety factor, to two significant figures: for
+    ``starts`` of its starts (default: all of them, ``grid.init``; each start is its own
+    (ω, γ) grid of points)."""
+    hours = paper_b4_cpu_minutes(starts) / 60
     return int(round(hours, -math.floor(math.log10(hours)) + 1))
 
 
@@ -62,7 +69,9 @@ def phrases() -> list[tuple[str, str]]:
     p = grid_numbers(config("paper_b4.yaml"))
     h = grid_numbers(config("hysteresis.yaml"))
     hyst = axis_values(config("hysteresis.yaml"), "gamma")
-    cpu = paper_b4_cpu_hours()
+    cpu, one = paper_b4_cpu_hours(), paper_b4_cpu_hours(1)
+    hcfg = config("hysteresis.yaml")
+    t_h, n_h = hcfg["numerics"]["t_end"], len(hyst)
     return [
         ("README.md", "an {no} × {ng} (ω, γ) grid at b = {b} (ω {omin}–{omax}, γ {gmin}–{gmax}, "
          "L = {L}, N = {N}, {stepper})".format(**d)),
@@ -81,7 +90,15 @@ def phrases() -> list[tuple[str, str]]:
         ("docs/workflow.md", "ω ∈ [{omin}, {omax}] and γ ∈ [{gmin}, {gmax}] in steps of 0.1 "
          "({no} × {ng} = {n} points), L = {L}, N = {N}, {stepper} dt = {dt}, to a settled label "
          "or t = {t_end}".format(n=p["no"] * p["ng"], **p)),
-        ("docs/workflow.md", f"at ≈ {cpu} CPU hours"),
+        ("docs/workflow.md", f"both starts at ≈ {cpu} CPU hours"),
+        ("docs/workflow.md", f"one start's {p['no'] * p['ng']} points, each run to its cap, at "
+         f"≈ {one} CPU hours"),
+        ("docs/workflow.md", f"time_safety=1)` returns {paper_b4_cpu_minutes(1)} minutes"),
+        ("docs/paper_b4.md", f"at ≈ {cpu} CPU hours"),
+        # the chained clock: the up-sweep's last point starts after n - 1 capped points
+        ("docs/default.md", f"integrates at most t_end = {t_h:g} more"),
+        ("docs/default.md", f"The {n_h - 1} up-sweep points before it ran to their caps, so the "
+         f"last one started at t = {(n_h - 1) * t_h:g}"),
         ("docs/workflow.md", f"γ = {min(hyst):g} … {max(hyst):g}"),
         ("config/paper_b4.yaml", "({no} x {ng} = {n} points".format(n=p["no"] * p["ng"], **p)),
     ]  # fmt: skip

@@ -40,7 +40,7 @@ KERNELS = ("auto", "numpy", "numba")
 ENV = "PGLSOLVER_KERNELS"
 #: ``auto`` compiles only meshes of at least this many points (N = 128 in 2-D): below, the
 #: numpy passes work in cache and the compiled ones save less per step than numba's load
-#: costs a process (benchmarks/bench_solver.py, README "Speed")
+#: costs a process (benchmarks/bench_solver.py, docs/performance.md)
 AUTO_MIN_POINTS = 128 * 128
 
 

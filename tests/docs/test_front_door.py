@@ -1,0 +1,63 @@
+"""README.md stays a front door: at most 200 lines, its quickstart two commands on a fresh
+machine (the install-and-run line and the exact test command of .ci/run), the licence and
+citation files it names present, and docs/cli.md naming every ``pgl`` command."""
+
+from __future__ import annotations
+
+import re
+
+import yaml
+
+from tests.docs.test_quoted_numbers import ROOT
+from tests.docs.test_snippets import blocks
+
+README = ROOT / "README.md"
+INSTALL = ("python3 -m venv .venv && .venv/bin/pip install '.[test]' && "
+           'PATH="$PWD/.venv/bin:$PATH" snakemake --cores 2')  # fmt: skip
+
+
+def test_readme_is_at_most_200_lines() -> None:
+    assert len(README.read_text().splitlines()) <= 200
+
+
+def test_quickstart_is_two_commands_and_the_second_is_ci_s() -> None:
+    """The quickstart's two blocks: install and run the default study; the test command, which
+    is the last command of .ci/run, word for word."""
+    text = README.read_text()
+    quick = text.split("## Install and quickstart", 1)[1].split("\n## ", 1)[0]
+    shell = [b.code.strip() for b in blocks(README) if b.lang == "bash" and b.code.strip() in quick]
+    ci = [ln.strip() for ln in (ROOT / ".ci/run").read_text().splitlines()
+          if ln.strip() and not ln.lstrip().startswith("#")]  # fmt: skip
+    assert shell == [INSTALL, ci[-1]]
+    assert ci[-1] == ".venv/bin/python -m pytest -q -n 2"
+
+
+def test_licence_and_citation_are_the_package_s() -> None:
+    """LICENSE is the MIT licence pyproject.toml declares; CITATION.cff cites this version of
+    the software and, as its preferred citation, the paper with its six authors."""
+    import tomllib
+
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert project["license"]["text"] == "MIT"
+    licence = (ROOT / "LICENSE").read_text()
+    assert licence.startswith("MIT License")
+    assert "WITHOUT WARRANTY OF ANY KIND" in licence
+    cff = yaml.safe_load((ROOT / "CITATION.cff").read_text())
+    assert cff["cff-version"] == "1.2.0"
+    assert cff["version"] == project["version"]
+    assert cff["license"] == "MIT"
+    paper = cff["preferred-citation"]
+    assert paper["title"] == "High-acceleration patterns in thin vibrated granular layers"
+    assert [a["family-names"] for a in paper["authors"]] == [
+        "Blair", "Aranson", "Crabtree", "Vinokur", "Tsimring", "Josserand"]  # fmt: skip
+    assert "[LICENSE](LICENSE)" in README.read_text()
+    assert "[CITATION.cff](CITATION.cff)" in README.read_text()
+
+
+def test_cli_page_names_every_command() -> None:
+    from pglsolver.cli import SUBCOMMANDS
+
+    page = (ROOT / "docs/cli.md").read_text()
+    listed = re.findall(r"^\| `pgl (\w+)` \|", page, re.M)
+    assert listed
+    assert sorted(listed) == sorted(SUBCOMMANDS)
