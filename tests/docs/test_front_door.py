@@ -61,3 +61,34 @@ def test_cli_page_names_every_command() -> None:
     listed = re.findall(r"^\| `pgl (\w+)` \|", page, re.M)
     assert listed
     assert sorted(listed) == sorted(SUBCOMMANDS)
+
+
+def test_readme_config_example_validates() -> None:
+    """The README's "Writing a config" example is a valid study config."""
+    from pglsolver.study.config import grid, load_config
+
+    (example,) = [b.code for b in blocks(README) if b.lang == "yaml"]
+    cfg = load_config(yaml.safe_load(example))
+    assert cfg["study"] == "mine"
+    assert len(grid(cfg)) == 4 * 2
+
+
+def test_points_csv_is_the_default_cube_s_points(doc_study) -> None:
+    """docs/default/points.csv has the default study's points, and `pgl query CUBE --format csv`
+    prints the same points with more columns (docs/default.md)."""
+    import io
+
+    import pandas as pd
+
+    from tests.docs.test_snippets import run_pgl
+
+    code, out, err = run_pgl(["query", "results/default/cube.nc", "--format", "csv"], doc_study)
+    assert code == 0, err
+    query = pd.read_csv(io.StringIO(out))
+    committed = pd.read_csv(ROOT / "docs/default/points.csv")
+    assert set(committed.columns) < set(query.columns)
+
+    def points(df):
+        return sorted(map(tuple, df[["omega", "gamma"]].to_numpy()))
+
+    assert points(query) == points(committed)

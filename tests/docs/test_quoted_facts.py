@@ -317,3 +317,34 @@ def test_resolution_float32_table_is_the_committed_results() -> None:
         row = (f"| {start} | {f32} | {100 * agree / n:.1f} % ({agree}/{n}) | "
                f"{same[0]}/{n} | {same[1]}/{n} | {same[2]}/{n} |")  # fmt: skip
         assert row in text("docs/resolution.md"), row
+
+
+def test_numerics_version_is_the_code_s() -> None:
+    """docs/numerics.md names this code's numerics version (not a history that stops short)."""
+    assert f"This code's `NUMERICS_VERSION` is {NUMERICS_VERSION}" in text("docs/numerics.md")
+
+
+def test_paper_b4_high_omega_above_line_7() -> None:
+    """docs/paper_b4.md's sentence on ω ≥ 2.3 from noise: at ω = 2.3–2.5 the labyrinth ends
+    0.11–0.18 above line 7 with super-oscillons above it up to γ = 4; at ω = 2.6 labyrinths reach
+    γ = 4 above line 7; from ω = 2.7 line 7 lies above the grid."""
+    pts = _b4_points()
+    noise = pts[(pts.init == "noise") & (pts.gamma > pts.line7)]
+    ends = []
+    for om in (2.3, 2.4, 2.5):
+        col = noise[np.isclose(noise.omega, om)].sort_values("gamma")
+        lab = col[col.pattern == "labyrinth"]
+        above = col[col.gamma > lab.gamma.max() + 1e-9]
+        assert set(above.pattern) == {"super_oscillons"}, om
+        assert np.isclose(above.gamma.max(), 4.0)
+        ends.append(lab.gamma.max() - lab.line7.iloc[0])
+    col = noise[np.isclose(noise.omega, 2.6)]
+    assert set(col.pattern) == {"labyrinth"}
+    assert np.isclose(col.gamma.max(), 4.0)
+    lines = pd.read_csv(ROOT / "docs/paper_b4/lines.csv")
+    assert (lines[lines.omega >= 2.65].line7 > 4.0).all()
+    doc = " ".join(text("docs/paper_b4.md").split())
+    assert (f"At ω = 2.3–2.5 the labyrinth ends {min(ends):.2f}–{max(ends):.2f} above line 7 and "
+            "super-oscillons fill the grid above it up to γ = 4; at ω = 2.6 the labyrinth "
+            f"reaches γ = 4, {4.0 - col.line7.iloc[0]:.2f} above line 7; from ω = 2.7 on, line 7 "
+            "lies above the grid (γ > 4).") in doc  # fmt: skip
