@@ -40,3 +40,15 @@ def names() -> list[tuple[str, str]]:
 @pytest.mark.parametrize(("doc", "name"), names())
 def test_name_exists(doc: str, name: str) -> None:
     assert resolves(name), f"{doc}: {name} does not exist"
+
+
+def test_job_stages_named_in_the_docs_exist() -> None:
+    """Every ``python -m pglsolver.cli.job STAGE`` the docs name is a stage of the job entry
+    point (the workflow's rules run these; a removed stage such as classify-batch fails here)."""
+    from pglsolver.cli.job import STAGES
+
+    stage = re.compile(r"pglsolver\.cli\.job ([a-z][a-z-]*)")
+    named = {(str(doc.relative_to(ROOT)), s) for doc in DOCS
+             for s in stage.findall(doc.read_text())}  # fmt: skip
+    assert named
+    assert not {(d, s) for d, s in named if s not in STAGES}, sorted(named)
