@@ -52,3 +52,17 @@ def test_job_stages_named_in_the_docs_exist() -> None:
              for s in stage.findall(doc.read_text())}  # fmt: skip
     assert named
     assert not {(d, s) for d, s in named if s not in STAGES}, sorted(named)
+
+
+def test_rules_named_in_the_docs_exist() -> None:
+    """Every ``rule `X``` and ``snakemake [--cores N] X`` target the docs name is a rule of the
+    workflow: a figure job of a study kind, or one of the fixed rules."""
+    from pglsolver.study.kinds import KINDS
+
+    rules = {f.name for k in KINDS for f in k.figures} | {"all", "figures", "merge", "theory",
+                                                          "solve"}  # fmt: skip
+    pattern = re.compile(r"rule `([a-z_]+)`|snakemake (?:--cores \d+ )?([a-z_]+)\b")
+    named = {(str(doc.relative_to(ROOT)), a or b) for doc in DOCS
+             for a, b in pattern.findall(doc.read_text())}  # fmt: skip
+    assert named
+    assert not {(d, r) for d, r in named if r not in rules}, sorted(named)
