@@ -1,4 +1,4 @@
-# The phase atlas (issue 22): the numerical diagram of eq1 over (omega, gamma, b), from noise.
+# The phase atlas: the numerical diagram of eq1 over (omega, gamma, b), from noise.
 #   snakemake --cores 2 --configfile config/atlas.yaml
 # (wall time, figures and what they show: docs/atlas.md)
 #

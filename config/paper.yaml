@@ -57,8 +57,8 @@ paper:
       title: "Fig. supos (a): ω = 1.2, γ = 1.85, b = 4, ε = 0.002, r0 = 40, L = 160, N = 128, w_norm none"
       start: "two straight interfaces + seeded noise 0.01 (seed 1)"
     supos_b:
-      # continued from (a)'s final state, gamma lowered to 1.75 (the issue's "continuation from
-      # (a) down in gamma"); the clock goes on from (a)'s t = 5000
+      # continued from (a)'s final state, gamma lowered to 1.75 (a continuation from (a) down
+      # in gamma); the clock goes on from (a)'s t = 5000
       run: {model: pgle, omega: 1.2, gamma: 1.75, b: 4.0, eps: 0.002, r0: 40.0, w_norm: none,
             L: 160.0, N: 128, dt: 0.1, stepper: split, init: results/paper/sequences/supos_a.nc,
             perturb: 0.01, seed: 1, t_end: 3000.0}

@@ -1,5 +1,6 @@
 """User-facing text speaks to users: no words of the project's own process (its tickets,
-its review rounds, its people) in README.md, docs/**/*.md or the ``pgl`` help texts.
+its review rounds, its people) in README.md, docs/**/*.md, the shipped configs, the report's
+captions or the ``pgl`` help texts.
 
 A reader does not know what "issue 20", "this stop" or "the service's runs" refer to; the
 history of a figure belongs in git, the figure's current value and the command that measures
@@ -23,7 +24,7 @@ PROCESS_WORDS = [
     r"\(issue\b",  # "(issue 10)"
     r"\bthe issue\b",  # "the issue asked"
     r"\bthis stop\b",
-    r"\bstops? before\b",  # "the two stops before"
+    r"\b(?:the|two|three|last) stops? before\b",  # "the two stops before"
     r"\bengineers?\b",
     r"\bthe service'?s?\b",  # "the service's runs"
     r"\bsessions?\b",
@@ -37,6 +38,12 @@ PATTERN = re.compile("|".join(PROCESS_WORDS), re.I)
 def user_docs(root: Path) -> list[Path]:
     """README.md and every Markdown file under docs/."""
     return [root / "README.md", *sorted((root / "docs").rglob("*.md"))]
+
+
+def user_files(root: Path) -> list[Path]:
+    """What else a user reads: the shipped study configs and the report's captions."""
+    return [*sorted((root / "config").glob("*.yaml")),
+            *sorted((root / "workflow" / "report").glob("*.rst"))]  # fmt: skip
 
 
 def help_texts() -> list[tuple[str, str]]:
@@ -72,6 +79,11 @@ def test_no_process_words_in_the_documents() -> None:
     assert not found, found
 
 
+def test_no_process_words_in_the_configs_and_report_captions() -> None:
+    found = {str(p.relative_to(ROOT)): h for p in user_files(ROOT) if (h := hits(p.read_text()))}
+    assert not found, found
+
+
 def test_no_process_words_in_the_help_texts() -> None:
     found = {name: h for name, text in help_texts() if (h := hits(text))}
     assert not found, found
@@ -103,4 +115,5 @@ def test_a_planted_process_word_is_found(tmp_path: Path, planted: str) -> None:
 def test_the_label_stop_is_not_a_process_word() -> None:
     """The solver's stop is a feature: its name must not trip the check."""
     assert not hits("The label-stability stop ends the median point at t = 180; the stop "
-                    "waits for the walls' instability.")  # fmt: skip
+                    "waits for the walls' instability; a settling run stops before its "
+                    "cap.")  # fmt: skip
