@@ -92,3 +92,17 @@ def test_points_csv_is_the_default_cube_s_points(doc_study) -> None:
         return sorted(map(tuple, df[["omega", "gamma"]].to_numpy()))
 
     assert points(query) == points(committed)
+
+
+def test_architecture_names_every_module() -> None:
+    """docs/architecture.md names every subpackage of pglsolver (as ``pglsolver/NAME/``) and
+    every module in it and at the top (by its name)."""
+    page = (ROOT / "docs/architecture.md").read_text()
+    pkg = ROOT / "pglsolver"
+    subs = [p for p in sorted(pkg.iterdir()) if (p / "__init__.py").exists()]
+    missing = [p.name for p in subs if f"pglsolver/{p.name}/" not in page]
+    for mod in [*pkg.glob("*.py"), *(m for p in subs for m in p.glob("*.py"))]:
+        named = re.search(rf"(?<!\w){re.escape(mod.stem)}(?!\w)", page)
+        if mod.stem not in ("__init__", "__main__") and not named:
+            missing.append(str(mod.relative_to(pkg)))
+    assert not missing, missing
