@@ -40,3 +40,29 @@ def names() -> list[tuple[str, str]]:
 @pytest.mark.parametrize(("doc", "name"), names())
 def test_name_exists(doc: str, name: str) -> None:
     assert resolves(name), f"{doc}: {name} does not exist"
+
+
+def test_job_stages_named_in_the_docs_exist() -> None:
+    """Every ``python -m pglsolver.cli.job STAGE`` the docs name is a stage of the job entry
+    point (the workflow's rules run these; a removed stage such as classify-batch fails here)."""
+    from pglsolver.cli.job import STAGES
+
+    stage = re.compile(r"pglsolver\.cli\.job ([a-z][a-z-]*)")
+    named = {(str(doc.relative_to(ROOT)), s) for doc in DOCS
+             for s in stage.findall(doc.read_text())}  # fmt: skip
+    assert named
+    assert not {(d, s) for d, s in named if s not in STAGES}, sorted(named)
+
+
+def test_rules_named_in_the_docs_exist() -> None:
+    """Every ``rule `X``` and ``snakemake [--cores N] X`` target the docs name is a rule of the
+    workflow: a figure job of a study kind, or one of the fixed rules."""
+    from pglsolver.study.kinds import KINDS
+
+    rules = {f.name for k in KINDS for f in k.figures} | {"all", "figures", "merge", "theory",
+                                                          "solve"}  # fmt: skip
+    pattern = re.compile(r"rule `([a-z_]+)`|snakemake (?:--cores \d+ )?([a-z_]+)\b")
+    named = {(str(doc.relative_to(ROOT)), a or b) for doc in DOCS
+             for a, b in pattern.findall(doc.read_text())}  # fmt: skip
+    assert named
+    assert not {(d, r) for d, r in named if r not in rules}, sorted(named)
