@@ -3,9 +3,10 @@
 A small batched study (``resources.batch_size`` > 1, a few dozen points, N = 16) is run once
 to the end: the reference. Then, trial after trial, the same study is started from nothing in
 a fresh folder and its Snakemake is SIGKILLed, with every job of its process group, at a
-random moment or while a classify batch runs; then `pgl retry` is started and SIGKILLed three
-times the same way (the moments alternate), and a last `pgl retry` runs to the end. After
-every kill the script takes note of the finished files; at the end of a trial it checks:
+random moment or while a batch job labels its points; then `pgl retry` is started and
+SIGKILLed three times the same way (the moments alternate), and a last `pgl retry` runs to
+the end. After every kill the script takes note of the finished files; at the end of a
+trial it checks:
 
 * no point lost: every point has its state and label file, the cube no ``not_run`` cell;
 * no finished file rewritten: every state and label file that was complete when a kill came
@@ -45,7 +46,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEFILE = ROOT / "Snakefile"
 BIN = Path(sys.executable).parent
-#: 4 x 6 = 24 points from noise in batches of 6 (4 solve and 4 classify batches), N = 16.
+#: 4 x 6 = 24 points from noise in batches of 6 (4 batch jobs, each solving and labelling its
+#: points), N = 16.
 STUDY: dict = {
     "study": "kills",
     "grid": {"omega": [0.5, 1.0, 1.5, 2.0], "gamma": [1.2, 1.6, 2.0, 2.4, 2.8, 3.2],
@@ -107,21 +109,6 @@ def finished_files(work: Path) -> dict[str, tuple[int, int, str]]:
     return out
 
 
-def group_cmdlines(pgid: int) -> list[str]:
-    """The command lines of the processes of the process group ``pgid`` (Linux /proc)."""
-    out = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
-            continue
-        try:
-            stat = (d / "stat").read_text()
-            if int(stat.rsplit(")", 1)[1].split()[2]) == pgid:
-                out.append((d / "cmdline").read_bytes().replace(b"\0", b" ").decode())
-        except (OSError, ValueError, IndexError):
-            continue
-    return out
-
-
 def start(cmd: list[str], work: Path, log: str) -> subprocess.Popen:
     """``cmd`` in ``work`` in a session of its own (its process group: itself and its jobs)."""
     fh = open(work / log, "a")  # noqa: SIM115 (closed with the process)
@@ -130,21 +117,24 @@ def start(cmd: list[str], work: Path, log: str) -> subprocess.Popen:
 
 
 def kill_when(
-    proc: subprocess.Popen, moment: str, rng: random.Random, horizon: float, limit: float = 900
-) -> str:
+    proc: subprocess.Popen, moment: str, rng: random.Random, horizon: float, limit: float = 900,
+    work: Path | None = None,
+) -> str:  # fmt: skip
     """SIGKILL ``proc``'s whole process group at ``moment``: ``random`` (after a random time
-    up to ``horizon`` seconds) or ``classify`` (a random instant while a classify batch runs).
+    up to ``horizon`` seconds) or ``label`` (a random instant after a batch job wrote a label
+    file in ``work``: it labels its points one after another, the next one then).
     Returns what happened: ``killed ...`` or ``ended before`` (the run finished first)."""
     t0 = time.monotonic()
     when = t0 + rng.uniform(1.0, horizon)
     extra = rng.uniform(0.0, 0.4)
     seen = None
+    labels = len(list((work / RUNS).rglob("label.nc"))) if work else 0
     while proc.poll() is None and time.monotonic() - t0 < limit:
         now = time.monotonic()
         if moment == "random" and now >= when:
             break
-        if moment == "classify":
-            if seen is None and any("classify-batch" in c for c in group_cmdlines(proc.pid)):
+        if moment == "label":
+            if seen is None and len(list((work / RUNS).rglob("label.nc"))) > labels:
                 seen = now
             if seen is not None and now >= seen + extra:
                 break
@@ -191,8 +181,8 @@ def trial(
     retry_kills: int = 3,
 ) -> dict:  # fmt: skip
     """One trial: a first run SIGKILLed, ``retry_kills`` `pgl retry` SIGKILLed after it, a
-    last `pgl retry` to the end; the kill moments alternate between random and during a
-    classify batch, and from trial to trial."""
+    last `pgl retry` to the end; the kill moments alternate between random and while a batch
+    labels its points, and from trial to trial."""
     work = new_study(parent, f"trial{i:02d}")
     seen: dict[str, tuple[int, int, str]] = {}
     rewritten: set[str] = set()
@@ -205,18 +195,18 @@ def trial(
                 rewritten.add(k)
             seen.setdefault(k, v)
 
-    moments = ["random", "classify"]
+    moments = ["random", "label"]
     runs = [("snakemake", snakemake_cmd(*TARGETS))] + [("pgl retry", retry_cmd())] * retry_kills
     for j, (name, cmd) in enumerate(runs):
         moment = moments[(i + j) % 2]
         # the first run within most of a clean run's time, a retry within half of it
         horizon = (0.8 if j == 0 else 0.5) * clean
-        what = kill_when(start(cmd, work, f"killed{j}.log"), moment, rng, horizon)
+        what = kill_when(start(cmd, work, f"killed{j}.log"), moment, rng, horizon, work=work)
         kills.append(f"{name} {what}")
         killed = what.startswith("killed")
         counts["kills"] += killed
         counts["retry_kills"] += killed and name == "pgl retry"
-        counts["classify_kills"] += what.startswith("killed classify")
+        counts["label_kills"] += what.startswith("killed label")
         record()
     proc = subprocess.run(retry_cmd(), cwd=work, stdout=subprocess.PIPE,
                           stderr=subprocess.STDOUT, text=True, timeout=900)  # fmt: skip
@@ -268,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
                    stderr=subprocess.DEVNULL)  # fmt: skip
     clean = time.monotonic() - t0
     print(f"clean run: {clean:.0f} s", flush=True)
-    counts = {"kills": 0, "retry_kills": 0, "classify_kills": 0}
+    counts = {"kills": 0, "retry_kills": 0, "label_kills": 0}
     results = []
     for i in range(args.trials):
         r = trial(i, parent, ref, rng, counts, clean, args.retry_kills)
@@ -282,7 +272,7 @@ def main(argv: list[str] | None = None) -> int:
     summary = {
         "trials": len(results), "sigkills": counts["kills"],
         "sigkills_of_pgl_retry": counts["retry_kills"],
-        "sigkills_during_classify_batches": counts["classify_kills"],
+        "sigkills_while_labelling": counts["label_kills"],
         "points_lost": sum(r["lost"] for r in results),
         "finished_files_rewritten": sum(len(r["rewritten"]) for r in results),
         "trials_equal_to_clean": len(results) - len(bad),
