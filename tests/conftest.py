@@ -13,6 +13,22 @@ import pytest
 
 matplotlib.use("Agg")
 
+TESTS = Path(__file__).parent
+#: Test folders whose every test runs Snakemake or a cluster (seconds to minutes each): marked
+#: ``slow``, so ``pytest -m "not slow"`` is the inner loop (CI runs everything). Single slow
+#: modules elsewhere set ``pytestmark = pytest.mark.slow`` themselves.
+SLOW_FOLDERS = ("workflow", "cluster")
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        try:
+            folder = Path(item.fspath).resolve().relative_to(TESTS).parts[0]
+        except ValueError:
+            continue
+        if folder in SLOW_FOLDERS:
+            item.add_marker(pytest.mark.slow)
+
 
 def _controller_down() -> bool:
     """SLURM's client is installed here but no slurmctld runs on this machine."""
