@@ -6,9 +6,12 @@ from __future__ import annotations
 import shlex
 
 import numpy as np
+import pytest
 import xarray as xr
 
 from tests.docs.test_snippets import run_pgl
+
+pytestmark = pytest.mark.slow  # runs a hysteresis chain through the CLI
 
 
 def test_down_sweep_point_is_reproduced(doc_study, tmp_path):

@@ -264,6 +264,7 @@ def test_study_times_agree_wherever_quoted() -> None:
     assert f"The default study takes {quick} s on 2 cores" in text("docs/performance.md")
 
 
+@pytest.mark.slow
 def test_quoted_test_count_is_the_collected_count() -> None:
     """README's test count is pytest's collected count, within 3 % (tests are added often;
     the tolerance keeps the line from failing on every new test, not on a stale count)."""

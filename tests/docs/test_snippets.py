@@ -181,6 +181,7 @@ def check(block: Block, cwd: Path) -> None:
         yaml.safe_load(block.code)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("block", ALL, ids=[b.name for b in ALL])
 def test_snippet(block: Block, request) -> None:
     """The block runs as written (on the doc study), or its marker says why not."""

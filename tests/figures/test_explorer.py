@@ -34,6 +34,8 @@ CFG = {
 
 needs_browser = pytest.mark.skipif(find_chromium() is None, reason="no chromium on PATH")
 
+pytestmark = pytest.mark.slow  # studies' explorer pages, a browser
+
 
 @pytest.fixture(scope="module")
 def study(tmp_path_factory) -> Path:

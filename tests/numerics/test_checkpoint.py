@@ -69,6 +69,7 @@ def test_checkpoint_of_other_parameters_is_refused(tmp_path):
         run(spec, checkpoint=ckpt)
 
 
+@pytest.mark.slow
 def test_sigkill_then_resume_via_cli(tmp_path):
     """A `pgl run` killed with SIGKILL resumes from its checkpoint and matches a clean run."""
     args = [

@@ -200,6 +200,7 @@ def test_auto_compiles_only_meshes_where_it_pays(monkeypatch):
     assert st.kern is None
 
 
+@pytest.mark.slow
 def test_a_corrupt_cache_is_compiled_again(tmp_path):
     """Issue 36:9: every file of numba's cache garbage (a disk that filled, a killed writer):
     the next compiled run warns, compiles its kernels again and gives the run of the numpy

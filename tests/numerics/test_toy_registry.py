@@ -20,6 +20,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # the toy model through the CLI, a merge and a figure
+
 SCRIPT = r"""
 import json, sys
 import numpy as np

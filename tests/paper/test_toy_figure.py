@@ -40,6 +40,7 @@ def toy():
     del FIGURES[TOY.label]
 
 
+@pytest.mark.slow
 def test_the_workflow_makes_a_registered_figure_and_the_page_its_section(toy, tmp_path,
                                                                           monkeypatch):  # fmt: skip
     from pglsolver.cli.paper import main

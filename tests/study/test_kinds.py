@@ -62,6 +62,7 @@ def test_a_kind_that_clashes_is_refused():
         register_kind(StudyKind("grid", "", lambda c: False, lambda d: False))
 
 
+@pytest.mark.slow
 def test_a_registered_kind_gets_its_rule_and_its_file(toy, tmp_path, monkeypatch):
     from pglsolver.cli import main
 
