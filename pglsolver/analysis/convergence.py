@@ -54,6 +54,20 @@ first n where λ falls (past the band's maximum), :data:`INTERFACE_K_MAX` cappin
 one shift-invert eigen-solve per n 0.04–0.15 s; in all 0.03–0.2 s per point above line 7 (an
 interface start there settles at t ≈ 50, a ~0.3 s run), 0.15–0.75 s between lines 3 and 7,
 where the runs now last to the cap (~15 s at N = 128).
+
+**Stationary, not only its label.** Domains coarsen under their walls' surface tension σ_s
+(coef3: a wall moves with normal velocity σ_s κ towards its centre of curvature, λ = −σ_s k²), so
+above line 7 a label can hold over W while the state still changes: a closed domain's area
+falls at 2πσ_s whatever its size, and a minority domain of area A is gone after A/(2πσ_s).
+The stop therefore also bounds the change of the coarsening measures :data:`RATE_FEATURES`
+(wall length, minority area, numbers of domains and spots, spot area): each one's rate, the
+least-squares slope over the window, times the horizon H = max(t_end − t, W) (the time left to
+the cap, and at least one more window) must stay within its tolerance — ``label_tol`` of its
+largest value over the window (wall length, spot area), ``label_tol`` (the minority area, a
+fraction) or :data:`COUNT_TOL` (a count: under half a domain or spot). The derivation and the
+numbers are in docs/numerics.md ("Stationary states"). The run file records the rates of the
+last window (``label_rate_<feature>``) and the largest projected change over its tolerance
+(``label_change_ratio``, ≤ 1: stationary; ``label_change_feature``: which measure).
 """
 
 from __future__ import annotations
@@ -101,18 +115,112 @@ SETTLE_FEATURES: dict[str, str] = {
 }
 
 
+#: The coarsening measures whose projected change the stop bounds (module docs), and how:
+#: ``relative``: ≤ label_tol · max|value| over the window; ``absolute``: ≤ label_tol (a
+#: fraction); ``count``: ≤ :data:`COUNT_TOL`. ``confidence`` is the label's own (the history's
+#: ``label_confidence``): its margin to the nearest threshold of the rules, which a class
+#: about to turn into another one creeps towards (0.5 on the threshold).
+RATE_FEATURES: dict[str, str] = {
+    "interface_length": "relative",
+    "frac_minor": "absolute",
+    "n_domains": "count",
+    "n_spots": "count",
+    "spot_area": "relative",
+    "confidence": "absolute",
+}
+
+#: A count (domains, spots) is stationary while its projected change stays under half a
+#: domain: rounded, no domain or spot appears or vanishes by the horizon.
+COUNT_TOL = 0.5
+
+#: Every feature the label history records (``label_<name>``): those compared, then those
+#: whose rate is bounded (the confidence is recorded as ``label_confidence`` beside the class).
+HISTORY_FEATURES: tuple[str, ...] = tuple(
+    dict.fromkeys([*SETTLE_FEATURES, *(k for k in RATE_FEATURES if k != "confidence")])
+)
+
+
 def compared_features(name: str) -> tuple[str, ...]:
-    """The features of :data:`SETTLE_FEATURES` the stop compares for class ``name``: its
+    """The features of :data:`HISTORY_FEATURES` the stop compares for class ``name`` (their
+    spread where in :data:`SETTLE_FEATURES`, their rate where in :data:`RATE_FEATURES`): its
     declared :attr:`~pglsolver.analysis.patterns.PatternClass.settle` (none and flat compare
     fewer: their other features are decaying noise), all of them for a class that declares
     none; ValueError naming the class for a feature that is not one of them."""
     settle = PATTERN_CLASSES[name].settle
     if settle is None:
-        return tuple(SETTLE_FEATURES)
-    unknown = [f for f in settle if f not in SETTLE_FEATURES]
+        return HISTORY_FEATURES
+    unknown = [f for f in settle if f not in HISTORY_FEATURES]
     if unknown:
-        raise ValueError(f"{name}: settle={settle!r}: {unknown} not in {list(SETTLE_FEATURES)}")
+        raise ValueError(f"{name}: settle={settle!r}: {unknown} not in {list(HISTORY_FEATURES)}")
     return settle
+
+
+def rate_features(name: str) -> tuple[str, ...]:
+    """The measures of :data:`RATE_FEATURES` whose rate the stop bounds for class ``name``:
+    those :func:`compared_features` names, and the label's confidence for every class."""
+    names = compared_features(name)
+    return tuple(k for k in RATE_FEATURES if k in names or k == "confidence")
+
+
+def feature_rate(times: np.ndarray, values: np.ndarray) -> float:
+    """The least-squares slope d(value)/dt of a series (NaN where a value is NaN or fewer
+    than two distinct times)."""
+    t, v = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    if len(t) < 2 or not np.isfinite(v).all():
+        return math.nan
+    dt = t - t.mean()
+    den = float(dt @ dt)
+    return float(dt @ (v - v.mean()) / den) if den > 0 else math.nan
+
+
+@dataclass(frozen=True)
+class Coarsening:
+    """The coarsening measures over one window (:func:`coarsening`).
+
+    ``rates``: d(measure)/dt of each compared measure; ``ratio``: the largest projected change
+    over the horizon in units of its tolerance (≤ 1: stationary; NaN: none compared);
+    ``feature``: the measure of that ratio ("" where none).
+    """
+
+    rates: dict[str, float]
+    ratio: float
+    feature: str = ""
+
+    @property
+    def stationary(self) -> bool:
+        """No compared measure changes beyond its tolerance by the horizon."""
+        return not self.ratio > 1.0
+
+
+def coarsening(
+    times: np.ndarray, data: dict[str, list[float]], names: tuple[str, ...], horizon: float,
+    tol: float,
+) -> Coarsening:  # fmt: skip
+    """Rates of the measures ``names`` (those of :data:`RATE_FEATURES`; the series
+    ``data["label_<name>"]`` at ``times``, one window) and their change projected over
+    ``horizon``, each against its tolerance (:data:`RATE_FEATURES`). A measure with a NaN
+    counts as stationary where all its values are NaN and as changing otherwise."""
+    rates: dict[str, float] = {}
+    worst, ratio = "", math.nan
+    for name in names:
+        kind = RATE_FEATURES.get(name)
+        if kind is None:
+            continue
+        v = np.asarray(data[f"label_{name}"], dtype=float)
+        rate = feature_rate(times, v)
+        rates[name] = rate
+        if np.isnan(v).all():
+            r = 0.0
+        elif math.isnan(rate):
+            r = math.inf
+        else:
+            bound = {"relative": tol * float(np.abs(v).max()), "absolute": tol,
+                     "count": COUNT_TOL}[kind]  # fmt: skip
+            change = abs(rate) * horizon
+            r = change / bound if bound > 0 else (0.0 if change <= 1e-12 else math.inf)
+        if not r <= ratio:  # the first, or a larger one (NaN ratio: none yet)
+            worst, ratio = name, r
+    return Coarsening(rates, ratio, worst)
 
 
 def linear_rate(spec: RunSpec) -> float | None:
@@ -260,6 +368,8 @@ class LabelStability(OnDiagnostics):
         self.slack = {"k_dom": 2 * math.pi / min(self.box), "mean_abs2": floor,
                       "a_sat": math.sqrt(floor)}  # fmt: skip
         self.settled_at: float | None = None
+        self.floor = num.label_window
+        self.change = Coarsening({}, math.nan)  # the coarsening measures of the last window
         self.t_stop = num.t_end  # the run's end time (start() corrects it for a continued clock)
         self.series = Series(LABEL_DIM)
         self.seconds = 0.0  # wall time spent classifying in this segment
@@ -286,7 +396,8 @@ class LabelStability(OnDiagnostics):
         label = classify(psi, self.box, settings=self.settings, lazy=True, **self.point)
         row = {LABEL_DIM: run.time(step), "label_pattern": np.int8(pattern_code(label.pattern)),
                "label_confidence": label.confidence}  # fmt: skip
-        row.update({f"label_{k}": float(label.features.get(k, math.nan)) for k in SETTLE_FEATURES})
+        row.update({f"label_{k}": float(label.features.get(k, math.nan))
+                    for k in HISTORY_FEATURES})  # fmt: skip
         for name, value in row.items():
             self.series.data[name].append(value)
         self._observe(len(self.series.data[LABEL_DIM]) - 1)
@@ -298,41 +409,74 @@ class LabelStability(OnDiagnostics):
         times = np.asarray(data[LABEL_DIM][: i + 1], dtype=float)
         before = np.flatnonzero(times <= times[-1] - self.window + 1e-9)
         if not len(before):
+            self._record_rates(times, i)
             return
         win = slice(int(before[-1]), i + 1)
         codes = set(data["label_pattern"][win])
         same = len(codes) == 1
         same = same and _spread_ok(data["label_confidence"][win], "absolute", self.tol)
-        names = compared_features(pattern_name(codes.pop()))
+        names = compared_features(pattern_name(data["label_pattern"][i]))
         for name in names:
-            values, kind = data[f"label_{name}"][win], SETTLE_FEATURES[name]
-            same = same and _spread_ok(values, kind, self.tol, self.slack.get(name, 0.0))
+            if name in SETTLE_FEATURES:
+                values, kind = data[f"label_{name}"][win], SETTLE_FEATURES[name]
+                same = same and _spread_ok(values, kind, self.tol, self.slack.get(name, 0.0))
         if same and "frac_minor" in names:
             same = self._minority_lasts(data["label_frac_minor"][win], times[win])
-        if same:
+        self._measure(times, win, rate_features(pattern_name(data["label_pattern"][i])),
+                      self.window)  # fmt: skip
+        if same and self.change.stationary:
             self.settled_at, self.stop = float(times[-1]), True
+
+    def horizon(self, t: float, window: float | None = None) -> float:
+        """H = max(t_end − t, W): how far ahead a rate measured at time t over ``window``
+        (default the settle window W) is projected, the time left to the cap and at least one
+        more window (so that a state still changing at the cap is provisional)."""
+        return max(self.t_stop - t, self.window if window is None else window)
+
+    def _measure(self, times: np.ndarray, win: slice, names: tuple[str, ...],
+                 window: float) -> None:  # fmt: skip
+        """The coarsening measures over the observations ``win`` (:func:`coarsening`)."""
+        data = self.series.data
+        series = {f"label_{k}": data[f"label_{k}"][win] for k in names}
+        horizon = self.horizon(float(times[-1]), window)
+        self.change = coarsening(times[win], series, names, horizon, self.tol)
 
     def _minority_lasts(self, frac: list[float], times: np.ndarray) -> bool:
         """False if the minority phase shrinks over the window at a rate that, kept up, empties
-        it before the run's end: a closed ψ± domain above line 7 shrinks at a constant rate
-        (its area by curvature flow) and the run left to its cap ends flat, so a stop now
-        would call it an interface (benchmarks/bench_resolution.py found 5 of 10 such points
-        at b = 4, L = 100 stopped as interfaces that the long run ends flat)."""
+        it within the horizon (:meth:`horizon`): a closed ψ± domain above line 7 shrinks at a
+        constant rate (its area by curvature flow) and the run left to its cap ends flat, so
+        a stop now would call it an interface (benchmarks/bench_resolution.py found 5 of 10
+        such points at b = 4, L = 100 stopped as interfaces that the long run ends flat)."""
         f = np.asarray(frac, dtype=float)
         span = float(times[-1] - times[0])
         if not np.isfinite(f).all() or span <= 0:
             return True
         slope = (f[-1] - f[0]) / span
-        return not (slope < 0 and f[-1] + slope * (self.t_stop - float(times[-1])) <= 0)
+        return not (slope < 0 and f[-1] + slope * self.horizon(float(times[-1])) <= 0)
+
+    def _record_rates(self, times: np.ndarray, i: int) -> None:
+        """Before a whole window W is covered (or where W = ∞): the rates over the last
+        ``label_window`` (the window's floor), so that a run ending at its cap still records
+        the rates it had."""
+        if i < 1:
+            return
+        start = int(np.flatnonzero(times >= times[-1] - self.floor - 1e-9)[0])
+        win = slice(min(start, i - 1), i + 1)
+        names = rate_features(pattern_name(self.series.data["label_pattern"][i]))
+        self._measure(times, win, names, float(times[-1] - times[win.start]))
 
     def run_attrs(self) -> dict[str, Any]:
         codes = self.series.data.get("label_pattern") or []
+        change = self.change
         return {
             "label_window_effective": self.window,
             "linear_rate": math.nan if self.rate is None else self.rate,
             **_interface_attrs(self.interface),
             "label_settled_at": math.nan if self.settled_at is None else self.settled_at,
             "label_last": pattern_name(codes[-1]) if codes else "",
+            "label_change_ratio": change.ratio,
+            "label_change_feature": change.feature,
+            **{f"label_rate_{k}": change.rates.get(k, math.nan) for k in RATE_FEATURES},
             "label_wall_time": self.seconds,
         }
 
@@ -354,11 +498,12 @@ def _series_attrs(t: LabelStability) -> dict[str, dict[str, Any]]:
     attrs: dict[str, dict[str, Any]] = {
         LABEL_DIM: {"long_name": "time of the in-run classification", "units": "1",
                     "comment": f"settled: one class, features within label_tol={t.tol:g} over "
-                               f"W={t.window:.6g} (pglsolver.analysis.convergence)"},
+                               f"W={t.window:.6g}, coarsening measures' projected change within "
+                               "their tolerance (pglsolver.analysis.convergence)"},
         "label_pattern": {**flag_attrs(), "long_name": "pattern class during the run"},
         "label_confidence": {"long_name": "confidence of the in-run label", "units": "1"},
     }  # fmt: skip
-    for name in SETTLE_FEATURES:
+    for name in HISTORY_FEATURES:
         long_name, units = FEATURE_INFO[name]
         attrs[f"label_{name}"] = {"long_name": f"{long_name} (in-run label)", "units": units}
     return attrs
@@ -371,14 +516,21 @@ def trackers_for(spec: RunSpec, settings: ClassifierSettings | None = None) -> l
 
 
 __all__ = [
+    "COUNT_TOL",
+    "HISTORY_FEATURES",
     "INTERFACE_K_MAX",
     "LABEL_DIM",
+    "RATE_FEATURES",
     "SETTLE_FEATURES",
+    "Coarsening",
     "InterfaceRate",
     "LabelStability",
+    "coarsening",
     "compared_features",
+    "feature_rate",
     "interface_rate",
     "linear_rate",
+    "rate_features",
     "settle_window",
     "trackers_for",
 ]

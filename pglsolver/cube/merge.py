@@ -39,7 +39,13 @@ import xarray as xr
 from pglsolver import NUMERICS_VERSION, __version__
 from pglsolver.analysis.patterns import NOT_RUN, flag_attrs, pattern_code
 from pglsolver.cube.field_stream import field_sources, field_vars, first_fields
-from pglsolver.cube.point_reader import FIELDS, RUN_NUMERICS, read_points
+from pglsolver.cube.point_reader import (
+    CHANGE_RATIO,
+    FIELDS,
+    RATE_PREFIX,
+    RUN_NUMERICS,
+    read_points,
+)
 from pglsolver.cube.point_reader import start_of as start_of
 from pglsolver.cube.shape import cube_axes
 from pglsolver.io import (
@@ -108,6 +114,21 @@ _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
 }
 
 
+def change_attrs(name: str) -> dict[str, str]:
+    """CF attributes of a cube variable of the label stop's coarsening measures: the largest
+    projected change over its tolerance, or the rate of one feature (its state files'
+    ``label_change_ratio`` and ``label_rate_<feature>``)."""
+    where = ("pglsolver.analysis.convergence (docs/numerics.md, Stationary states); at the "
+             "stop or the cap; NaN where the solve had no label stop")  # fmt: skip
+    if name == CHANGE_RATIO:
+        return {"long_name": "largest projected change of the coarsening measures by the cap, "
+                             "in units of its tolerance (<= 1: stationary)",
+                "units": "1", "comment": where}  # fmt: skip
+    feature = name.removeprefix(RATE_PREFIX)
+    return {"long_name": f"rate of change of the feature {feature} over the stop's last window",
+            "units": "1", "comment": f"per unit time, in the model's units; {where}"}  # fmt: skip
+
+
 def _cf_units(units: str) -> str:
     """UDUNITS-valid units: lengths and wavenumbers in model units are dimensionless, "1"."""
     return "1" if "length" in units or "area" in units else units
@@ -141,6 +162,9 @@ def _scalar_vars(recs: list[dict[str, Any]], drift: bool) -> dict[str, Any]:
     for name in varying_numerics(recs):
         vals = np.array([r.get("numerics", {}).get(name, np.nan) for r in recs], dtype=float)
         data[name] = ("point", vals, _SCALAR_ATTRS[name])
+    for name in sorted({k for r in recs for k in r.get("change", {})}):
+        vals = np.array([r.get("change", {}).get(name, np.nan) for r in recs], dtype=float)
+        data[name] = ("point", vals, change_attrs(name))
     if drift:
         for k, name in enumerate(("v", "v_stderr", "drift_reason")):
             arr = np.array([r["drift"][k] for r in recs], dtype=object if k == 2 else float)

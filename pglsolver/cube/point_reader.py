@@ -58,6 +58,11 @@ _STATE_ATTRS = ("status", "t_reached", "wall_time", "failure_reason", "init",
                 *DERIVED_AXES.values())  # fmt: skip
 #: Run settings the cube holds per point where they differ between points (numerics_rule).
 RUN_NUMERICS = ("Lx", "Ly", "dt", "t_end")
+#: The state-file attributes of the label-stability stop's coarsening measures the cube holds
+#: (:mod:`pglsolver.analysis.convergence`): the largest projected change over its tolerance,
+#: and every ``label_rate_<feature>``, read by this prefix.
+CHANGE_RATIO = "label_change_ratio"
+RATE_PREFIX = "label_rate_"
 #: The final fields a cube holds, in this order.
 FIELDS = ("psi_re", "psi_im")
 #: Bytes of fields the merge keeps from its first read of the state files; the others it reads
@@ -135,6 +140,8 @@ def _read_point(
         rec["run"] = {n: float(attrs[n]) for n in DERIVED_AXES.values() if n in attrs}
         rec["start"] = start_of(attrs.get("init"))
         rec["numerics"] = {k: float(nc.getncattr(k)) for k in RUN_NUMERICS if k in names}
+        rec["change"] = {k: float(nc.getncattr(k)) for k in sorted(names)
+                         if k == CHANGE_RATIO or k.startswith(RATE_PREFIX)}  # fmt: skip
         if fields and "psi_re" in nc.variables and rec["status"] not in RECORD_STATUSES:
             if seen.shape is None:
                 seen.xy = tuple(nc_read(nc[n], attrs=False)[0] for n in ("x", "y"))

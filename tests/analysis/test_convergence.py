@@ -8,9 +8,14 @@ import pytest
 import xarray as xr
 
 from pglsolver.analysis.convergence import (
+    COUNT_TOL,
+    HISTORY_FEATURES,
     LABEL_DIM,
+    RATE_FEATURES,
     SETTLE_FEATURES,
     LabelStability,
+    coarsening,
+    feature_rate,
     interface_rate,
     linear_rate,
     settle_window,
@@ -50,6 +55,9 @@ def test_linear_rate_is_the_least_stable_box_mode(p):
 def test_settle_features_are_classifier_features():
     assert set(SETTLE_FEATURES) <= set(FEATURE_INFO)
     assert set(SETTLE_FEATURES.values()) <= {"relative", "absolute"}
+    assert set(RATE_FEATURES) - {"confidence"} <= set(FEATURE_INFO)
+    assert set(RATE_FEATURES.values()) <= {"relative", "absolute", "count"}
+    assert set(HISTORY_FEATURES) == set(SETTLE_FEATURES) | set(RATE_FEATURES) - {"confidence"}
 
 
 def _run(p, **kw):
@@ -110,12 +118,12 @@ def _tracker(**kw):
 def _feed(tr, rows):
     """Feed observations (t, code, confidence, features) and return the first settled time."""
     tr.series.data = {LABEL_DIM: [], "label_pattern": [], "label_confidence": []}
-    tr.series.data.update({f"label_{k}": [] for k in SETTLE_FEATURES})
+    tr.series.data.update({f"label_{k}": [] for k in HISTORY_FEATURES})
     for i, (t, code, conf, feats) in enumerate(rows):
         tr.series.data[LABEL_DIM].append(t)
         tr.series.data["label_pattern"].append(code)
         tr.series.data["label_confidence"].append(conf)
-        for k in SETTLE_FEATURES:
+        for k in HISTORY_FEATURES:
             tr.series.data[f"label_{k}"].append(feats.get(k, 1.0))
         tr._observe(i)
         if tr.stop:
@@ -155,15 +163,136 @@ def test_settle_rule_on_made_up_observations():
 def test_a_shrinking_domain_is_not_settled_while_it_would_vanish_before_the_end():
     """Interfaces (class 7 here) whose minority fraction falls by 0.01 per time unit: within
     label_tol over the window, but at t = 3 it extrapolates to zero at t = 3 + 0.37/0.01 =
-    40 < t_end = 100, so the run goes on; at t_end = 30 the cap comes first and it stops at
-    t = 3 (the run left to its cap would end as interfaces too). A steady fraction stops."""
+    40 < t_end = 100, so the run goes on. At t_end = 30 it would last to the cap, but its
+    area still changes by 0.01 (30 - t) > label_tol = 0.1 until t = 20: it settles there,
+    with a tenth of the box left to lose by the cap. A steady fraction stops at once."""
     shrinking = [(t, 7, 0.9, {"frac_minor": 0.4 - 0.01 * t}) for t in range(30)]
     tr = _tracker(label_window_factor=0.01)
     t_settled = _feed(tr, shrinking)
     assert t_settled is None or t_settled >= 30  # here: never, the fraction never levels
-    assert _feed(_tracker(label_window_factor=0.01, t_end=30.0), shrinking) == 3
+    assert _feed(_tracker(label_window_factor=0.01, t_end=30.0), shrinking) == 20
     steady = [(t, 7, 0.9, {"frac_minor": 0.4}) for t in range(6)]
     assert _feed(_tracker(label_window_factor=0.01), steady) == 3
+
+
+def _first_settled(rate: float, t_end: float, window: float, bound) -> float | None:
+    """Where the projected change |rate| max(t_end - t, W) first falls to ``bound(t)`` (t >= W,
+    whole time steps): the derived threshold, computed apart from the tracker."""
+    for t in range(int(window), int(t_end) + 1):
+        if abs(rate) * max(t_end - t, window) <= bound(t) + 1e-12:
+            return float(t)
+    return None
+
+
+@pytest.mark.parametrize(
+    ("feature", "start", "tol"),
+    [("interface_length", 0.05, 0.1 * 0.05), ("spot_area", 0.02, 0.1 * 0.02),
+     ("frac_minor", 0.45, 0.1), ("n_domains", 12.0, COUNT_TOL), ("n_spots", 9.0, COUNT_TOL)],
+)  # fmt: skip
+@pytest.mark.parametrize("fraction", [0.0, 0.2, 0.9, 2.3, 40.0])
+def test_projected_change_threshold(feature, start, tol, fraction):
+    """A coarsening measure changing at a constant rate r (in a class whose label and other
+    features hold): settled at the first t where |r| max(t_end - t, W) <= its tolerance —
+    label_tol of its largest value over the window (wall length, spot area; growing here, so
+    the latest value), label_tol (minority area, falling), COUNT_TOL (counts, falling). r is
+    ``fraction`` of the rate r0 that just passes at t = W, the first chance: r <= r0 stops
+    there, r = 2.3 r0 later, and r = 40 r0 of a fraction or count never: at the cap the
+    horizon is still W and 40 r0 W exceeds the tolerance, so the state is provisional."""
+    t_end, window = 60.0, 3.0
+    rate = -fraction * tol / (t_end - window)
+    if RATE_FEATURES[feature] == "relative":
+        rate = -rate * start / (start + abs(rate) * window)  # passes at t = W for fraction 1
+    rows = [(t, 7, 0.9, {feature: start + rate * t}) for t in range(int(t_end) + 1)]
+    if RATE_FEATURES[feature] == "relative":
+        want = _first_settled(rate, t_end, window, lambda t: 0.1 * (start + rate * t))
+    else:
+        want = _first_settled(rate, t_end, window, lambda t: tol)
+    got = _feed(_tracker(label_window_factor=0.01, label_window=window, t_end=t_end), rows)
+    assert got == want
+    if fraction <= 1:
+        assert got == window
+    elif fraction == 2.3:
+        assert window < got < t_end
+    elif RATE_FEATURES[feature] != "relative":
+        assert got is None
+
+
+def test_a_creeping_confidence_is_not_settled():
+    """A class whose features hold but whose confidence creeps towards its threshold (0.5) at
+    0.0015 per time unit — 0.075 over a window of 50, within label_tol — is about to turn
+    into another: its projected change by the cap at t_end = 400, 0.0015 (400 - t), exceeds
+    label_tol until t = 333, so it settles at the next classification, t = 340; steady, it
+    stops at t = W."""
+    creep = [(t, 9, 1.0 - 0.0015 * t, {}) for t in range(0, 401, 10)]
+    tr = _tracker(label_every=10.0, label_window=50.0, label_window_factor=0.01, t_end=400.0)
+    assert _feed(tr, creep) == 340
+    steady = [(t, 9, 0.8, {}) for t in range(0, 401, 10)]
+    tr = _tracker(label_every=10.0, label_window=50.0, label_window_factor=0.01, t_end=400.0)
+    assert _feed(tr, steady) == 50
+
+
+def test_coarsening_rates_and_ratio():
+    """coarsening(): least-squares slopes (an exact line, and a step of one count), the
+    ratio of the largest projected change to its tolerance and which measure it is; a NaN
+    series is stationary only where it is all NaN."""
+    t = np.arange(0.0, 60.0, 10.0)
+    data = {"label_interface_length": 0.08 - 1e-5 * t,
+            "label_n_spots": (t >= 30).astype(float), "label_frac_minor": np.full(6, 0.3),
+            "label_n_domains": np.full(6, math.nan)}  # fmt: skip
+    names = ("interface_length", "n_spots", "frac_minor", "n_domains", "k_dom")
+    c = coarsening(t, data, names, 100.0, 0.1)
+    assert c.rates["interface_length"] == pytest.approx(-1e-5)
+    assert c.rates["frac_minor"] == 0.0
+    assert "k_dom" not in c.rates  # a spread feature, not a rate one
+    step = feature_rate(t, data["label_n_spots"])
+    dt = t - t.mean()
+    assert step == pytest.approx(float(dt @ data["label_n_spots"] / (dt @ dt)))
+    assert c.feature == "n_spots"
+    assert c.ratio == pytest.approx(step * 100.0 / COUNT_TOL)
+    assert not c.stationary
+    assert coarsening(t, data, ("interface_length",), 100.0, 0.1).ratio == pytest.approx(
+        1e-5 * 100.0 / (0.1 * 0.08)
+    )
+    half_nan = {"label_n_domains": np.where(t > 20, math.nan, 3.0)}
+    assert not coarsening(t, half_nan, ("n_domains",), 100.0, 0.1).stationary
+    assert coarsening(t, data, ("n_domains",), 100.0, 0.1).stationary
+
+
+def test_shrinking_disk_is_provisional_and_records_the_curvature_rate():
+    """A disk of psi- (radius 12) in psi+ above line 7 (omega = 1, gamma = 2.1, b = 4,
+    sigma_s = 0.45, coef3): its area falls at 2 pi sigma_s whatever its radius (normal velocity
+    sigma_s kappa), so its area fraction at -2 pi sigma_s / (Lx Ly). Its label holds over the
+    window; the run to t = 100 is provisional (the disk, gone by t ~ 160, still shrinks at the
+    cap), and records that rate within 5 %; the rule of NUMERICS_VERSION 4 stopped it at
+    t = 50 as an interface."""
+    from pglsolver.analysis import convergence
+    from pglsolver.theory.interface_profile import interface_fd
+    from pglsolver.theory.interface_stability import surface_tension
+
+    p = dict(omega=1.0, gamma=2.1, b=4.0, L=50.0, N=64, dt=0.1, stepper="split", init="spot",
+             radius=12.0, noise=0.0, seed=1, t_end=100.0, label_every=5.0)  # fmt: skip
+    sigma_s = surface_tension(interface_fd(1.0, 2.1, 4.0))
+    ds = _run(p)
+    assert ds.attrs["status"] == "provisional"
+    assert (ds["label_pattern"].values[2:] == PATTERN_FLAGS["interface"]).all()
+    assert ds.attrs["label_rate_frac_minor"] == pytest.approx(-2 * math.pi * sigma_s / 50**2,
+                                                              rel=0.05)  # fmt: skip
+    assert ds.attrs["label_change_ratio"] > 1
+    assert ds.attrs["label_change_feature"] in RATE_FEATURES
+    assert ds["label_interface_length"].values[-1] < ds["label_interface_length"].values[2]
+
+    class Old(LabelStability):  # no coarsening measures: what version 4 did
+        def _measure(self, times, win, names, window):
+            self.change = convergence.Coarsening({}, math.nan)
+
+        def horizon(self, t, window=None):
+            return self.t_stop - t
+
+    spec = RunSpec.from_dict(p)
+    old = run(spec, trackers=[Old(spec)])
+    assert old.attrs["status"] == "ok"
+    assert old.attrs["label_last"] == "interface"
+    assert old.attrs["t_reached"] <= 60.0
 
 
 def test_resumed_run_has_the_same_label_history_and_stop(tmp_path):

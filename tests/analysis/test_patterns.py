@@ -13,7 +13,7 @@ import xarray as xr
 from matplotlib.colors import to_rgb
 
 from pglsolver.analysis import patterns
-from pglsolver.analysis.convergence import SETTLE_FEATURES, compared_features
+from pglsolver.analysis.convergence import HISTORY_FEATURES, compared_features
 from pglsolver.analysis.patterns import (
     CLASS_FAMILIES,
     NOT_RUN,
@@ -54,11 +54,11 @@ def test_every_class_has_a_distinct_colour_a_family_and_known_settle_features():
         assert c.family is None or c.family in CLASS_FAMILIES
         assert c.description
         assert "\n" not in c.description
-        assert set(compared_features(c.name)) <= set(SETTLE_FEATURES)
+        assert set(compared_features(c.name)) <= set(HISTORY_FEATURES)
     # decaying noise (none) and a flat state compare fewer features than a pattern
     assert compared_features("none") == ("mean_abs2",)
     assert "k_dom" not in compared_features("flat")
-    assert compared_features("stripes") == tuple(SETTLE_FEATURES)
+    assert compared_features("stripes") == HISTORY_FEATURES
 
 
 def test_families_partition_the_classes():
