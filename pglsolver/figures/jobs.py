@@ -8,10 +8,13 @@ study (:func:`study_figures`), the hysteresis, drift and atlas figures.
 from __future__ import annotations
 
 import functools
+import logging
 import os
 from collections.abc import Mapping, Sequence
 
 from pglsolver._lazy import lazy_import
+
+log = logging.getLogger(__name__)
 
 xr = lazy_import("xarray")  # imported on first use: a job opens its cube without dask
 
@@ -135,18 +138,20 @@ def write_explorer_file(
     """The explorer page of a cube (:func:`pglsolver.figures.explorer.write_explorer`), each
     point with the `pgl run` line of the cube's study config (none without one); its theory
     lines from ``theory`` files, else from the study's ``theory/b~*.nc`` beside the cube."""
-    import yaml
-
+    from pglsolver.errors import PglError
     from pglsolver.figures.explorer import THUMB, write_explorer
+    from pglsolver.io import study_config_of
     from pglsolver.study.commands import run_command
     from pglsolver.study.config import load_config
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:
-        text = ds.attrs.get("study_config")
+        raw = study_config_of(ds.attrs)
     command = None
-    if text:
-        cfg = load_config(yaml.safe_load(text))
-        command = functools.partial(run_command, cfg)
+    if raw is not None:  # a cube without a readable study config: a page without commands
+        try:
+            command = functools.partial(run_command, load_config(raw))
+        except PglError as exc:
+            log.warning("%s: its study_config is not a valid config (%s): no commands", cube, exc)
     if theory is None:
         from pglsolver.study.layout import StudyLayout
 
@@ -227,11 +232,11 @@ def explorer_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike], 
 
 def hysteresis_file(cube: str | os.PathLike, theory: Sequence[str | os.PathLike],
                     outputs: Paths, *, inputs: Paths | None = None, dpi: int = 150) -> None:
-    """hysteresis.png, along the axis the cube's study config sweeps."""
-    import yaml
+    """hysteresis.png, along the axis the cube's study config sweeps (γ without one)."""
+    from pglsolver.io import study_config_of
 
     with xr.open_dataset(cube, engine="netcdf4") as ds:
-        cfg = yaml.safe_load(ds.attrs.get("study_config", "{}")) or {}
+        cfg = study_config_of(ds.attrs) or {}
     axis = (cfg.get("hysteresis") or {}).get("axis", "gamma")
     plot_hysteresis_file(cube, outputs["png"], axis=axis, dpi=dpi, theory=theory)
 

@@ -63,6 +63,9 @@ BASE_MB = 150.0
 #: safety factors on time and memory
 TIME_SAFETY = 3.0
 MEM_SAFETY = 2.0
+#: per point, its label (the classifier, in the same job after the solve: ~0.03 s at N = 128,
+#: ~0.5 s at N = 512) and its files, rounded up
+LABEL_S = 1.0
 #: smallest requests: a scheduler's minimum slot is usually no smaller than this
 MIN_RUNTIME_MIN = 5
 MIN_MEM_MB = 500
@@ -118,7 +121,7 @@ def solve_resources(
     cells = float(N) * N
     steps = math.ceil(t_end / dt - 1e-9)
     step_s = STEP_OVERHEAD_S + cost.seconds_per_point_log * cells * math.log2(N)
-    seconds = time_safety * (STARTUP_S + points * steps * step_s)
+    seconds = time_safety * (STARTUP_S + points * (steps * step_s + LABEL_S))
     megabytes = mem_safety * (BASE_MB + cost.bytes_per_point * cells / 2**20)
     return {
         "runtime": max(MIN_RUNTIME_MIN, math.ceil(seconds / 60)),

@@ -44,7 +44,7 @@ from pglsolver.study.config import axis_values, grid, load_config, solve_params,
 from pglsolver.study.config import previous_state as study_previous_state
 from pglsolver.study.points import AXES, SWEEP, paramspace, point_paths
 from pglsolver.study.layout import StudyLayout, UnlistedPointsError
-from pglsolver.study.provenance import RECHECK_KEY, audit_study, plan_rechecks
+from pglsolver.study.provenance import RECHECK_KEY, audit_study, cube_records_config, plan_rechecks
 from snakemake.exceptions import WorkflowError
 from pglsolver.study.batches import balanced
 from pglsolver.study.kinds import config_kinds, figure_jobs, point_files as kind_point_files
@@ -152,12 +152,23 @@ wildcard_constraints:
 
 
 # A hole (a point without its state file while the cube exists: a kill during --forcerun, a
-# deleted failure record) is not rerun by Snakemake on its own ("Nothing to be done"): say so.
+# deleted failure record) is not rerun by Snakemake on its own ("Nothing to be done"): say so,
+# unless the cube was merged from another config (a grid value added): then this run merges
+# again and solves them.
 _holes = [d for d in RUN_DIRS if not os.path.exists(f"{d}/{STATE_FILE}")]
+_unlabelled = [d for d in RUN_DIRS if d not in _holes and not os.path.exists(f"{d}/{LABEL_FILE}")]
+if (_holes or _unlabelled) and not cube_records_config(CUBE, config):
+    _holes = _unlabelled = []
 if _holes and os.path.exists(CUBE):
     print(
         f"pglsolver: {len(_holes)} points of {STUDY} have no {STATE_FILE} (e.g. {_holes[0]}); "
         "`pgl retry <config>` solves them and remerges",
+        file=sys.stderr,
+    )
+if _unlabelled and os.path.exists(CUBE):
+    print(
+        f"pglsolver: {len(_unlabelled)} points of {STUDY} have no {LABEL_FILE} (e.g. "
+        f"{_unlabelled[0]}); `pgl retry <config>` classifies them and remerges",
         file=sys.stderr,
     )
 
@@ -204,13 +215,15 @@ def batch_runs(batch):
     return json.dumps(runs, sort_keys=True)
 
 
-# Who holds the study while Snakemake runs (pid, host, command line): `pgl retry` refuses to
-# unlock a study whose holder is alive (pglsolver.study.owner).
+# Who holds the study while Snakemake runs (pid, host, command line, log): `pgl retry` refuses
+# to unlock a study whose holder is alive (pglsolver.study.owner) and cancels the cluster jobs
+# that a killed one left (pglsolver.study.slurm_jobs).
 from pglsolver.study.owner import claim, release_claim
+from pglsolver.study.slurm_jobs import report_failed_jobs
 
 
 onstart:
-    claim(STUDY)
+    claim(STUDY, logs=log)  # log: Snakemake's log files (SLURM: the run ID of its jobs)
 
 
 onsuccess:
@@ -218,6 +231,7 @@ onsuccess:
 
 
 onerror:
+    report_failed_jobs(log)  # which SLURM jobs SLURM ended, and why (a group's error omits it)
     release_claim(STUDY)
 
 

@@ -18,11 +18,12 @@ latency-wait: 60
 retries: 1
 max-jobs-per-second: 5
 max-status-checks-per-second: 1
-# A study's solve and classify jobs of one batch of points (resources.batch_size, default 1)
-# form the group "points" (workflow/rules): bundle 8 batches into one SLURM job, so a
-# 1000-point study makes 125 submissions of seconds-long jobs rather than 2000. Snakemake runs a bundle's points side by side: the job
-# asks for the sum of their threads and mem_mb (8 CPUs, 8 x mem_mb) and the runtime of one
-# point's solve + classify (measured with the local-cluster profile, docs/cluster.md).
+# A study's jobs of its batches of points (resources.batch_size, default 1; each solves and
+# labels its points) form the group "points" (workflow/rules): bundle 8 batches into one SLURM
+# job, so a 1000-point study makes 125 submissions of seconds-long jobs rather than 1000.
+# Snakemake runs a bundle's batches side by side: the job asks for the sum of their threads
+# (8 CPUs) and mem_mb and the longest batch's runtime (docs/cluster.md). A bundle must fit a node (one asking for more CPUs
+# than a node has waits in the queue for ever): --group-components points=<n> on the command line.
 group-components:
   points: 8
 # Per-rule overrides, e.g. a larger merge for a study with many fields:
