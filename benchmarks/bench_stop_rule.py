@@ -17,6 +17,8 @@ same field, so one run gives the label at each rule's stop, at the cap and at 4�
 
     python benchmarks/bench_stop_rule.py select             # docs/stop_rule/points.csv
     python benchmarks/bench_stop_rule.py run --part 1 --parts 8   # one chunk (resumable)
+    python benchmarks/bench_stop_rule.py run --per-group 2 --classes interface,labyrinth
+                                            # the first 2 of each (start, b, class) only
     python benchmarks/bench_stop_rule.py report             # docs/stop_rule/table.md
     python benchmarks/bench_stop_rule.py gallery            # docs/stop_rule/gallery_*.png
 
@@ -206,6 +208,30 @@ def read_points(path: Path = OUT / "points.csv") -> list[dict]:
     return out
 
 
+def group_of(p: dict) -> tuple:
+    """(start, b, class): the committed table's class, the region for the interface start at
+    b ≠ 4 (which no committed table ran)."""
+    return (p["init"], p["b"], p["table_class"] or p["region"])
+
+
+def subset(points: list[dict], per_group: int | None = None, classes: tuple[str, ...] = (),
+           inits: tuple[str, ...] = ()) -> list[dict]:  # fmt: skip
+    """The first ``per_group`` points of each (start, b, class) of points.csv (all where None),
+    in the file's order (γ − line 7 within a group, the long run first: :func:`_mark_long`), so
+    that a reduced study keeps the full one's long runs and extends to it; ``classes``,
+    ``inits``: only those (classes or regions; all where empty)."""
+    seen: dict[tuple, int] = defaultdict(int)
+    out = []
+    for p in points:
+        g = group_of(p)
+        if (classes and g[2] not in classes) or (inits and g[0] not in inits):
+            continue
+        seen[g] += 1
+        if per_group is None or seen[g] <= per_group:
+            out.append(p)
+    return out
+
+
 def point_id(p: dict) -> str:
     return f"b{p['b']:g}_w{p['omega']:g}_g{p['gamma']:g}_{p['init']}"
 
@@ -377,8 +403,9 @@ def table(rows: list[dict]) -> str:
     head = ("| start | b | class (study table) | points | long | rule | settled | changed by cap "
             "| changed by 4× cap (long) | median stop t | provisional |")  # fmt: skip
     out = [head, "|---" * 11 + "|"]
-    for (init, b, cls), rs in sorted(groups.items(), key=lambda kv: (kv[0][0] != "noise",
-                                                                      kv[0][1], kv[0][2])):
+    for (init, b, cls), rs in sorted(
+        groups.items(), key=lambda kv: (kv[0][0] != "noise", kv[0][1], kv[0][2])
+    ):
         n_long = sum(r["long"] for r in rs)
         for rule in ("old", "new"):
             o = [outcome(r, rule) for r in rs]
@@ -473,6 +500,14 @@ def main() -> None:
     ap.add_argument("--parts", type=int, default=1)
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", type=Path, default=OUT / "runs.jsonl")
+    ap.add_argument(
+        "--per-group",
+        type=int,
+        default=None,
+        help="run only the first N points of each (start, b, class)",
+    )
+    ap.add_argument("--classes", default="", help="comma-separated classes or regions")
+    ap.add_argument("--inits", default="", help="comma-separated starts (noise, interface)")
     a = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
     if a.what == "select":
@@ -480,7 +515,10 @@ def main() -> None:
         write_points(pts, OUT / "points.csv")
         print(f"{len(pts)} points, {sum(p['long'] for p in pts)} long")
     elif a.what == "run":
-        run_points(read_points(), a.part, a.parts, a.processes, a.out)
+        names = tuple(x for x in a.classes.split(",") if x)
+        inits = tuple(x for x in a.inits.split(",") if x)
+        pts = subset(read_points(), a.per_group, names, inits)
+        run_points(pts, a.part, a.parts, a.processes, a.out)
     elif a.what == "report":
         rows = load(a.out)
         if not rows:

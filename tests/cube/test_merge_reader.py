@@ -247,3 +247,49 @@ def test_nc_read_decodes_as_xarray(tmp_path, values, encoding):
         assert _same(values, want["v"].values)
         assert attrs == want["v"].attrs
         assert _same(nc_read(nc["v"], (slice(1, 3),))[0], want["v"].values[1:3])
+
+
+#: A shrinking disk of psi- (radius 12) above line 7, still shrinking at the cap t = 100
+#: (tests/analysis/test_convergence.py), and the flat state at the same point, settled at once.
+STOP_CONFIG = {
+    "study": "merge_rates",
+    "grid": {"omega": [1.0], "gamma": [2.1], "b": [4.0], "init": ["spot", "flat"], "seed": [1]},
+    "mesh": {"L": 50.0, "N": 64},
+    "initial": {"radius": 12.0, "noise": 0.0},
+    "numerics": {"stepper": "split", "dt": 0.1, "t_end": 100.0, "steady_tol": None},
+    "convergence": {"enabled": True, "label_every": 5.0},
+}
+
+
+def test_cube_holds_the_stops_coarsening_rates(tmp_path, monkeypatch):
+    """The label stop's coarsening measures reach the cube as each state file has them: the
+    largest projected change over its tolerance (label_change_ratio) and every rate; the
+    shrinking disk is provisional with its area's rate and a ratio > 1 in the cube, the flat
+    state ok with a ratio <= 1 (stationary: what the stop requires)."""
+    monkeypatch.chdir(tmp_path)
+    cfg = load_config(STOP_CONFIG)
+    pts = grid(cfg)
+    runs = study_dir(cfg) / "runs"
+    for path, point in zip(point_paths(pts), pts.to_dict("records"), strict=True):
+        (runs / path).mkdir(parents=True)
+        solve_point(run_params(cfg, point), runs / path / STATE_FILE)
+        classify_point(runs / path / STATE_FILE, runs / path / LABEL_FILE)
+    base = study_dir(cfg)
+    cube = merge_study(cfg, base / "cube.nc", points_out=base / "points.nc").load()
+    rates = [n for n in cube.data_vars if n.startswith(point_reader.RATE_PREFIX)]
+    assert "label_rate_frac_minor" in rates
+    assert cube[point_reader.CHANGE_RATIO].attrs["units"] == "1"
+    status = {}
+    for path, point in zip(point_paths(pts), pts.to_dict("records"), strict=True):
+        cell = cube.sel(point).squeeze()
+        with xr.open_dataset(runs / path / STATE_FILE) as st:
+            for name in (point_reader.CHANGE_RATIO, *rates):
+                assert _same(cell[name].values, np.float64(st.attrs[name])), name
+            status[point["init"]] = st.attrs["status"]
+            ratio = float(st.attrs[point_reader.CHANGE_RATIO])
+            if point["init"] == "spot":
+                assert ratio > 1
+                assert float(st.attrs["label_rate_frac_minor"]) < 0
+            else:
+                assert ratio <= 1
+    assert status == {"spot": "provisional", "flat": "ok"}
