@@ -19,7 +19,7 @@ same field, so one run gives the label at each rule's stop, at the cap and at 4�
     python benchmarks/bench_stop_rule.py run --part 1 --parts 8   # one chunk (resumable)
     python benchmarks/bench_stop_rule.py run --per-group 2 --classes interface,labyrinth
                                             # the first 2 of each (start, b, class) only
-    python benchmarks/bench_stop_rule.py report             # docs/stop_rule/table.md
+    python benchmarks/bench_stop_rule.py report             # docs/stop_rule/table.md (written)
     python benchmarks/bench_stop_rule.py gallery            # docs/stop_rule/gallery_*.png
 
 ``run`` appends one JSON line per point to docs/stop_rule/runs.jsonl and keeps the fields at
@@ -341,10 +341,10 @@ def run_point(task: tuple[dict, Path]) -> dict:
 
 def run_points(points: list[dict], part: int, parts: int, processes: int, out: Path) -> None:
     done = {r["id"] for r in load(out)}
-    todo = [p for p in points if point_id(p) not in done]
-    # longest first, then dealt to the parts in turn: the parts cost about the same
-    todo.sort(key=lambda p: (-int(p["long"]), _rank(point_id(p))))
-    todo = todo[part - 1 :: parts]
+    # longest first, then dealt to the parts in turn (before the finished ones are left out,
+    # so that parts started at different times share nothing and leave nothing out)
+    todo = sorted(points, key=lambda p: (-int(p["long"]), _rank(point_id(p))))
+    todo = [p for p in todo[part - 1 :: parts] if point_id(p) not in done]
     RESULTS.mkdir(parents=True, exist_ok=True)
     print(f"{len(todo)} points to run in part {part}/{parts} (load {os.getloadavg()[0]:.2f})",
           flush=True)  # fmt: skip
@@ -434,6 +434,146 @@ def changes(rows: list[dict], rule: str) -> list[str]:
     return out
 
 
+def totals(rows: list[dict], rule: str) -> dict:
+    """Over all points: how many rule ``rule`` calls settled, how many of those change class
+    by the cap, the long runs among them and how many of those change by 4× the cap, the
+    median stop time of the settled ones, and the time simulated to the stops (the cap where
+    provisional), the solves' cost."""
+    o = [(outcome(r, rule), r) for r in rows]
+    ok = [(x, r) for x, r in o if x["status"] == "ok"]
+    long_ok = [(x, r) for x, r in ok if r["long"]]
+    return {
+        "points": len(rows),
+        "settled": len(ok),
+        "changed_cap": sum(not x["kept_cap"] for x, _ in ok),
+        "long_settled": len(long_ok),
+        "changed_end": sum(not x["kept_end"] for x, _ in long_ok),
+        "median_t": _median(tuple(x["t"] for x, _ in ok)),
+        "time": sum(x["t"] for x, _ in o),
+    }
+
+
+def torus_domains(mask: np.ndarray) -> tuple[int, int]:
+    """(wrapping, closed): the connected components of ``mask`` on the periodic box that wrap
+    it (a copy of one meets the next copy in the 2 × 2 tiling: walls across the box) and those
+    that do not (closed domains, which curvature flow empties)."""
+    from scipy import ndimage
+
+    lab, n = ndimage.label(mask)
+    parent = list(range(n + 1))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for a, b in [*zip(lab[0], lab[-1], strict=True), *zip(lab[:, 0], lab[:, -1], strict=True)]:
+        if a and b:
+            parent[find(int(a))] = find(int(b))
+    tiled, _ = ndimage.label(np.tile(mask, (2, 2)))
+    ny, nx = mask.shape
+    wrap = closed = 0
+    for root in {find(i) for i in range(1, n + 1)}:
+        ys, xs = np.nonzero(np.isin(lab, [i for i in range(1, n + 1) if find(i) == root]))
+        y, x = int(ys[0]), int(xs[0])
+        copies = {tiled[y, x], tiled[y + ny, x], tiled[y, x + nx], tiled[y + ny, x + nx]}
+        wrap, closed = (wrap + 1, closed) if len(copies) < 4 else (wrap, closed + 1)
+    return wrap, closed
+
+
+def minority_topology(r: dict, key: str = "cap", fields_dir: Path = RESULTS) -> str:
+    """Of the point's field ``key``: "wraps" where every minority-phase domain (the sign of
+    A = Re(ψ e^{−iθ}) with less area) wraps the box, "closed" where none does, "both", or
+    "none" (no minority phase, or no flat state)."""
+    from pglsolver.theory.linear import flat_state
+
+    try:
+        _, theta = flat_state(r["omega"], r["gamma"])
+    except ValueError:
+        return "none"
+    a = (np.load(fields_dir / f"{r['id']}.npz")[key] * np.exp(-1j * theta)).real
+    minor = a > 0 if (a > 0).mean() < 0.5 else a <= 0
+    if minor.mean() < 1e-3:
+        return "none"
+    wrap, closed = torus_domains(minor)
+    return "wraps" if not closed else ("closed" if not wrap else "both")
+
+
+def topology_table(rows: list[dict], topology: dict[str, str]) -> list[str]:
+    """The fields named ``interface`` at the cap by their minority domains' topology
+    (``topology``: point id -> :func:`minority_topology` at the cap), and the class of the
+    long runs among them at 4× the cap, per start."""
+    out = ["| topology at the cap | start | fields | long runs | their class at 4× the cap |",
+           "|---|---|---|---|---|"]  # fmt: skip
+    for kind in ("wraps", "closed", "both"):
+        for init in ("noise", "interface"):
+            rs = [r for r in rows if r["at_cap"]["label"] == "interface"
+                  and topology[r["id"]] == kind and r["init"] == init]  # fmt: skip
+            if not rs:
+                continue
+            ends: dict[str, int] = defaultdict(int)
+            for r in rs:
+                if r["long"]:
+                    ends[r["at_end"]["label"]] += 1
+            end = ", ".join(f"{k} {v}" for k, v in sorted(ends.items())) or "—"
+            out.append(f"| {kind} | {init} | {len(rs)} | {sum(ends.values())} | {end} |")
+    return out
+
+
+def report_text(rows: list[dict], topology: dict[str, str] | None = None) -> str:
+    """docs/stop_rule/table.md: the totals per rule, the table per (start, b, class) and every
+    settled point whose class changes."""
+    n_long = sum(r["long"] for r in rows)
+    out = [
+        "# Stop-rule validation",
+        "",
+        f"Made by `python benchmarks/bench_stop_rule.py report` from docs/stop_rule/runs.jsonl: "
+        f"{len(rows)} points of docs/stop_rule/points.csv, {n_long} of them run to 4× the cap. "
+        "`old`: the label-stability stop of NUMERICS_VERSION 4 (label, features and minority "
+        "area); `new`: the current one, which also asks for stationary coarsening measures "
+        '(docs/numerics.md, "Stationary states"). The class is the one the committed study '
+        "table (docs/atlas/points.csv, docs/paper_b4/points.csv) has at the point; for the "
+        "interface start at b ≠ 4, which no committed table has, the region.",
+        "",
+        "| rule | points | settled | changed class by the cap | long runs settled "
+        "| changed class by 4× the cap | median stop t | time simulated to the stops |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for rule in ("old", "new"):
+        t = totals(rows, rule)
+        out.append(f"| {rule} | {t['points']} | {t['settled']} | {t['changed_cap']} "
+                   f"| {t['long_settled']} | {t['changed_end']} | {t['median_t']:.0f} "
+                   f"| {t['time']:.0f} |")  # fmt: skip
+    out += ["", "Per start, b and class:", "", table(rows)]
+    if topology is not None:
+        out += ["", "Fields named `interface` at the cap, by their minority domains: wrapping the "
+                "periodic box (walls across it) or closed (`minority_topology`):", ""]  # fmt: skip
+        out += topology_table(rows, topology)
+    for rule in ("old", "new"):
+        out += [
+            "",
+            f"Settled points of the {rule} rule whose class changes by the cap or 4× the cap:",
+            "",
+        ]
+        out += changes(rows, rule) or ["none"]
+    return "\n".join(out) + "\n"
+
+
+def write_topology(topology: dict[str, str], path: Path = OUT / "topology.csv") -> None:
+    """The cap fields' :func:`minority_topology`, one row per point (the docs test rebuilds
+    the table from it without the fields, which are not committed)."""
+    from pglsolver.io import write_text_atomic
+
+    lines = ["id,topology_at_cap", *(f"{k},{v}" for k, v in sorted(topology.items()))]
+    write_text_atomic("\n".join(lines) + "\n", path)
+
+
+def read_topology(path: Path = OUT / "topology.csv") -> dict[str, str]:
+    with path.open() as f:
+        return {r["id"]: r["topology_at_cap"] for r in csv.DictReader(f)}
+
+
 # --- the gallery -----------------------------------------------------------------------------
 def gallery(rows: list[dict], out_dir: Path, fields_dir: Path = RESULTS) -> list[Path]:
     """One picture per (b, start): each point's fields at the old rule's stop, the new rule's
@@ -445,7 +585,8 @@ def gallery(rows: list[dict], out_dir: Path, fields_dir: Path = RESULTS) -> list
     import matplotlib.pyplot as plt
 
     from pglsolver.analysis.patterns import PATTERN_CLASSES
-    from pglsolver.figures.style import savefig_atomic
+    from pglsolver.figures.style import provenance
+    from pglsolver.io import savefig_atomic
     from pglsolver.theory.linear import flat_state
 
     paths = []
@@ -473,21 +614,21 @@ def gallery(rows: list[dict], out_dir: Path, fields_dir: Path = RESULTS) -> list
                 ax = axes[j // per_row, 4 * (j % per_row) + k]
                 lab = labels[key]
                 if key not in z.files or lab is None:
-                    ax.set_title(f"{key}: —", fontsize=4)
+                    ax.set_title(f"{key}: —", fontsize=5)
                     continue
                 a = (z[key] * np.exp(-1j * theta)).real / amp
                 ax.imshow(a, cmap="RdBu_r", vmin=-1.6, vmax=1.6, interpolation="nearest")
                 c = PATTERN_CLASSES[lab["label"]].color
                 for s in ax.spines.values():
                     s.set_edgecolor(c)
-                ax.set_title(f"{key} t={lab['t']:g}\n{lab['label'][:14]}", fontsize=4,
+                ax.set_title(f"{key} t={lab['t']:g}\n{lab['label'][:14]}", fontsize=5,
                              color="k", pad=1)  # fmt: skip
             axes[j // per_row, 4 * (j % per_row)].text(
-                0, -0.25, f"{r['id']} ({r['table_class'] or r['region']})", fontsize=4,
+                0, -0.25, f"{r['id']} ({r['table_class'] or r['region']})", fontsize=5,
                 transform=axes[j // per_row, 4 * (j % per_row)].transAxes)  # fmt: skip
         fig.subplots_adjust(0.005, 0.005, 0.995, 0.985, 0.05, 0.6)
         path = out_dir / f"gallery_b{b:g}_{init}.png"
-        savefig_atomic(fig, path, dpi=90)
+        savefig_atomic(fig, path, dpi=110, metadata=provenance())
         plt.close(fig)
         paths.append(path)
     return paths
@@ -523,10 +664,13 @@ def main() -> None:
         rows = load(a.out)
         if not rows:
             sys.exit(f"bench_stop_rule: no runs in {a.out}")
-        print(table(rows))
-        for rule in ("old", "new"):
-            print(f"\n{rule} rule: settled points whose class changes")
-            print("\n".join(changes(rows, rule)) or "none")
+        from pglsolver.io import write_text_atomic
+
+        topology = {r["id"]: minority_topology(r) for r in rows}
+        write_topology(topology)
+        text = report_text(rows, topology)
+        write_text_atomic(text, OUT / "table.md")
+        print(text)
     else:
         for path in gallery(load(a.out), OUT):
             print(path)
