@@ -123,3 +123,37 @@ def test_runs_are_selected_points_and_obey_their_rules() -> None:
             assert old is not None
             assert old["t"] <= new["t"]
             assert not math.isnan(new["t"])
+
+
+def test_numerics_quotes_the_topology_and_the_long_runs() -> None:
+    """The counts docs/numerics.md gives of the fields named interface at the cap by their
+    minority domains' topology (docs/stop_rule/topology.csv), of the long runs' classes at 4×
+    the cap, and of the replay's agreement with the committed study tables."""
+    doc = " ".join(text("docs/numerics.md").split())
+    topo = _bench().read_topology()
+    iface = [r for r in ROWS if r["at_cap"]["label"] == "interface"]
+    wraps = [r for r in iface if topo[r["id"]] == "wraps"]
+    closed = [r for r in iface if topo[r["id"]] == "closed"]
+    assert len(wraps) + len(closed) == len(iface)
+    assert all(r["init"] == "noise" for r in closed)
+    assert (f"Of the {len(iface)} fields the classifier calls `interface` at the cap, "
+            f"{len(wraps)} have minority domains that wrap") in doc  # fmt: skip
+    assert f"and {len(closed)}, all noise starts, hold one closed minority domain" in doc
+    closed_long = [r for r in closed if r["long"]]
+    assert all(r["at_end"]["label"] == "flat" for r in closed_long)
+    assert f"All {len(closed_long)} of the latter run to 4× the cap are flat there" in doc
+    noise = [r for r in wraps if r["long"] and r["init"] == "noise"]
+    assert all(r["at_end"]["label"] == "interface" for r in noise)
+    starts = [r for r in wraps if r["long"] and r["init"] == "interface"]
+    kept = sum(r["at_end"]["label"] == "interface" for r in starts)
+    assert (f"the {len(noise)} noise starts of the former run so far are still interfaces, "
+            f"and {kept} of the {len(starts)} interface starts") in doc  # fmt: skip
+    new = _count("new")
+    assert (f"Of the {new['long_settled']} long runs the new rule calls settled, "
+            f"{new['changed_end']} change class by 4× the cap") in doc  # fmt: skip
+    tabled = [r for r in ROWS if r["table_class"]]
+    settled = [r for r in tabled if old_settled_in_table(r)]
+    assert (f"at the {len(settled)} points the committed tables have settled, the old rule "
+            f"stops at their class and time, and the {len(tabled) - len(settled)} others are "
+            "provisional in both") in doc  # fmt: skip
+    assert all(r["stop_old"] is None for r in tabled if not old_settled_in_table(r))
