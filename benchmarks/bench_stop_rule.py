@@ -252,11 +252,16 @@ def _replay_class():
         def horizon(self, t: float, window: float | None = None) -> float:
             return self.t_stop - t
 
+    class NewRule(LabelStability):
+        """The stationary rule (docs/numerics.md, "Stationary states")."""
+
+        stationary = True
+
     class Replay(LabelStability):
         def __init__(self, spec_run, spec_cap, cap: float) -> None:
             super().__init__(spec_run)
             self.cap = cap
-            self.rules = {"old": OldRule(spec_cap), "new": LabelStability(spec_cap)}
+            self.rules = {"old": OldRule(spec_cap), "new": NewRule(spec_cap)}
             self.fields: dict[str, np.ndarray] = {}
             self.stops: dict[str, dict] = {}
             self.at_cap: dict = {}

@@ -59,15 +59,18 @@ where the runs now last to the cap (~15 s at N = 128).
 (coef3: a wall moves with normal velocity σ_s κ towards its centre of curvature, λ = −σ_s k²), so
 above line 7 a label can hold over W while the state still changes: a closed domain's area
 falls at 2πσ_s whatever its size, and a minority domain of area A is gone after A/(2πσ_s).
-The stop therefore also bounds the change of the coarsening measures :data:`RATE_FEATURES`
+The stationary rule (:attr:`LabelStability.stationary`; not yet the studies' rule,
+:data:`STATIONARY_STOP`) therefore also bounds the change of the coarsening measures
+:data:`RATE_FEATURES`
 (wall length, minority area, numbers of domains and spots, spot area): each one's rate, the
 least-squares slope over the window, times the horizon H = max(t_end − t, W) (the time left to
 the cap, and at least one more window) must stay within its tolerance — ``label_tol`` of its
 largest value over the window (wall length, spot area), ``label_tol`` (the minority area, a
 fraction) or :data:`COUNT_TOL` (a count: under half a domain or spot). The derivation and the
-numbers are in docs/numerics.md ("Stationary states"). The run file records the rates of the
-last window (``label_rate_<feature>``) and the largest projected change over its tolerance
-(``label_change_ratio``, ≤ 1: stationary; ``label_change_feature``: which measure).
+numbers are in docs/numerics.md ("Stationary states"). Under either rule the run file
+records the rates of the last window (``label_rate_<feature>``) and the largest projected
+change over its tolerance (``label_change_ratio``, ≤ 1: stationary; ``label_change_feature``:
+which measure).
 """
 
 from __future__ import annotations
@@ -132,6 +135,13 @@ RATE_FEATURES: dict[str, str] = {
 #: A count (domains, spots) is stationary while its projected change stays under half a
 #: domain: rounded, no domain or spot appears or vanishes by the horizon.
 COUNT_TOL = 0.5
+
+#: Whether the studies' label stop also requires a stationary state (:attr:`LabelStability.
+#: stationary`). Not yet: the committed studies were solved with the rule of NUMERICS_VERSION 4
+#: (label, features, minority area), and making this the rule (with NUMERICS_VERSION 5) re-solves
+#: every study; docs/numerics.md ("Stationary states") has the rule's validation. Either way the
+#: run file and the cube record the coarsening measures' rates and change ratio.
+STATIONARY_STOP = False
 
 #: Every feature the label history records (``label_<name>``): those compared, then those
 #: whose rate is bounded (the confidence is recorded as ``label_confidence`` beside the class).
@@ -345,6 +355,10 @@ class LabelStability(OnDiagnostics):
     settings_key = "label_every"
     stop_reason = "label_settled"
     unmet_status = Status.PROVISIONAL.value
+    #: Settled also needs the coarsening measures' projected change within tolerance (module
+    #: docs); False: the rule of NUMERICS_VERSION 4, whose minority area is extrapolated to
+    #: the cap only (the rates are measured and recorded either way).
+    stationary: bool = STATIONARY_STOP
 
     def __init__(self, spec: RunSpec, settings: ClassifierSettings | None = None) -> None:
         num = spec.numerics
@@ -424,7 +438,7 @@ class LabelStability(OnDiagnostics):
             same = self._minority_lasts(data["label_frac_minor"][win], times[win])
         self._measure(times, win, rate_features(pattern_name(data["label_pattern"][i])),
                       self.window)  # fmt: skip
-        if same and self.change.stationary:
+        if same and (self.change.stationary or not self.stationary):
             self.settled_at, self.stop = float(times[-1]), True
 
     def horizon(self, t: float, window: float | None = None) -> float:
@@ -452,7 +466,9 @@ class LabelStability(OnDiagnostics):
         if not np.isfinite(f).all() or span <= 0:
             return True
         slope = (f[-1] - f[0]) / span
-        return not (slope < 0 and f[-1] + slope * self.horizon(float(times[-1])) <= 0)
+        t = float(times[-1])
+        horizon = self.horizon(t) if self.stationary else self.t_stop - t
+        return not (slope < 0 and f[-1] + slope * horizon <= 0)
 
     def _record_rates(self, times: np.ndarray, i: int) -> None:
         """Before a whole window W is covered (or where W = ∞): the rates over the last

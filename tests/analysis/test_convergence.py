@@ -107,10 +107,12 @@ def test_label_still_changing_at_the_cap_is_provisional(factor):
     assert a[-1] > 2 * a[1]  # the pattern is still rising
 
 
-def _tracker(**kw):
+def _tracker(stationary: bool = False, **kw):
+    """A label stop on made-up observations: the studies' rule, or the stationary one."""
     spec = RunSpec.from_dict({**STABLE_FLAT, "t_end": 100.0, "label_every": 1.0,
                               "label_window": 3.0, **kw})  # fmt: skip
     tr = LabelStability(spec)
+    tr.stationary = stationary
     tr.series.attrs = {}
     return tr
 
@@ -163,16 +165,20 @@ def test_settle_rule_on_made_up_observations():
 def test_a_shrinking_domain_is_not_settled_while_it_would_vanish_before_the_end():
     """Interfaces (class 7 here) whose minority fraction falls by 0.01 per time unit: within
     label_tol over the window, but at t = 3 it extrapolates to zero at t = 3 + 0.37/0.01 =
-    40 < t_end = 100, so the run goes on. At t_end = 30 it would last to the cap, but its
-    area still changes by 0.01 (30 - t) > label_tol = 0.1 until t = 20: it settles there,
-    with a tenth of the box left to lose by the cap. A steady fraction stops at once."""
+    40 < t_end = 100, so the run goes on. At t_end = 30 the studies' rule (NUMERICS_VERSION 4)
+    stops at t = 3 (the cap comes first: the run left to its cap would end as interfaces
+    too); the stationary rule sees its area still change by 0.01 (30 - t) > label_tol = 0.1
+    until t = 20 and settles there, with a tenth of the box left to lose by the cap. A steady
+    fraction stops at once under both."""
     shrinking = [(t, 7, 0.9, {"frac_minor": 0.4 - 0.01 * t}) for t in range(30)]
-    tr = _tracker(label_window_factor=0.01)
-    t_settled = _feed(tr, shrinking)
-    assert t_settled is None or t_settled >= 30  # here: never, the fraction never levels
-    assert _feed(_tracker(label_window_factor=0.01, t_end=30.0), shrinking) == 20
-    steady = [(t, 7, 0.9, {"frac_minor": 0.4}) for t in range(6)]
-    assert _feed(_tracker(label_window_factor=0.01), steady) == 3
+    for stationary in (False, True):
+        tr = _tracker(stationary, label_window_factor=0.01)
+        t_settled = _feed(tr, shrinking)
+        assert t_settled is None or t_settled >= 30  # here: never, the fraction never levels
+        steady = [(t, 7, 0.9, {"frac_minor": 0.4}) for t in range(6)]
+        assert _feed(_tracker(stationary, label_window_factor=0.01), steady) == 3
+    assert _feed(_tracker(False, label_window_factor=0.01, t_end=30.0), shrinking) == 3
+    assert _feed(_tracker(True, label_window_factor=0.01, t_end=30.0), shrinking) == 20
 
 
 def _first_settled(rate: float, t_end: float, window: float, bound) -> float | None:
@@ -207,7 +213,8 @@ def test_projected_change_threshold(feature, start, tol, fraction):
         want = _first_settled(rate, t_end, window, lambda t: 0.1 * (start + rate * t))
     else:
         want = _first_settled(rate, t_end, window, lambda t: tol)
-    got = _feed(_tracker(label_window_factor=0.01, label_window=window, t_end=t_end), rows)
+    got = _feed(_tracker(True, label_window_factor=0.01, label_window=window, t_end=t_end),
+                rows)  # fmt: skip
     assert got == want
     if fraction <= 1:
         assert got == window
@@ -224,10 +231,12 @@ def test_a_creeping_confidence_is_not_settled():
     label_tol until t = 333, so it settles at the next classification, t = 340; steady, it
     stops at t = W."""
     creep = [(t, 9, 1.0 - 0.0015 * t, {}) for t in range(0, 401, 10)]
-    tr = _tracker(label_every=10.0, label_window=50.0, label_window_factor=0.01, t_end=400.0)
+    tr = _tracker(True, label_every=10.0, label_window=50.0, label_window_factor=0.01,
+                  t_end=400.0)  # fmt: skip
     assert _feed(tr, creep) == 340
     steady = [(t, 9, 0.8, {}) for t in range(0, 401, 10)]
-    tr = _tracker(label_every=10.0, label_window=50.0, label_window_factor=0.01, t_end=400.0)
+    tr = _tracker(True, label_every=10.0, label_window=50.0, label_window_factor=0.01,
+                  t_end=400.0)  # fmt: skip
     assert _feed(tr, steady) == 50
 
 
@@ -258,41 +267,33 @@ def test_coarsening_rates_and_ratio():
     assert coarsening(t, data, ("n_domains",), 100.0, 0.1).stationary
 
 
-def test_shrinking_disk_is_provisional_and_records_the_curvature_rate():
+def test_shrinking_disk_is_provisional_and_records_the_curvature_rate(monkeypatch):
     """A disk of psi- (radius 12) in psi+ above line 7 (omega = 1, gamma = 2.1, b = 4,
     sigma_s = 0.45, coef3): its area falls at 2 pi sigma_s whatever its radius (normal velocity
     sigma_s kappa), so its area fraction at -2 pi sigma_s / (Lx Ly). Its label holds over the
-    window; the run to t = 100 is provisional (the disk, gone by t ~ 160, still shrinks at the
-    cap), and records that rate within 5 %; the rule of NUMERICS_VERSION 4 stopped it at
-    t = 50 as an interface."""
-    from pglsolver.analysis import convergence
+    window; under the stationary rule the run to t = 100 is provisional (the disk, gone by
+    t ~ 160, still shrinks at the cap); both rules record that rate within 5 %; the studies'
+    rule (NUMERICS_VERSION 4) stops it at t <= 60 as an interface."""
     from pglsolver.theory.interface_profile import interface_fd
     from pglsolver.theory.interface_stability import surface_tension
 
     p = dict(omega=1.0, gamma=2.1, b=4.0, L=50.0, N=64, dt=0.1, stepper="split", init="spot",
              radius=12.0, noise=0.0, seed=1, t_end=100.0, label_every=5.0)  # fmt: skip
     sigma_s = surface_tension(interface_fd(1.0, 2.1, 4.0))
-    ds = _run(p)
-    assert ds.attrs["status"] == "provisional"
-    assert (ds["label_pattern"].values[2:] == PATTERN_FLAGS["interface"]).all()
-    assert ds.attrs["label_rate_frac_minor"] == pytest.approx(-2 * math.pi * sigma_s / 50**2,
-                                                              rel=0.05)  # fmt: skip
-    assert ds.attrs["label_change_ratio"] > 1
-    assert ds.attrs["label_change_feature"] in RATE_FEATURES
-    assert ds["label_interface_length"].values[-1] < ds["label_interface_length"].values[2]
-
-    class Old(LabelStability):  # no coarsening measures: what version 4 did
-        def _measure(self, times, win, names, window):
-            self.change = convergence.Coarsening({}, math.nan)
-
-        def horizon(self, t, window=None):
-            return self.t_stop - t
-
-    spec = RunSpec.from_dict(p)
-    old = run(spec, trackers=[Old(spec)])
+    old = _run(p)
     assert old.attrs["status"] == "ok"
     assert old.attrs["label_last"] == "interface"
     assert old.attrs["t_reached"] <= 60.0
+    monkeypatch.setattr(LabelStability, "stationary", True)
+    ds = _run(p)
+    assert ds.attrs["status"] == "provisional"
+    assert (ds["label_pattern"].values[2:] == PATTERN_FLAGS["interface"]).all()
+    for d in (ds, old):
+        assert d.attrs["label_rate_frac_minor"] == pytest.approx(-2 * math.pi * sigma_s / 50**2,
+                                                                 rel=0.05)  # fmt: skip
+    assert ds.attrs["label_change_ratio"] > 1
+    assert ds.attrs["label_change_feature"] in RATE_FEATURES
+    assert ds["label_interface_length"].values[-1] < ds["label_interface_length"].values[2]
 
 
 def test_resumed_run_has_the_same_label_history_and_stop(tmp_path):

@@ -265,7 +265,11 @@ def test_cube_holds_the_stops_coarsening_rates(tmp_path, monkeypatch):
     """The label stop's coarsening measures reach the cube as each state file has them: the
     largest projected change over its tolerance (label_change_ratio) and every rate; the
     shrinking disk is provisional with its area's rate and a ratio > 1 in the cube, the flat
-    state ok with a ratio <= 1 (stationary: what the stop requires)."""
+    state ok with a ratio <= 1 (stationary: what the stationary rule requires, here the
+    stop's rule)."""
+    from pglsolver.analysis.convergence import LabelStability
+
+    monkeypatch.setattr(LabelStability, "stationary", True)
     monkeypatch.chdir(tmp_path)
     cfg = load_config(STOP_CONFIG)
     pts = grid(cfg)
