@@ -212,6 +212,8 @@ class RunSpec:
             if getattr(init, name) >= numerics.max_amplitude:
                 raise ParameterError(name, getattr(init, name), "must be below max_amplitude="
                                      f"{numerics.max_amplitude:g}, the blow-up bound on |psi|")
+        if not init.is_file:  # a start the model is known to blow up (eq. w from noise)
+            MODELS[model].check_start(params, domain.Lx * domain.Ly, init.kind)
         return cls(model, params, domain, numerics, init)
 
     @staticmethod

@@ -23,9 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
-from pglsolver.errors import BlowUpError
+from pglsolver.errors import BlowUpError, ParameterError
 from pglsolver.io import write_atomic
 from pglsolver.numerics.diagnostics import diagnostics, sample_frame
+from pglsolver.numerics.models import MODELS
 from pglsolver.numerics.params import Numerics, RunSpec
 from pglsolver.numerics.runfile import History, fields, make_dataset
 from pglsolver.numerics.steppers import Stepper
@@ -175,10 +176,16 @@ class BlowUp(Tracker):
         amax = float(np.max(np.abs(X))) if np.all(np.isfinite(X)) else math.inf
         if amax > n.max_amplitude:
             p = ", ".join(f"{k}={v}" for k, v in vars(spec.params).items())
+            hint = "try a smaller dt"
+            try:  # a blow-up of the model itself (eq. w) is no matter of dt
+                MODELS[spec.model].check_start(spec.params, spec.domain.Lx * spec.domain.Ly,
+                                               "noise")  # fmt: skip
+            except ParameterError as exc:
+                hint = f"{exc.field}={exc.value}: {exc.reason}"
             raise BlowUpError(
                 f"solution blew up at t={run.time(step):.6g} (max|field|={amax:.3g} > "
                 f"max_amplitude={n.max_amplitude:g}): model={spec.model} {p}, stepper={n.stepper}, "
-                f"dt={n.dt}; try a smaller dt"
+                f"dt={n.dt}; {hint}"
             )
 
 

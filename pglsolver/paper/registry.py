@@ -60,7 +60,12 @@ def sequence_figure(label: str, caption: str, panels: tuple[str, ...], *,
 
 
 _W_NORM = ("eq. w's 1/S makes the coupling ≈ 1e-5 at L = 160 and the interface turns into a "
-           "labyrinth; these runs omit 1/S (`w_norm: none`).")  # fmt: skip
+           "labyrinth; these runs omit 1/S (`w_norm: none`). Without 1/S eq. w blows up any "
+           "pattern that grows from noise, in finite time (t ≈ 13 from noise 0.01 at γ = 1.75, "
+           "the same at dt = 0.1 and 0.02, N = 128 and 256): on stripes of wavenumber "
+           "k_c = √(ω/b) it adds ε π r0² k_c² A²/2 = 3.02 A²/2 to the forcing, more than their "
+           "cubic saturation 3A²/4, so these runs start from interfaces or a spot, and a run "
+           "from noise is refused (pglsolver.numerics.models.pgle.nonlocal_blowup).")  # fmt: skip
 
 # The captions are the paper's (quoted); Fig. phase_theory and density_squares are pglsolver's.
 register(PaperFigure(

@@ -23,6 +23,7 @@ import pandas as pd
 from pglsolver.errors import ParameterError, finite_number
 from pglsolver.io import read_yaml_mapping
 from pglsolver.numerics.models import MODELS, is_eq1
+from pglsolver.numerics.models.base import Model
 from pglsolver.numerics.params import MAX_SEED, RunSpec
 from pglsolver.study.layout import StudyLayout
 from pglsolver.study.limits import (
@@ -197,7 +198,29 @@ def load_config(source: ConfigSource) -> dict[str, Any]:
             check_size(f"numerics.{key}", value, n, limit, allow_large=allow,
                        override="allow_large: true")  # fmt: skip
     _check_dt(cfg)
+    _check_starts(cfg)
     return cfg
+
+
+def _check_starts(cfg: Mapping[str, Any]) -> None:
+    """Every fresh start of the grid one its model does not blow up
+    (:meth:`~pglsolver.numerics.models.base.Model.check_start`: eq. w from noise), checked
+    once per point without its seed; refused with the key path (``model.w_norm='none': ...``)
+    and the point."""
+    check = MODELS[cfg["model"]["name"]].check_start
+    if check.__func__ is Model.check_start.__func__:  # type: ignore[attr-defined]
+        return  # the model refuses no start: no point to build
+    seen: set[tuple] = set()
+    for point in grid(cfg).to_dict("records"):
+        key = tuple(sorted((k, v) for k, v in point.items() if k != "seed"))
+        if key not in seen:
+            seen.add(key)
+            try:
+                RunSpec.from_dict(run_params(cfg, point))
+            except ParameterError as exc:
+                err = _config_error(cfg, point, exc)
+                raise ParameterError(err.field, err.value,
+                                     f"{err.reason} (at {_rule_point(point)})") from None
 
 
 #: The run settings a numerics rule sets point by point (pglsolver.study.numerics_rule).

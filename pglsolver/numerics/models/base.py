@@ -181,6 +181,13 @@ class Model:
         raise InapplicableStart("model", cls.name, "has no flat states known to the package")
 
     @classmethod
+    def check_start(cls, params: object, area: float, init: str) -> None:
+        """Refuse a start ``init`` (a kind of :data:`~pglsolver.numerics.params.INIT_KINDS` or
+        a file) from which the model's solution is known to blow up in a box of ``area``
+        (:class:`~pglsolver.errors.ParameterError` naming the parameter and the reason); here:
+        none is."""
+
+    @classmethod
     def most_unstable_k(cls, params: object, kmax: float = 4.0) -> float:
         """The wavenumber of fastest growth of its base state (the hexagon start's)."""
         raise InapplicableStart("init", "hexagons", f"model {cls.name} knows no unstable k")

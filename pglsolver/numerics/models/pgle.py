@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pglsolver.errors import InapplicableStart
+from pglsolver.errors import InapplicableStart, ParameterError
 from pglsolver.numerics.models.base import DEFAULT_SETUP, Block, FieldSetup, Model
 from pglsolver.numerics.models.parameters import FIXED_KEY, KEY, Param, check_fields
 from pglsolver.theory._common import has_flat_states, s_of
@@ -53,7 +53,9 @@ NONLOCAL_PARAMS: tuple[Param, ...] = (
           exclusive_minimum=0.0, role=KEY),
     Param("w_norm", "normalisation of the non-local kernel (eq. w)",
           "normalisation of the non-local coupling w: area divides by the box area S as eq. w "
-          "prints, none omits 1/S", label="w", units=None, default="area", choices=W_NORMS,
+          "prints, none omits 1/S; where eps' pi r0^2 omega/b >= 3/2 (eps' = eps/S or eps) w "
+          "blows a pattern grown from noise up in finite time, and init noise is refused",
+          label="w", units=None, default="area", choices=W_NORMS,
           role=FIXED_KEY),
 )  # fmt: skip
 PGLE_PARAMS = (*EQ1_PARAMS, *FORCING_PARAMS, *NONLOCAL_PARAMS)
@@ -86,6 +88,49 @@ class PGLEParams:
     def s(self) -> float:
         """s with s² = γ² − ω² (eq2a); NaN where γ² < ω²."""
         return s_of(self.omega, self.gamma)
+
+
+#: The gain :func:`nonlocal_gain` at and above which eq. w blows up stripes grown from noise.
+NONLOCAL_BLOWUP_GAIN = 1.5
+
+
+def pattern_k2(p) -> float:
+    """k_c² = ω/b of eq1's pattern wavenumber (ω − b k² = 0: ψ = 0's fastest band, line 1's
+    onset for bω > 1); 0 where ω/b ≤ 0 or b = 0 (no finite-k band)."""
+    return max(p.omega / p.b, 0.0) if p.b != 0 else 0.0
+
+
+def nonlocal_gain(p, area: float) -> float:
+    """G = ε' π r0² k_c² of eq. w (ε' = ε/S with ``w_norm="area"``, S = ``area``; ε with
+    ``"none"``), k_c² of :func:`pattern_k2`.
+
+    A stripe ψ = A cos(k_c x) keeps Im ψ = 0 (ω − b k_c² = 0); for r0 ≫ 2π/k_c, w is uniform,
+    w = ε' π r0² ⟨|∇ψ|²⟩ = G A²/2, and eq1 projected on cos(k_c x) gives
+    dA/dt = (γ − 1 − k_c²) A − (3/4 − G/2) A³. For G > 3/2 (:data:`NONLOCAL_BLOWUP_GAIN`)
+    the cubic term drives A to infinity in finite time: a blow-up of the model, not of the
+    time step. At ε = 0.002, r0 = 40, ω = 1.2, b = 4, ``"none"`` (Fig. supos): G = 3.02.
+    """
+    norm = p.eps / area if p.w_norm == "area" else p.eps
+    return float(norm * np.pi * p.r0**2 * pattern_k2(p))
+
+
+def nonlocal_blowup(p, area: float) -> str | None:
+    """Why ψ blows up from noise under eq. w at ``p`` in a box of ``area`` (None where it
+    does not): the trivial state grows stripes at k_c (γ > 1 + k_c²) and
+    :func:`nonlocal_gain` ≥ :data:`NONLOCAL_BLOWUP_GAIN`."""
+    if p.eps == 0.0:
+        return None
+    k2 = pattern_k2(p)
+    gain = nonlocal_gain(p, area)
+    if p.gamma - 1.0 - k2 <= 0.0 or gain < NONLOCAL_BLOWUP_GAIN:
+        return None
+    strength = "eps/S" if p.w_norm == "area" else "eps"
+    return (f"with eps={p.eps:g}, r0={p.r0:g}, w_norm={p.w_norm}: eq. w's gain on stripes of "
+            f"eq1's wavenumber k_c = sqrt(omega/b) = {np.sqrt(k2):.3g}, {strength}*pi*r0^2*k_c^2 "
+            f"= {gain:.3g}, is at least {NONLOCAL_BLOWUP_GAIN:g}, where it outgrows their cubic "
+            "saturation: a pattern grown from noise blows up in finite time (the model's "
+            "blow-up, not the time step's); start from an interface or a spot, or make "
+            "eps*r0^2 smaller (w_norm: area divides it by the box area)")  # fmt: skip
 
 
 def pgle_symbol(p, k2: np.ndarray) -> np.ndarray:
@@ -191,6 +236,15 @@ class PGLE(Eq1States, Model):
             if self.kern is not None:  # full planes for the compiled gradient
                 self._kxy = [np.ascontiguousarray(np.broadcast_to(k, grid.spectral_shape))
                              for k in (self._dkx, self._dky)]  # fmt: skip
+
+    @classmethod
+    def check_start(cls, params: PGLEParams, area: float, init: str) -> None:
+        """Refuse the ``noise`` start where eq. w blows it up (:func:`nonlocal_blowup`),
+        naming ``w_norm`` (``eps`` with ``w_norm="area"``)."""
+        reason = nonlocal_blowup(params, area) if init == "noise" else None
+        if reason is not None:
+            key = "w_norm" if params.w_norm == "none" else "eps"
+            raise ParameterError(key, getattr(params, key), reason)
 
     def linear_blocks(self, k2: np.ndarray) -> list[Block]:
         """The 2×2 symbol of eq1 at each k² (K,) → (K, 2, 2)."""
