@@ -4,7 +4,7 @@ int_num: >-
   As the caption: A (solid) rises from −√(s−1) to +√(s−1) through x = 0 with one overshoot on
   each side; B (dashed) is a small odd bump, positive left of the centre and negative right of it.
 int_spec: >-
-  Both curves in one panel as in the paper: the solid one (ω = 1.3) is positive for 0 < k < 0.26
+  Both curves in one panel as in the paper: the solid one (ω = 1.3) is positive for 0 < k < 0.268
   (the inset), the dashed one (ω = 1) is below zero for every k > 0. The kinks near k = 0.8 are
   where the largest eigenvalue changes branch.
 adj: >-
@@ -45,8 +45,8 @@ supos_c: >-
   The spot of radius 10 shrinks within t ≈ 200 to a stable single super-oscillon of radius
   about 3.5 (wall length 22 = its circumference), unchanged to t = 2000, as the paper's (c).
 sup_osc: >-
-  (a) Both stable states at γ = 1.8: the paper's (left; A(0) = −0.942) and a second, wider one
-  (right; A(0) = −0.666) the paper does not show. (b) Their m = 0 eigenfunctions, peaked at the
+  (a) Both stable states at γ = 1.8: left, A(0) = −0.942; right, a wider one, A(0) = −0.666.
+  Which of them the paper's (a) shows is not known: the paper's source has no figure files. (b) Their m = 0 eigenfunctions, peaked at the
   spot's wall (r ≈ 6 and 10).
 phase_theory: >-
   Lines 1–7 alone, numbered where they leave the frame: line 1 lowest, lines 2, 4, 5 nearly on

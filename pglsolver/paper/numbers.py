@@ -154,20 +154,14 @@ def sequence_numbers(ds: xr.Dataset, start: str = "") -> dict[str, Any]:
 
 def interface_growth(omega: float, gamma: float, b: float) -> dict[str, float]:
     """Largest transverse growth rate of the straight interface (corrected eq16) over
-    k = 0..0.5 (refined around the maximum by a parabola), its k and 1/lambda_max."""
-    from pglsolver.theory.interface import interface_fd, transverse_spectrum
+    k = 0..0.5, found by a root finder
+    (:func:`~pglsolver.theory.interface_stability.transverse_maximum`), its k and
+    1/lambda_max."""
+    from pglsolver.theory.interface import interface_fd, transverse_maximum
 
-    f = interface_fd(omega, gamma, b)
-    k = np.linspace(0.0, 0.5, 26)
-    lam = np.asarray(transverse_spectrum(k, f), float)
-    j = int(np.clip(np.argmax(lam), 1, k.size - 2))
-    kk = np.linspace(k[j - 1], k[j + 1], 9)
-    ll = np.asarray(transverse_spectrum(kk, f), float)
-    c = np.polyfit(kk, ll, 2)
-    k_max = float(-c[1] / (2 * c[0]))
-    lam_max = float(np.polyval(c, k_max))
-    return {"lam_max": lam_max, "k_max": k_max,
-            "efold_time": 1.0 / lam_max if lam_max > 0 else None}
+    top = transverse_maximum(interface_fd(omega, gamma, b), 0.5, 26)
+    return {"lam_max": top.lam_max, "k_max": top.k_max,
+            "efold_time": 1.0 / top.lam_max if top.lam_max > 0 else None}
 
 
 def _plain(v: Any) -> Any:

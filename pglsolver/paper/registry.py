@@ -94,25 +94,28 @@ register(sequence_figure(
     "interf_fig",
     "(a-d) Interface instability and labyrinth formation, Eq. (eq1), ω = 2, b = 4, γ = 2.9, "
     "domain size 100 × 100 units, the snapshot are taken at times t = 1000, 1600, 2300, 4640.",
-    ("undulating interface", "fingers", "labyrinth forming", "labyrinth"),
+    ("\"decorated\" interfaces (a)",) + ("\"the undulations grow and finally form "
+                                          "labyrinthine patterns\" (b-d)",) * 3,
 ))  # fmt: skip
 register(sequence_figure(
     "supos_a",
     "Computer simulations of modified Eq. (eq1). Surface plots show Re Ψ for different "
     "stationary solutions: (a) the saturated interface, ω = 1.2, γ = 1.85, b = 4, ε = 0.002, "
     "r0 = 40, L = 160.",
-    ("decorated interface", "saturated interface"), note=_W_NORM,
+    ("\"the saturated interface\", \"interfaces with stable decorations\" (a stationary "
+     "state; its time not stated)",), note=_W_NORM,
 ))  # fmt: skip
 register(sequence_figure(
     "supos_b",
     "(b) saturated interface with bound super-oscillons, ω = 1.2, γ = 1.75, b = 4, "
     "ε = 0.002, r0 = 40, L = 160.",
-    ("interface with bound super-oscillons",), note=_W_NORM,
+    ("\"a decorated interface and a chain of super-oscillons bound to the decorations\" (a "
+     "stationary state; its time and start not stated)",), note=_W_NORM,
 ))  # fmt: skip
 register(sequence_figure(
     "supos_c",
     "(c) single super-oscillon at ω = 1.2, γ = 2.2, b = 4, ε = 0.002, r0 = 40, L = 100.",
-    ("single super-oscillon",), note=_W_NORM,
+    ("\"single super-oscillon\" (a stationary state; its time not stated)",), note=_W_NORM,
 ))  # fmt: skip
 register(PaperFigure(
     "sup_osc",
@@ -142,8 +145,8 @@ register(sequence_figure(
     "interf_fig1",
     "(a-d) labyrinth formation from a circular spot, SHE, δ = 1.4, domain size 100 × 100 "
     "units, t = 200, 1300, 1700, 1900.",
-    ("spot", "fingers from the spot", "labyrinth forming", "labyrinth"),
-    start="a circular spot",
+    ("not stated per panel; \"labyrinth formation from a circular spot\"",),
+    start="\"from a circular spot\"; its size and noise not stated",
 ))  # fmt: skip
 register(PaperFigure(
     "interf_speed",
@@ -158,5 +161,6 @@ register(sequence_figure(
     "density_squares",
     "(pglsolver) The paper's Sec. II: coupling ψ to the layer's density (eq0a/eq0b) turns "
     "rolls into squares; the paper has no figure of it.",
-    ("squares",),
+    ("not a paper figure; Sec. II: at small ζρ0/β \"the primary bifurcation is subcritical "
+     "and leads to the emergence of square patterns\" (Refs. at, atv)",),
 ))  # fmt: skip

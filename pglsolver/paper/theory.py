@@ -41,19 +41,23 @@ def int_num(p: Mapping[str, Any], inputs: Mapping[str, Any]) -> Computed:
 
 def int_spec(params: list[Mapping[str, Any]], inputs: Mapping[str, Any]) -> Computed:
     """Fig. int_spec (eq16, corrected sign): lambda(k) of the interface at each parameter set
-    of ``params`` (with its line ``style``), on :data:`SPEC_K`."""
-    from pglsolver.theory.interface import surface_tension, transverse_spectrum
+    of ``params`` (with its line ``style``), on :data:`SPEC_K`; its maximum and band edge by a
+    root finder (:func:`~pglsolver.theory.interface_stability.transverse_maximum`)."""
+    from pglsolver.theory.interface import (
+        surface_tension,
+        transverse_maximum,
+        transverse_spectrum,
+    )
 
     curves, rows = [], []
     for p in params:
         f = _interface(p)
         lam = np.asarray(transverse_spectrum(SPEC_K, f), float)
         curves.append({**p, "k": SPEC_K, "lam": lam})
-        j = int(np.argmax(lam))
-        pos = SPEC_K[lam > 1e-9]
-        rows.append({**p, "sigma": surface_tension(f), "lam_max": float(lam[j]),
-                     "k_max": float(SPEC_K[j]), "k_band_top": float(pos.max()) if pos.size
-                     else 0.0, "lam_at_k1": float(lam[-1])})  # fmt: skip
+        top = transverse_maximum(f, float(SPEC_K[-1]), SPEC_K.size)
+        rows.append({**p, "sigma": surface_tension(f), "lam_max": top.lam_max,
+                     "k_max": top.k_max, "k_band_top": top.k_band_top,
+                     "lam_at_k1": float(lam[-1])})  # fmt: skip
     numbers = {"curves": rows, "k": [float(SPEC_K[0]), float(SPEC_K[-1]), int(SPEC_K.size)]}
     return Computed(numbers, curves)
 

@@ -10,15 +10,18 @@
 from pglsolver.theory.interface_drift import Drift, drift
 from pglsolver.theory.interface_profile import Interface, decay_rate, interface_bvp, interface_fd
 from pglsolver.theory.interface_stability import (
+    TransverseMaximum,
     adjoint_mode,
     line7,
     surface_tension,
+    transverse_maximum,
     transverse_spectrum,
 )
 
 __all__ = [
     "Drift",
     "Interface",
+    "TransverseMaximum",
     "adjoint_mode",
     "decay_rate",
     "drift",
@@ -26,5 +29,6 @@ __all__ = [
     "interface_fd",
     "line7",
     "surface_tension",
+    "transverse_maximum",
     "transverse_spectrum",
 ]

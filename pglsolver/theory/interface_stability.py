@@ -10,9 +10,10 @@ slip). coef3 as printed is the solvability condition of the corrected equation.
 from __future__ import annotations
 
 import itertools
+from typing import NamedTuple
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import brentq, minimize_scalar
 from scipy.sparse.linalg import eigs, splu
 
 from pglsolver.theory._common import TheoryError, finite_array, finite_scalar
@@ -25,7 +26,8 @@ from pglsolver.theory.interface_profile import (
 )
 from pglsolver.theory.linear import line2, line3
 
-__all__ = ["adjoint_mode", "line7", "surface_tension", "transverse_spectrum"]
+__all__ = ["TransverseMaximum", "adjoint_mode", "line7", "surface_tension", "transverse_maximum",
+           "transverse_spectrum"]  # fmt: skip
 
 
 def transverse_spectrum(k, iface: Interface, n_eig: int = 6) -> np.ndarray:
@@ -43,6 +45,42 @@ def transverse_spectrum(k, iface: Interface, n_eig: int = 6) -> np.ndarray:
         w = eigs(op - kk * kk * km, k=n_eig, sigma=0.05, which="LM", return_eigenvectors=False)
         out[i] = np.max(w.real)
     return out.reshape(np.shape(k)) if np.ndim(k) else out[0]
+
+
+class TransverseMaximum(NamedTuple):
+    """The unstable band of lambda(k) (corrected eq16): its largest rate, where, and its edge."""
+
+    k_max: float  #: wavenumber of the largest growth rate
+    lam_max: float  #: lambda(k_max), per unit time
+    k_band_top: float  #: the largest k with lambda > 0 (0: no unstable band)
+
+
+#: lambda(k) at most this counts as 0: the translation mode's lambda(0) is 0 to round-off.
+BAND_TOL = 1e-9
+
+
+def transverse_maximum(iface: Interface, k_hi: float = 1.0, n: int = 51,
+                       xtol: float = 1e-7) -> TransverseMaximum:  # fmt: skip
+    """The maximum of lambda(k) (:func:`transverse_spectrum`, corrected eq16) on 0 <= k <=
+    ``k_hi`` and the top of its unstable band, by a root finder: bracketed on ``n`` grid
+    points, then Brent's bounded minimisation of -lambda around the grid's maximum and
+    Brent's root of lambda(k) = 0 at the band's edge (both to ``xtol`` in k)."""
+    k = np.linspace(0.0, k_hi, n)
+    lam = np.asarray(transverse_spectrum(k, iface), float)
+    j = int(np.argmax(lam))
+    if lam[j] <= BAND_TOL:
+        return TransverseMaximum(float(k[j]), float(lam[j]), 0.0)
+    lo, hi = k[max(j - 1, 0)], k[min(j + 1, n - 1)]
+    res = minimize_scalar(lambda x: -float(transverse_spectrum(x, iface)), bounds=(lo, hi),
+                          method="bounded", options={"xatol": xtol})  # fmt: skip
+    k_max, lam_max = float(res.x), float(-res.fun)
+    above = np.nonzero(lam > BAND_TOL)[0]
+    top = int(above.max())
+    if top == n - 1:
+        raise TheoryError(f"the unstable band reaches k_hi={k_hi}: widen it")
+    edge = brentq(lambda x: float(transverse_spectrum(x, iface)) - BAND_TOL, k[top], k[top + 1],
+                  xtol=xtol)  # fmt: skip
+    return TransverseMaximum(k_max, lam_max, float(edge))
 
 
 def adjoint_mode(iface: Interface) -> tuple[np.ndarray, np.ndarray]:

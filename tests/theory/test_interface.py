@@ -17,6 +17,7 @@ from pglsolver.theory.interface import (
     interface_fd,
     line7,
     surface_tension,
+    transverse_maximum,
     transverse_spectrum,
 )
 from pglsolver.theory.linear import line3
@@ -110,6 +111,29 @@ def _spectrum_with_sign(k, iface, sign):
     m = (op - k * k * sp.identity(2 * n) - sign * b * k * k * rot).tocsc()
     w = eigs(m, k=4, sigma=0.05, return_eigenvectors=False)
     return float(np.max(w.real))
+
+
+def test_transverse_maximum_against_a_fine_scan(iface_1, iface_13):
+    """Fig. int_spec's lambda_max, its k and the band's edge (a root finder on the 51-point
+    grid) against a scan in steps of 5e-4 of the operator built here (eq16, corrected sign):
+    4.4877e-3 at k = 0.1896, band to 0.2682 at omega = 1.3; no band at omega = 1."""
+    top = transverse_maximum(iface_13)
+    k = np.arange(0.175, 0.205, 5e-4)
+    lam = np.array([_spectrum_with_sign(x, iface_13, 1.0) for x in k])
+    j = int(np.argmax(lam))
+    assert 0 < j < k.size - 1
+    assert abs(top.k_max - k[j]) <= 5e-4
+    assert lam[j] - 1e-10 <= top.lam_max <= lam[j] + 1e-7  # the scan's maximum, not above it
+    assert top.lam_max == pytest.approx(4.4877e-3, abs=1e-7)
+    edge = np.arange(0.262, 0.274, 5e-4)
+    sign = np.array([_spectrum_with_sign(x, iface_13, 1.0) for x in edge]) > 0
+    i = int(np.argmin(sign))  # the first k of the scan with lambda <= 0
+    assert sign[:i].all()
+    assert not sign[i:].any()
+    assert edge[i - 1] <= top.k_band_top <= edge[i]
+    stable = transverse_maximum(iface_1)
+    assert stable.k_band_top == 0.0
+    assert stable.lam_max < 1e-9
 
 
 @pytest.mark.parametrize("omega", [1.0, 1.3])
