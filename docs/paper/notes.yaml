@@ -51,14 +51,23 @@ sup_osc: >-
 phase_theory: >-
   Lines 1–7 alone, numbered where they leave the frame: line 1 lowest, lines 2, 4, 5 nearly on
   one another, then 3 and 6, line 7 highest; all meet near γ = 1 as ω → 0.
-phase: >-
-  The paper_b4 study (b = 4, 31 × 33 points from noise, left, and from two straight interfaces,
-  right; L = 100, N = 128): none below line 1, stripes between line 1 and lines 3–6, labyrinths
-  between lines 3 and 7, super-oscillons, interfaces and then flat states above line 7 from
-  noise; from the interface start straight walls everywhere above line 7, decorating into
-  labyrinths below it — the regions of the paper's caption (docs/paper_b4.md has the counts).
-  Without the paper_b4 cube this figure is drawn from the coarse noise study of
-  config/paper.yaml.
+phase:
+  # by the study the picture is drawn from (the table's source row): paper.phase_cube when it
+  # exists (snakemake --cores 2 --configfile config/paper_b4.yaml first), else this config's own
+  paper_b4: >-
+    The paper_b4 study (config/paper_b4.yaml: b = 4, 31 × 33 points from noise, left, and from
+    two straight interfaces, right; L = 100, N = 128, dt = 0.1, up to t = 1000 with the
+    label-stability stop): none below line 1, stripes between line 1 and lines 3–6, labyrinths
+    between lines 3 and 7, super-oscillons, interfaces and then flat states above line 7 from
+    noise; from the interface start straight walls everywhere above line 7, decorating into
+    labyrinths below it — the regions of the paper's caption (docs/paper_b4.md has the counts).
+  paper: >-
+    The coarse noise study of config/paper.yaml (b = 4, 6 × 11 points from noise; L = 50, N = 64,
+    up to t = 400), drawn because the paper_b4 cube does not exist: none below line 1, stripes
+    from line 1 up to lines 3–6, labyrinths between them and line 7, above line 7 interfaces,
+    with super-oscillons and decorated interfaces next to it at ω = 1.5–2, flat states only at
+    ω = 0.5. Its cells are too large to show the bands between lines 2 and 6; the paper's
+    picture is the paper_b4 study's (29 min on 2 cores, docs/paper_b4.md).
 interf_fig1: >-
   The spot's wall (t = 200) breaks into fingers that fill most of the box by t = 1300 (the
   classifier says `squares` there) and a

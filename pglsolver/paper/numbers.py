@@ -181,8 +181,13 @@ def phase(params: Mapping[str, Any], inputs: Mapping[str, Any]) -> Computed:
     return Computed(numbers, (inputs["cube"], list(inputs.get("theory", []))))
 
 
+#: The settings of a Fig. phase cube (its attributes) that its table names.
+PHASE_SETTINGS = ("L", "N", "dt", "t_end", "stepper", "steady_tol", "label_every")
+
+
 def phase_numbers(ds: xr.Dataset, source: str) -> dict[str, Any]:
-    """Class counts (per start) of a Fig. phase cube and where it came from."""
+    """Class counts (per start) of a Fig. phase cube, where it came from and its settings
+    (:data:`PHASE_SETTINGS`, those of its attributes it has)."""
     from pglsolver import decode_flags
 
     names = decode_flags(ds["pattern"]).load()
@@ -191,7 +196,9 @@ def phase_numbers(ds: xr.Dataset, source: str) -> dict[str, Any]:
         sub = names.sel(init=init).values.ravel()
         vals, cnt = np.unique(sub.astype(str), return_counts=True)
         counts[str(init)] = {str(v): int(c) for v, c in zip(vals, cnt, strict=True)}
+    settings = {k: _plain(ds.attrs[k]) for k in PHASE_SETTINGS if k in ds.attrs}
     return {"figure": "phase", "source": source, "study": str(ds.attrs.get("study", "")),
+            "settings": settings, "inits": [str(i) for i in ds["init"].values],
             "points": int(names.size), "omega": [float(ds.omega.min()), float(ds.omega.max()),
                                                  int(ds.omega.size)],
             "gamma": [float(ds.gamma.min()), float(ds.gamma.max()), int(ds.gamma.size)],
@@ -319,7 +326,9 @@ def paper_settings(config: Mapping[str, Any]) -> dict[str, Any]:
 
 def read_notes(path: str | os.PathLike | None) -> dict[str, str]:
     """The notes file of the page (YAML: figure label -> what its picture shows, written after
-    looking at it); {} for None. An unknown label or a non-text note is refused, naming it."""
+    looking at it; a study figure's: study name -> text, the note of the picture drawn from
+    that study's cube); {} for None. An unknown label or a non-text note is refused, naming
+    it."""
     from pglsolver.io import read_yaml_mapping
     from pglsolver.paper.registry import FIGURES
 
@@ -329,6 +338,12 @@ def read_notes(path: str | os.PathLike | None) -> dict[str, str]:
     for name, text in notes.items():
         if name not in FIGURES:
             raise ParameterError(f"paper.notes.{name}", text, "is not a figure of the paper")
-        if not isinstance(text, str):
-            raise ParameterError(f"paper.notes.{name}", text, "must be a string")
+        by_study = FIGURES[name].kind == "study" and isinstance(text, dict)
+        texts = text.items() if by_study else [(None, text)]
+        for study, t in texts:
+            if not isinstance(t, str):
+                where = f"paper.notes.{name}" + (f".{study}" if study is not None else "")
+                raise ParameterError(where, t, "must be a string" + (
+                    "" if FIGURES[name].kind != "study" else " or, for a study figure, a "
+                    "mapping study -> string"))  # fmt: skip
     return notes

@@ -72,13 +72,25 @@ paper states against what pglsolver gives, and the erratum where the paper is wr
 """
 
 
+def _note(note: str | Mapping[str, str] | None, numbers: Mapping[str, Any]) -> str:
+    """A figure's note: the text, or a study figure's note for the study its numbers came from
+    (``numbers["study"]``), or a line saying none was written for that study."""
+    if not isinstance(note, Mapping):
+        return str(note or "")
+    study = numbers.get("study", "")
+    if study in note:
+        return str(note[study])
+    return (f"*No note was written for this picture drawn from the study {study}; the notes "
+            f"describe the picture of {', '.join(note)}.*")
+
+
 def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, str] | None = None,
                 missing: str = "not made in this run",
                 layout: PaperLayout | None = None) -> str:  # fmt: skip
     """The page for ``numbers`` (label -> that figure's JSON); ``notes`` (label -> text, the
     config's ``paper.notes``: what the picture shows, written after looking at it) follow the
-    tables; ``layout``: where the page and the pictures are (None: docs/paper.md and
-    docs/paper/)."""
+    tables (a study figure's: study -> text, the note of the study its numbers came from);
+    ``layout``: where the page and the pictures are (None: docs/paper.md and docs/paper/)."""
     notes = notes or {}
     layout = layout or PaperLayout()
     lines = [HEADER.format(out=layout.out.as_posix(), link=layout.out_link)]
@@ -93,8 +105,9 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
         lines += [*_table(rows), ""]
         if erratum:
             lines += [f"**Erratum / difference:** {erratum}", ""]
-        if notes.get(name):
-            lines += [" ".join(str(notes[name]).split()), ""]
+        note = _note(notes.get(name), n)
+        if note:
+            lines += [" ".join(note.split()), ""]
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -117,13 +117,16 @@ def phase(n: Mapping) -> tuple[list[Row], str]:
     rows = [("source", "\"Phase diagram for Eq. (eq1) at b = 4\"; its ω, γ ranges not stated",
              f"{n['source']} (study {n['study']}): {n['points']} points, ω {n['omega'][0]:g}"
              f"-{n['omega'][1]:g} ({n['omega'][2]}), γ {n['gamma'][0]:g}-{n['gamma'][1]:g} "
-             f"({n['gamma'][2]})")]
+             f"({n['gamma'][2]}); starts {', '.join(n.get('inits') or n['counts'])}"
+             + "".join(f", {k} = {v:g}" if isinstance(v, (int, float)) else f", {k} {v}"
+                       for k, v in (n.get("settings") or {}).items()))]  # fmt: skip
     for init, c in n["counts"].items():
         rows.append((f"classes, start {init}", "\"no patterns\", \"stripes\", \"hexagons\", "
                      "\"non-trivial flat states\", \"Interfaces\" (how started: not stated)",
                      ", ".join(f"{k} {v}" for k, v in sorted(c.items()))))
-    return rows, ("no hexagons from noise: the band between lines 5 and 6 is a few grid steps "
-                  "wide and stripes are stable there too (docs/paper_b4.md).")
+    return rows, ("no hexagons from noise: the band between lines 5 and 6, where the caption "
+                  "puts them, is a few steps of the paper_b4 grid wide and stripes are stable "
+                  "there too (docs/paper_b4.md).")
 
 
 def sequence(n: Mapping, panels: tuple[str, ...] = (), start: str = "not stated",

@@ -116,3 +116,46 @@ def test_interf_speed_points_lie_on_the_line() -> None:
         scale = pt["q"] * n["alpha"]
         assert pt["v_theory"] == pytest.approx(scale * math.sin(pt["Phi"] - n["Phi0"]), rel=1e-10)
         assert abs(pt["v"] - pt["v_theory"]) < 0.01 * scale
+
+
+def test_phase_note_is_the_one_of_the_cube_it_was_drawn_from() -> None:
+    """Fig. phase's note is chosen by the study its numbers came from: the paper_b4 one for
+    the committed numbers, the coarse one for config/paper.yaml's own cube (the page a fresh
+    clone without the paper_b4 cube makes), a line saying none was written for another; each
+    note's grid and mesh are its config's."""
+    import re
+
+    from pglsolver.paper.numbers import read_notes
+    from pglsolver.study.config import load_config
+
+    notes = read_notes(ROOT / "docs/paper/notes.yaml")
+    assert set(notes["phase"]) == {"paper_b4", "paper"}
+    for study, config in (("paper_b4", "paper_b4.yaml"), ("paper", "paper.yaml")):
+        numbers = {**NUMBERS, "phase": {**NUMBERS["phase"], "study": study}}
+        page = render_page(numbers, notes)
+        section = page[page.index("## Fig. phase\n"):page.index("## Fig. interf_fig1")]
+        assert " ".join(notes["phase"][study].split()) in section
+        other = "paper" if study == "paper_b4" else "paper_b4"
+        assert " ".join(notes["phase"][other].split()) not in section
+        cfg = load_config(str(ROOT / "config" / config))
+        nw, ng = cfg["grid"]["omega"]["num"], cfg["grid"]["gamma"]["num"]
+        assert f"{nw} × {ng} points" in notes["phase"][study]
+        mesh = re.search(r"L = (\d+), N = (\d+)", notes["phase"][study]).groups()
+        assert (float(mesh[0]), int(mesh[1])) == (cfg["mesh"]["L"], cfg["mesh"]["N"])
+    page = render_page({**NUMBERS, "phase": {**NUMBERS["phase"], "study": "other"}}, notes)
+    assert "No note was written for this picture drawn from the study other" in page
+
+
+def test_a_study_note_must_be_text(tmp_path) -> None:
+    """A study figure's note by study takes text only, named by its key path; a theory
+    figure's note takes no mapping."""
+    from pglsolver.errors import ParameterError
+    from pglsolver.paper.numbers import read_notes
+
+    bad = tmp_path / "notes.yaml"
+    bad.write_text("phase: {paper: 3}\n")
+    with pytest.raises(ParameterError, match=r"paper\.notes\.phase\.paper"):
+        read_notes(bad)
+    bad.write_text("int_num: {paper: text}\n")
+    with pytest.raises(ParameterError, match=r"paper\.notes\.int_num"):
+        read_notes(bad)
