@@ -49,8 +49,9 @@ sup_osc: >-
   Which of them the paper's (a) shows is not known: the paper's source has no figure files. (b) Their m = 0 eigenfunctions, peaked at the
   spot's wall (r ≈ 6 and 10).
 phase_theory: >-
-  Lines 1–7 alone, numbered where they leave the frame: line 1 lowest, lines 2, 4, 5 nearly on
-  one another, then 3 and 6, line 7 highest; all meet near γ = 1 as ω → 0.
+  Lines 1–7 alone, numbered where they leave the frame (line 7 through the top, its number
+  above it; lines 2, 4 and 5 share one number): line 1 lowest, lines 2, 4, 5 nearly on one
+  another, then 3 and 6, line 7 highest; all meet near γ = 1 as ω → 0.
 phase:
   # by the study the picture is drawn from (the table's source row): paper.phase_cube when it
   # exists (snakemake --cores 2 --configfile config/paper_b4.yaml first), else this config's own

@@ -41,6 +41,7 @@ from pglsolver.figures.style import (
     MARK_COLOR,
     NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
+    PROVISIONAL_STROKE,
     STATUS_HATCH,
     edges,
     legend_patterns,
@@ -310,7 +311,11 @@ def _draw_points(
                 marks.add(name)
     ok = classed & (st == Status.OK.flag)
     ax.scatter(om[ok], ga[ok], s=12, c=MARK_COLOR, zorder=3)
-    other = classed & ~ok
+    prov = classed & (st == Status.PROVISIONAL.flag)  # its stroke, not a hatch (style.py)
+    ax.scatter(om[prov], ga[prov], s=60, marker=PROVISIONAL_STROKE, c=MARK_COLOR,
+               linewidths=1.2, zorder=3, gid=Status.PROVISIONAL)  # fmt: skip
+    marks |= {Status.PROVISIONAL} if prov.any() else set()
+    other = classed & ~ok & ~prov
     ax.scatter(om[other], ga[other], s=16, facecolors="w", edgecolors=MARK_COLOR, zorder=3)
     failed = ~classed & ~na
     ax.plot(om[failed], ga[failed], "kx", ms=8, mew=1.5, zorder=3)
@@ -347,6 +352,17 @@ def _number_slots(
     return [tuple(slot) for slot in slots]
 
 
+def _number_at_top(ax: plt.Axes, k: int, om: np.ndarray, g: np.ndarray, top: float) -> None:
+    """Line ``k``'s number just above the window where it leaves through the top (between the
+    samples ``om``, ``g``), without a leader: one right of the window ran along the top frame
+    and read as the line bending flat."""
+    x = float(np.interp(top, g, om))
+    c = LINE_COLORS.get(k, "k")
+    ax.annotate(str(k), (x, top), xytext=(0, 3), textcoords="offset points", ha="center",
+                va="bottom", fontsize=8, fontweight="bold", color=c, annotation_clip=False,
+                bbox=line_number_bbox(c, round=False))  # fmt: skip
+
+
 def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
     """Theory lines, each numbered right of the window with a leader to where it leaves it
     (coincident lines share a number, numbers kept apart)."""
@@ -361,6 +377,9 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
         inside &= (omega >= xlim[0]) & (omega <= xlim[1])
         if inside.any():
             i = np.flatnonzero(inside)[-1]
+            if i + 1 < g.size and np.isfinite(g[i + 1]) and g[i + 1] > ylim[1]:
+                _number_at_top(ax, k, omega[i:i + 2], g[i:i + 2], ylim[1])
+                continue
             anchors.append([float(g[i]), float(omega[i]), k])
     for y_text, y_line, x, ks in _number_slots(anchors, ylim):
         c = LINE_COLORS.get(ks[0], "k") if len(ks) == 1 else "k"

@@ -16,6 +16,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.colors import BoundaryNorm, ListedColormap, to_rgb
 from matplotlib.patches import Patch, Rectangle
+from matplotlib.path import Path
 
 from pglsolver.analysis.patterns import PATTERN_CLASSES, PATTERN_COLORS, PATTERN_FLAGS
 from pglsolver.cube.shape import axis_values, figure_axes
@@ -54,10 +55,16 @@ LINE_NAMES: dict[int, str] = {
 LOW_CONFIDENCE = 0.6
 #: The share of a faded cell's colour replaced by white.
 FADE = 0.6
-#: Hatch of the cells of a solved status other than ok (failed cells are crossed). A single
-#: "/" keeps most of a cell's colour: the denser "///" made hatched orange stripes cells read
-#: as brown labyrinth ones at the docs' size.
-STATUS_HATCH: dict[str, str] = {Status.PROVISIONAL: "/", Status.NOT_CONVERGED: ".."}
+#: Hatch of the cells of a solved status other than ok drawn as a hatch (failed cells are
+#: crossed; provisional ones get :data:`PROVISIONAL_STROKE`).
+STATUS_HATCH: dict[str, str] = {Status.NOT_CONVERGED: ".."}
+#: The mark of a provisional cell: one stroke "/" over the middle of the cell (from
+#: :data:`STROKE_INSET` to 1 − it of its width and height). A hatch is tiled in the figure's
+#: pixels, so the hatches of neighbouring cells joined into long diagonals that read as
+#: theory lines, and its legend swatch could show no line at all; a stroke per cell keeps
+#: its neighbours' apart and its legend entry is the same stroke.
+PROVISIONAL_STROKE = Path([(-1.0, -1.0), (1.0, 1.0)], [Path.MOVETO, Path.LINETO])
+STROKE_INSET = 0.25
 STATUS_LABELS: dict[str, str] = {
     Status.PROVISIONAL: "provisional: class still changing at t_end",
     Status.NOT_CONVERGED: "not converged: steady_tol not reached",
@@ -114,6 +121,12 @@ def mark_cells(
                 ax.add_patch(Rectangle(xy, w, h, fill=False, hatch=hatch, ec=MARK_COLOR, lw=0,
                                        zorder=1.6))  # fmt: skip
                 marks.add(name)
+        if st == Status.PROVISIONAL.flag:
+            a, z = STROKE_INSET, 1 - STROKE_INSET
+            ax.plot([xy[0] + a * w, xy[0] + z * w], [xy[1] + a * h, xy[1] + z * h],
+                    color=MARK_COLOR, lw=1.0, solid_capstyle="butt", zorder=1.6,
+                    gid=Status.PROVISIONAL)  # fmt: skip
+            marks.add(Status.PROVISIONAL)
         if st == Status.FAILED.flag:
             cx, cy = (xy[0] + w / 2, xy[1] + h / 2) if centres is None else \
                 (centres[0][j], centres[1][i])  # fmt: skip
@@ -127,6 +140,12 @@ BELOW_GRID_COLOR = "0.6"
 BELOW_GRID_LABEL = "below the grid: not computed"
 
 
+def provisional_handle() -> plt.Line2D:
+    """The legend entry of a provisional cell: its stroke (:data:`PROVISIONAL_STROKE`)."""
+    return plt.Line2D([], [], ls="", marker=PROVISIONAL_STROKE, ms=9, mew=1.2, mec=MARK_COLOR,
+                      label=STATUS_LABELS[Status.PROVISIONAL])  # fmt: skip
+
+
 def mark_handles(marks: set[str]) -> list[Any]:
     """Legend entries of the marks of :func:`mark_cells` (in a fixed order)."""
     out: list[Any] = []
@@ -134,6 +153,8 @@ def mark_handles(marks: set[str]) -> list[Any]:
         faded = tuple(c + FADE * (1 - c) for c in to_rgb(PATTERN_COLORS["stripes"]))
         out.append(Patch(fc=faded, ec="0.5",
                          label=f"faded colour: confidence < {LOW_CONFIDENCE:g}"))  # fmt: skip
+    if Status.PROVISIONAL in marks:
+        out.append(provisional_handle())
     for name, hatch in STATUS_HATCH.items():
         if name in marks:
             out.append(Patch(fc="w", ec=MARK_COLOR, hatch=hatch, label=STATUS_LABELS[name]))

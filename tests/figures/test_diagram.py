@@ -207,3 +207,31 @@ def test_line_numbers_are_apart_inside_and_shared_by_coincident_lines():
     for _, y_line, x, ks in slots:  # the leader starts on the line(s) it names
         assert x == 2.0
         assert min(ends[k] for k in ks) <= y_line <= max(ends[k] for k in ks)
+
+
+def test_a_line_leaving_through_the_top_is_numbered_there_without_a_leader():
+    """A line that leaves the window through its top gets its number above the frame at the
+    exit (no leader: one to the right ran along the top frame and read as the line bending
+    flat); a line leaving through the right side keeps its leader, which starts on it."""
+    import matplotlib.pyplot as plt
+    import xarray as xr
+
+    from pglsolver.figures.diagram import _draw_lines
+
+    om = np.linspace(0.0, 3.0, 61)
+    t = xr.Dataset({"gamma": (("line", "omega"), np.array([1.0 + om, 1.0 + 1.5 * om]))},
+                   coords={"line": [1, 7], "omega": om})  # fmt: skip
+    fig, ax = plt.subplots()
+    xlim, ylim = (0.0, 3.0), (0.0, 4.0)
+    _draw_lines(ax, t, xlim, ylim)
+    notes = {a.get_text(): a for a in ax.texts}
+    top = notes["7"]
+    assert top.arrow_patch is None
+    assert top.xy == pytest.approx((2.0, 4.0))  # 1 + 1.5 omega = 4 at omega = 2
+    right = notes["1"]
+    assert right.arrow_patch is not None
+    assert right.xy == pytest.approx((3.0, 4.0))  # its line's end, at the corner
+    for a in ax.texts:  # no leader runs along the top frame
+        if a.arrow_patch is not None:
+            assert not (a.xy[1] == ylim[1] and a.xyann[1] == ylim[1] and a.xy[0] < xlim[1])
+    plt.close(fig)

@@ -17,7 +17,7 @@ from pglsolver.cli import plot as cli_plot
 from pglsolver.figures import PATTERN_COLORS, gallery, hysteresis_plot, phase_diagram
 from pglsolver.figures.gallery import MAX_COLUMNS, MAX_ROWS, SCALES, WEAK_FRACTION
 from pglsolver.figures.interface import unstable_bands
-from pglsolver.figures.style import LOW_CONFIDENCE, STATUS_HATCH
+from pglsolver.figures.style import LOW_CONFIDENCE, PROVISIONAL_STROKE
 from pglsolver.io import STATUS_FLAGS
 from pglsolver.theory.lines import phase_lines
 
@@ -62,31 +62,48 @@ def test_grid_starting_at_zero_draws_nothing_below_zero(tmp_path):
     assert mesh[..., 1].max() == 3.0
 
 
-def test_provisional_hatched_and_low_confidence_faded_with_legend(tmp_path):
+def test_provisional_stroked_and_low_confidence_faded_with_legend(tmp_path):
+    """A provisional cell gets one stroke inside it (not a hatch: hatches of neighbouring
+    cells joined into long diagonals), apart from its neighbour's; the legend shows the same
+    stroke."""
     om, ga = [0.5, 1.0, 1.5], [1.0, 2.0]
     ds = make_cube(om, ga)
     ds["status"][1, 0] = STATUS_FLAGS["provisional"]  # omega = 1, gamma = 1
     ds["status"][2, 1] = STATUS_FLAGS["provisional"]
+    ds["status"][2, 0] = STATUS_FLAGS["provisional"]  # omega = 1.5, gamma = 1: a neighbour
     ds["confidence"][0, 1] = LOW_CONFIDENCE - 0.1  # omega = 0.5, gamma = 2
     fig = phase_diagram(ds, tmp_path / "p.png", theory=theory(om))
     ax = fig.axes[0]
     rects = [p for p in ax.patches if isinstance(p, Rectangle)]
-    hatched = [p for p in rects if p.get_hatch() == STATUS_HATCH["provisional"]]
-    centres = sorted((p.get_x() + p.get_width() / 2, p.get_y() + p.get_height() / 2)
-                     for p in hatched)  # fmt: skip
-    # the cells are centred on the points except where clipped at the range's ends
-    assert len(hatched) == 2
-    assert centres[0][0] == pytest.approx(1.0)
-    assert centres[0][1] < 1.5
-    assert centres[1][0] > 1.25
-    assert centres[1][1] > 1.5
-    faded = [p for p in rects if not p.get_hatch() and p.get_facecolor()[3] > 0]
+    assert not [p for p in rects if p.get_hatch()]
+    strokes = sorted((tuple(ln.get_xdata()), tuple(ln.get_ydata())) for ln in ax.lines
+                     if ln.get_gid() == "provisional")  # fmt: skip
+    assert len(strokes) == 3
+    cells = ax.collections[0].get_coordinates()  # (ny + 1, nx + 1, 2) cell corners
+    xe, ye = cells[0, :, 0], cells[:, 0, 1]
+    for xs, ys in strokes:
+        j = int(np.searchsorted(xe, np.mean(xs))) - 1
+        i = int(np.searchsorted(ye, np.mean(ys))) - 1
+        w, h = xe[j + 1] - xe[j], ye[i + 1] - ye[i]
+        assert min(xs) >= xe[j] + 0.2 * w  # inside its cell, clear of every edge
+        assert max(xs) <= xe[j + 1] - 0.2 * w
+        assert min(ys) >= ye[i] + 0.2 * h
+        assert max(ys) <= ye[i + 1] - 0.2 * h
+    # the two strokes of the row gamma = 1 do not meet: a gap between them
+    row = sorted(s for s in strokes if max(s[1]) < 1.5)
+    assert max(row[0][0]) < min(row[1][0])
+    faded = [p for p in rects if p.get_facecolor()[3] > 0 and p.get_facecolor()[:3] == (1, 1, 1)]
     assert len(faded) == 1
     assert faded[0].get_x() == 0.5
     assert faded[0].get_y() == 1.5
-    labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert any(lb.startswith("provisional") for lb in labels)
-    assert any(f"confidence < {LOW_CONFIDENCE:g}" in lb for lb in labels)
+    handles = {t.get_text(): h for t, h in zip(fig.legends[0].get_texts(),
+                                                fig.legends[0].legend_handles, strict=True)}
+    prov = [h for lb, h in handles.items() if lb.startswith("provisional")]
+    assert len(prov) == 1
+    marker = prov[0].get_marker()  # the swatch is the cells' stroke
+    assert np.array_equal(marker.vertices, PROVISIONAL_STROKE.vertices)
+    assert prov[0].get_markersize() >= 8
+    assert any(f"confidence < {LOW_CONFIDENCE:g}" in lb for lb in handles)
 
 
 def test_refined_cube_is_drawn_as_points_without_filler(tmp_path):
