@@ -21,7 +21,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import xarray as xr
-from matplotlib.colors import LogNorm, Normalize
 
 from pglsolver.analysis.patterns import CLASS_FAMILIES, class_names, pattern_classes
 from pglsolver.cube.boundaries import BOUNDARY_COLUMNS, lines_at
@@ -153,10 +152,11 @@ def boundary_families(
 
 
 def _b_colors(bs: np.ndarray) -> dict[float, tuple]:
-    """One colour per b from viridis, over log b (linear where some b ≤ 0)."""
-    lo, hi = float(bs.min()), float(bs.max())
-    norm = LogNorm(lo, hi) if lo > 0 else Normalize(lo, hi)
-    return {float(b): plt.get_cmap("viridis")(0.05 + 0.8 * float(norm(b))) for b in bs}
+    """One distinct colour per b, in the order of b: tab10's (tab20's beyond ten values). A
+    sequential map over log b gave b = 3-8 four near-identical greens."""
+    values = sorted({float(b) for b in bs})
+    cmap = plt.get_cmap("tab10" if len(values) <= 10 else "tab20")
+    return {b: cmap(i % cmap.N) for i, b in enumerate(values)}
 
 
 def boundary_shift_figure(
@@ -230,6 +230,11 @@ def _solved_points(cube: xr.Dataset, init: str) -> pd.DataFrame:
     return df[["b", "omega", "gamma", "pattern"]].assign(x=x, s=s).reset_index(drop=True)
 
 
+#: What the points below s = 0 of :func:`collapse_figure` are (its second title line).
+NEGATIVE_S = ("s < 0: γ < |ω|, no flat states (eq2a), drawn at s = −√(ω² − γ²); "
+              "0 ≤ s < 1: none either (they need s > 1, line 2)")
+
+
 def collapse_figure(
     cube: xr.Dataset, out: str | os.PathLike, init: str = "noise", *, dpi: int = 150
 ) -> Path:
@@ -253,6 +258,8 @@ def collapse_figure(
         ax.axvline(1.0, color="0.6", ls=":", lw=0.8)  # ω b = 1: line 1 leaves s = 1 (cond1)
         ax.set_title(f"b = {b:g}")
         ax.set_xlabel(r"$\omega b$")
+        ax.tick_params(labelbottom=True)  # every panel its own ω b (sharex hid the top rows')
+        ax.axhline(0.0, color="0.75", lw=0.6)
     for ax in axs[:, 0]:
         ax.set_ylabel(r"$s = \pm\sqrt{|\gamma^2 - \omega^2|}$")
     for ax in list(axs.flat)[bs.size :]:
@@ -261,7 +268,8 @@ def collapse_figure(
     handles += [line_handle(k, f"{k}: {LINE_NAMES[k]}") for k in (2, 3)]
     fig.legend(handles=handles, loc="outside right center", title="class / theory",
                fontsize="small")  # fmt: skip
-    fig.suptitle(f"Classes in the theory's variables (ω b, s), init = {init}{study_suffix(cube)}")
+    fig.suptitle(f"Classes in the theory's variables (ω b, s), init = {init}{study_suffix(cube)}"
+                 f"\n{NEGATIVE_S}", fontsize=11)  # fmt: skip
     save(fig, out, dpi, provenance(cube))
     return Path(out)
 

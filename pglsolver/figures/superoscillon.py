@@ -42,6 +42,17 @@ def stability_runs(ds: xr.Dataset) -> list[tuple[int, int, bool]]:
     return runs
 
 
+def through_folds(ds: xr.Dataset, x: np.ndarray, y: np.ndarray, fx: np.ndarray,
+                  fy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The branch's samples (x, y) with the sample at each fold (``fold_point``) moved onto the
+    fold's refined position (fx, fy): the drawn curve then ends at the fold's dot instead of
+    a sample step short of it (~2e-4 in gamma, wide on a symlog axis)."""
+    x, y = np.array(x, float), np.array(y, float)
+    for j, i in enumerate(np.asarray(ds["fold_point"].values, int)):
+        x[i], y[i] = fx[j], fy[j]
+    return x, y
+
+
 def _branch_lines(ax, ds, x, y, color="C0", label=None):
     for a, b, stable in stability_runs(ds):
         ax.plot(x[a:b], y[a:b], "-" if stable else "--", color=color, lw=1.4 if stable else 1.0,
@@ -129,10 +140,11 @@ def omega_figure(
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     for k, ds in enumerate(branches):
         g7 = float(ds.attrs["line7_gamma"])
-        _branch_lines(ax, ds, ds["gamma"].values - g7, ds["spot_radius"].values, color=f"C{k}",
-                      label=f"$\\omega$ = {ds.attrs['omega']:g}")  # fmt: skip
-        ax.plot(ds["fold_gamma"].values - g7, ds["fold_spot_radius"].values, "o", color=f"C{k}",
-                ms=4)  # fmt: skip
+        fx, fy = ds["fold_gamma"].values - g7, ds["fold_spot_radius"].values
+        x, y = through_folds(ds, ds["gamma"].values - g7, ds["spot_radius"].values, fx, fy)
+        _branch_lines(ax, ds, x, y, color=f"C{k}", label=f"$\\omega$ = {ds.attrs['omega']:g}")
+        ax.plot(fx, fy, "o", color=f"C{k}", ms=4)
+    ax.plot([], [], "o", color="0.3", ms=4, label="folds (in the branch's colour)")
     if branches and "fit_c" in branches[0].attrs:
         R = np.linspace(12, 80, 100)
         c = float(branches[0].attrs["fit_c"])

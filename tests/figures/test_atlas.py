@@ -252,3 +252,26 @@ def test_small_multiples_one_panel_per_b_with_its_own_lines(tmp_path):
         ys = [ln.get_ydata() for ln in ax.get_lines() if ln.get_label() == "eq1: line 1"]
         assert len(ys) == 1
         np.testing.assert_allclose(ys[0], line1(dense, b))
+
+
+def test_b_colours_are_distinct_and_in_the_order_of_b():
+    """The atlas's seven b get seven colours far apart (a sequential map gave b = 3-8 four
+    near-identical greens): every pair differs by at least 0.2 in RGB."""
+    bs = np.array([8.0, 0.5, 1.0, 2.0, 3.0, 4.0, 6.0])
+    colors = atlas._b_colors(bs)
+    assert list(colors) == sorted(bs.tolist())
+    rgb = np.array([to_rgba(c)[:3] for c in colors.values()])
+    gaps = [np.linalg.norm(rgb[i] - rgb[j]) for i in range(7) for j in range(i + 1, 7)]
+    assert min(gaps) > 0.2
+
+
+def test_collapse_figure_labels_every_panel_s_axis_and_explains_negative_s(tmp_path, monkeypatch):
+    """Every panel has its own ω b tick labels (the top row had none) and the title says what
+    the points below s = 0 are."""
+    figs = capture(monkeypatch)
+    collapse_figure(atlas_cube(collapsing), tmp_path / "collapse.png", dpi=40)
+    (fig,) = figs
+    fig.canvas.draw()
+    for ax in (ax for ax in fig.axes if ax.get_visible()):
+        assert any(t.get_visible() and t.get_text() for t in ax.get_xticklabels())
+    assert "s < 0: γ < |ω|, no flat states" in fig._suptitle.get_text()

@@ -52,3 +52,29 @@ def test_branch_figure_writes_png(tmp_path):
     path = tmp_path / "b.png"
     branch_figure(toy_branch(), path)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_omega_figure_curves_end_at_their_fold_dots_with_a_legend_entry(tmp_path):
+    """On the folds figure each branch's curve passes through its fold's dot (the sample at
+    the fold moved onto the refined fold), and the dots have a legend entry."""
+    from pglsolver.figures import superoscillon
+
+    figs = []
+    real_save = superoscillon.save
+    superoscillon.save = lambda fig, *a, **k: (figs.append(fig), real_save(fig, *a, **k))
+    try:
+        ds = toy_branch()
+        row = {"omega": 1.0, "line7": 1.7983, "folds": [1.799], "gamma_inf": 1.7984}
+        superoscillon.omega_figure([ds], [row], tmp_path / "f.png")
+    finally:
+        superoscillon.save = real_save
+    ax = figs[0].axes[0]
+    fx = 1.799 - 1.7983
+    drawn = [(x, y) for ln in ax.get_lines() for x, y in zip(ln.get_xdata(), ln.get_ydata(),
+                                                               strict=True)]  # fmt: skip
+    on_curve = [ln for ln in ax.get_lines() if ln.get_marker() in ("None", "", None)
+                and np.any(np.isclose(ln.get_xdata(), fx) & np.isclose(ln.get_ydata(), 5.5))]
+    assert on_curve  # a branch segment (no marker) ends on the fold
+    assert (fx, 5.5) in [(float(x), float(y)) for x, y in drawn]
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(lb.startswith("folds") for lb in labels)
