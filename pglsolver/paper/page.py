@@ -72,6 +72,26 @@ paper states against what pglsolver gives, and the erratum where the paper is wr
 """
 
 
+#: The page's last section: what the paper claims that no figure of this page checks (the
+#: paper's words, and what is or is not done here).
+UNCHECKED: list[tuple[str, str]] = [
+    ("\"We also checked that the coupling to the density field introduced in Ref. [at] also "
+     "does not provide desired saturation\"",
+     "not checked: the density model (eq0a/eq0b) runs here from noise only (Fig. "
+     "density_squares, docs/density.md), never from an interface"),
+    ("\"Swift-Hohenberg equation also possesses localized solutions\"",
+     "not checked: the SHE runs here from a spot to a labyrinth only (Fig. interf_fig1); no "
+     "localised SHE state is computed"),
+    ("\"quasi-spectral split-step method in a 100×100 domain with 256×256 mesh points\"",
+     "not checked for the sequences: each runs at 128² (dx = 0.78 at L = 100, 1.25 at L = "
+     "160); docs/resolution.md compares 128² with 256² on 33 points of the paper_b4 study "
+     "(all labels agree), not on these sequences"),
+    ("the experimental figures (Figs. phd, wid, fig_rel, fig_accl, fig_dis, fig_de)",
+     "out of scope: measurements on vibrated layers of copper and bronze balls, which no "
+     "equation of the paper computes"),
+]
+
+
 def _note(note: str | Mapping[str, str] | None, numbers: Mapping[str, Any]) -> str:
     """A figure's note: the text, or a study figure's note for the study its numbers came from
     (``numbers["study"]``), or a line saying none was written for that study."""
@@ -108,6 +128,9 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
         note = _note(notes.get(name), n)
         if note:
             lines += [" ".join(note.split()), ""]
+    lines += ["## What the page does not check", "",
+              "| the paper states | here |", "|---|---|"]
+    lines += [f"| {a} | {b} |" for a, b in UNCHECKED] + [""]
     return "\n".join(lines).rstrip() + "\n"
 
 
