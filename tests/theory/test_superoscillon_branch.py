@@ -162,9 +162,10 @@ def test_no_stable_superoscillon_at_supos_b(branch_12):
     (leading eigenvalues of m = 0..3 all < 0) only between the branch's lower end, where the
     spot's radius grows without bound as gamma -> 2.048 = line 7 (2.0473: below it a wall's
     line tension is negative, and a spot grows), and its saddle-node at 2.3447: at
-    gamma = 1.75 (and at (a)'s 1.85) the only localised state is the small one, unstable
-    (lambda0 = +0.237 at 1.75). A super-oscillon at gamma = 1.75 cannot exist alone; the
-    paper's would have to be held by the interface or by eq. w (docs/paper.md, supos (b))."""
+    gamma = 1.75 (and at (a)'s 1.85) this branch's only state is the small one, unstable
+    (lambda0 = +0.237 at 1.75; other families of localised states there are not followed
+    here). With eq. w the walls of supos (b) feel gamma0 + w = 2.056, not 1.75, just above
+    the branch's lower end (docs/paper.md, supos (b))."""
     for gamma in (1.75, 1.85):
         states = states_at(branch_12, gamma)
         assert len(states) == 1
