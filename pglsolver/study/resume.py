@@ -58,16 +58,21 @@ def _complete_solve(path: Path, params: Mapping[str, Any]) -> bool:
 
 def reuse(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
     """Link the kept solve of ``params`` back as ``out``; False when there is none."""
-    kept, out = solved_path(out, params), Path(out)
+    kept = solved_path(out, params)
     if not kept.is_file() or not _complete_solve(kept, params):
         return False
-    if out.exists():
-        if out.samefile(kept):
-            return True
-        out.unlink()
-    os.link(kept, out)
+    _link_back(kept, Path(out))
     log.info("reused the finished solve %s (not recomputed)", kept)
     return True
+
+
+def _link_back(kept: Path, out: Path) -> None:
+    """``out`` becomes a hard link of the kept copy ``kept`` (whatever ``out`` was)."""
+    if out.exists():
+        if out.samefile(kept):
+            return
+        out.unlink()
+    os.link(kept, out)
 
 
 def keep(out: str | os.PathLike, params: Mapping[str, Any]) -> bool:
@@ -144,14 +149,10 @@ def reuse_label(
 ) -> bool:
     """Link the kept label of the solve of ``params`` with ``settings`` back as ``out``;
     False when there is none (the point is classified again)."""
-    kept, out = labelled_path(out, params, settings), Path(out)
+    kept = labelled_path(out, params, settings)
     if not _label_of(kept, settings):
         return False
-    if out.exists():
-        if out.samefile(kept):
-            return True
-        out.unlink()
-    os.link(kept, out)
+    _link_back(kept, Path(out))
     log.info("reused the finished label %s (not classified again)", kept)
     return True
 
