@@ -38,7 +38,8 @@ def test_licence_and_citation_are_the_package_s() -> None:
     import tomllib
 
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
-    assert project["license"]["text"] == "MIT"
+    assert project["license"] == "MIT"  # an SPDX expression (setuptools >= 77)
+    assert project["license-files"] == ["LICENSE"]
     licence = (ROOT / "LICENSE").read_text()
     assert licence.startswith("MIT License")
     assert "WITHOUT WARRANTY OF ANY KIND" in licence
