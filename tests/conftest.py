@@ -20,14 +20,32 @@ TESTS = Path(__file__).parent
 SLOW_FOLDERS = ("workflow", "cluster")
 
 
+def _folder(item) -> str | None:
+    try:
+        return Path(item.fspath).resolve().relative_to(TESTS).parts[0]
+    except ValueError:
+        return None
+
+
+def pytest_configure(config):
+    """Under ``-n`` (pytest-xdist), hand out whole files (``--dist loadfile``, unless another
+    ``--dist`` is given) in the collection's order: a workflow module's study fixture is then
+    made once, not once per worker, and the longest files go first."""
+    if getattr(config.option, "dist", None) == "load":  # xdist's default under -n
+        config.option.dist = "loadfile"
+    if hasattr(config.option, "loadscopereorder"):
+        config.option.loadscopereorder = False  # keep the order of pytest_collection_modifyitems
+
+
 def pytest_collection_modifyitems(config, items):
+    """Mark the slow folders' tests, and order them first: the cluster's tests (minutes of
+    queue waits in one file), then the workflow's, so that no worker is left finishing them
+    alone at the end."""
     for item in items:
-        try:
-            folder = Path(item.fspath).resolve().relative_to(TESTS).parts[0]
-        except ValueError:
-            continue
-        if folder in SLOW_FOLDERS:
+        if _folder(item) in SLOW_FOLDERS:
             item.add_marker(pytest.mark.slow)
+    first = {name: i for i, name in enumerate(("cluster", "workflow"))}
+    items[:] = sorted(items, key=lambda item: first.get(_folder(item), len(first)))
 
 
 def _controller_down() -> bool:

@@ -214,13 +214,14 @@ def test_study_killed_on_slurm_is_finished_by_pgl_retry(atlas_local, slurm, one_
     print("\n".join(report))
 
 
-#: 4 x 4 points from noise, N = 64, to t = 1600 without a stop: about 7 s of work each, 2
-#: minutes for the one batch, which SLURM kills after 1 to 1.5 minutes.
+#: 4 x 4 points from noise, N = 64, to t = 2800 without a stop: about 8 s of work each on an
+#: idle node, over 2 minutes for the one batch, which SLURM kills 60 to 95 s after its start (it
+#: checks time limits every 30 s, then KillWait); at t = 1600 an idle node finished all 16.
 SLOW: dict = {
     "study": "slurm_slow",
     "grid": {"omega": [0.5, 0.75, 1.0, 1.25], "gamma": [2.0, 2.5, 3.0, 3.5], "init": ["noise"]},
     "mesh": {"L": 20.0, "N": 64},
-    "numerics": {"stepper": "etdrk4", "dt": 0.1, "t_end": 1600.0, "steady_tol": None},
+    "numerics": {"stepper": "etdrk4", "dt": 0.1, "t_end": 2800.0, "steady_tol": None},
     "convergence": {"enabled": False},
     "theory": {"omega_points": 21, "line7_points": 2},
     "plot": {"dpi": 40},
@@ -263,7 +264,7 @@ def test_job_killed_for_its_time_limit_is_reported_and_retried(slurm, one_at_a_t
     assert len(set(states.values()) & set(kept.values())) == len(kept)
     with pglsolver.open_cube(study.root / "cube.nc") as ds:
         assert int((ds["status"] == STATUS_FLAGS["ok"]).sum()) == 16
-        assert float(ds["t_reached"].min()) == pytest.approx(1600.0)
+        assert float(ds["t_reached"].min()) == pytest.approx(SLOW["numerics"]["t_end"])
     acct = sacct(submitted(second.stdout))
     again = {j: _requested(r) for j, r in acct.items() if "solve_batch_0" in r["Comment"]}
     assert [r["State"] for r in acct.values()] == ["COMPLETED"] * len(acct)
