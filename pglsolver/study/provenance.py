@@ -140,12 +140,15 @@ def audit_label(
     path: str | os.PathLike,
     want: Mapping[str, Any] | None = None,
     state: str | os.PathLike | None = None,
+    *,
+    state_kind: str | None = None,
 ) -> str | None:
     """What is wrong with a label file (None: nothing): unreadable, another kind of file, or
     (``want``, the point's record) made from another state than the point's: a label records
     the run parameters and numerics_version of the state it was classified from (a copy of
     another point's label names another ω or γ). ``state``: the point's state file, whose
-    kind (a solved run or a failure record) the label's must match."""
+    kind (a solved run or a failure record) the label's must match; ``state_kind``: that
+    kind where the caller has read it already (the file is not opened again)."""
     try:
         kind, attrs, _ = read_header(path)
     except PglError as exc:
@@ -153,11 +156,12 @@ def audit_label(
     if kind != "label":
         return f"is {FILE_KINDS[kind]}, not a label file"
     record_label = str(attrs.get("status")) in RECORD_STATUSES  # a failure record's not_run
-    if state is not None:
-        try:
-            state_kind = read_header(state)[0]
-        except PglError:
-            state_kind = None
+    if state is not None or state_kind is not None:
+        if state_kind is None:
+            try:
+                state_kind = read_header(state)[0]
+            except PglError:
+                state_kind = None
         if state_kind in ("run", "failure") and record_label != (state_kind == "failure"):
             made = "a failure record" if record_label else "a solved run"
             return f"is the label of {made}, but the state file is {FILE_KINDS[state_kind]}"
@@ -438,7 +442,7 @@ def check_states(
             bad.setdefault(group, []).append((state, a))
             continue
         label = state.with_name(LABEL_FILE)
-        if label.is_file() and (why := audit_label(label, want, state)) is not None:
+        if label.is_file() and (why := audit_label(label, want, state_kind=a.kind)) is not None:
             bad.setdefault(("file", why), []).append((label, Audit("label", why)))
         if not settings and a.kind == "run":
             settings = _cube_settings(read_header(state)[1], want)
