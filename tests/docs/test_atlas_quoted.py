@@ -4,6 +4,7 @@ quoted elsewhere."""
 
 from __future__ import annotations
 
+import json
 import re
 
 import numpy as np
@@ -101,8 +102,14 @@ def test_collapse_agreements() -> None:
 
 
 def test_atlas_time_agrees_wherever_quoted() -> None:
-    measured = re.search(r"\*\*Atlas, seven planes: (\d+ min \d+ s) in all", DOC).group(1)
-    assert f"{measured}" in " ".join(text("README.md").split())
+    """README's atlas time is the from-empty run docs/atlas.md measures, and that page's
+    efficiency is its committed profile's."""
+    measured = re.search(r"\*\*All seven planes from empty: (\d+ min \d+ s) wall", DOC).group(1)
+    assert f"| {measured} (" in " ".join(text("README.md").split())
+    prof = json.loads((ROOT / "benchmarks/study_profiles/atlas_after.json").read_text())
+    minutes, seconds = divmod(round(prof["wall_s"]), 60)
+    assert measured == f"{minutes} min {seconds} s"
+    assert f"{prof['efficiency']:.2f} of the two cores' time goes to solving" in DOC
 
 
 def test_rule_check_table_is_the_committed_results() -> None:
