@@ -23,7 +23,7 @@ the run-file format (:func:`run_dataset`, :func:`read_psi`), YAML input and file
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -241,39 +241,43 @@ def run_dataset(
     attrs: Mapping[str, Any],
     diagnostics: Mapping[str, np.ndarray] | None = None,
     snapshots: Mapping[str, np.ndarray] | None = None,
+    series: Sequence[tuple[str, Mapping[str, Any], Mapping[str, Mapping]]] = (),
 ) -> xr.Dataset:
     """Assemble a run file's Dataset.
 
     ``fields`` maps names (``psi_re``, ``psi_im``, ``rho``) to (Ny, Nx) arrays; ``diagnostics``
     maps names to 1-D arrays with ``time`` among them; ``snapshots`` maps field names to
-    (n, Ny, Nx) arrays with ``t_snap`` among them.
+    (n, Ny, Nx) arrays with ``t_snap`` among them; each of ``series`` is ``(dim, data,
+    attrs)``: a tracker's variables on its own dimension ``dim`` (``data[dim]`` its times) and
+    their CF attributes.
     """
     Ny, Nx = next(iter(fields.values())).shape
-    ds = xr.Dataset(coords=grid_coords(box[0], box[1], Nx, Ny))
+    # every variable in the file's order (the coordinates before the variables on them), the
+    # Dataset made in one go: one merge, not one per variable (~20 ms a run)
+    data: dict[str, Any] = dict(grid_coords(box[0], box[1], Nx, Ny))
     for name, arr in fields.items():
-        ds[name] = xr.DataArray(
-            np.asarray(arr, dtype=float), dims=("y", "x"), attrs=FIELD_ATTRS.get(name, {})
-        )
+        data[name] = (("y", "x"), np.asarray(arr, dtype=float), FIELD_ATTRS.get(name, {}))
     if diagnostics:
-        ds = ds.assign_coords(time=("time", np.asarray(diagnostics["time"]), COORD_ATTRS["time"]))
+        data["time"] = ("time", np.asarray(diagnostics["time"]), COORD_ATTRS["time"])
         for name, arr in diagnostics.items():
             if name != "time":
-                ds[name] = xr.DataArray(
-                    np.asarray(arr), dims="time", attrs=DIAG_ATTRS.get(name, {})
-                )
+                data[name] = ("time", np.asarray(arr), DIAG_ATTRS.get(name, {}))
     if snapshots and len(snapshots.get("t_snap", ())):
-        ds = ds.assign_coords(
-            t_snap=("t_snap", np.asarray(snapshots["t_snap"]), COORD_ATTRS["t_snap"])
-        )
+        data["t_snap"] = ("t_snap", np.asarray(snapshots["t_snap"]), COORD_ATTRS["t_snap"])
         for name, arr in snapshots.items():
             if name != "t_snap":
-                ds[f"{name}_snap"] = xr.DataArray(
+                data[f"{name}_snap"] = (
+                    ("t_snap", "y", "x"),
                     np.asarray(arr),
-                    dims=("t_snap", "y", "x"),
-                    attrs={**FIELD_ATTRS.get(name, {}), "long_name": f"snapshots of {name}"},
+                    {**FIELD_ATTRS.get(name, {}), "long_name": f"snapshots of {name}"},
                 )
-    ds.attrs = clean_attrs({"Conventions": CONVENTIONS, **attrs})
-    return ds
+    for dim, values, var_attrs in series:
+        data[dim] = (dim, np.asarray(values[dim]), var_attrs.get(dim, {}))
+        for name, v in values.items():
+            if name != dim:
+                data[name] = (dim, np.asarray(v), var_attrs.get(name, {}))
+    ds = xr.Dataset(data, attrs=clean_attrs({"Conventions": CONVENTIONS, **attrs}))
+    return ds.set_coords([k for k in ("x", "y", "time", "t_snap") if k in ds])
 
 
 def _open(path: str | os.PathLike) -> xr.Dataset:
@@ -371,6 +375,15 @@ def read_psi(path: str | os.PathLike) -> tuple[xr.Dataset, np.ndarray, tuple[flo
     periodic) coordinates: L = N · Δx. Raises :class:`RunFileError` with the reason otherwise.
     """
     ds = _open(path)
+    return (ds, *field_of(ds, path))
+
+
+def field_of(
+    ds: xr.Dataset, path: str | os.PathLike = "dataset"
+) -> tuple[np.ndarray, tuple[float, float]]:
+    """Complex ψ (Ny, Nx) and the box (Lx, Ly) of a run (or plain psi) Dataset already in
+    memory, checked as :func:`read_psi` checks a file's (``path`` names it in the
+    :class:`RunFileError`)."""
     for name in ("psi_re", "psi_im"):
         if name not in ds:
             raise RunFileError(f"{path}: missing variable {name!r} (found {sorted(ds.data_vars)})")
@@ -392,6 +405,6 @@ def read_psi(path: str | os.PathLike) -> tuple[xr.Dataset, np.ndarray, tuple[flo
                 raise RunFileError(f"{path}: coordinate {c!r} is not uniform and increasing")
             box.append(float(d[0] * n))
         box = tuple(box)
-    return ds, psi, box
+    return psi, box
 
 

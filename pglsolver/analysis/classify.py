@@ -38,6 +38,7 @@ __all__ = [
     "Label",
     "classify",
     "classify_file",
+    "classify_run",
     "converged",
     "decide",
     "label_dataset",
@@ -209,6 +210,21 @@ def classify_file(
     :class:`pglsolver.errors.RunFileError` for a file that is not a readable run/psi file.
     """
     ds, psi, box = read_psi(path)
+    return classify_run(ds, psi, box, out=out if out is not None else label_path(path),
+                        settings=settings)  # fmt: skip
+
+
+def classify_run(
+    ds: xr.Dataset,
+    psi: np.ndarray,
+    box: tuple[float, float],
+    *,
+    out: str | os.PathLike,
+    settings: ClassifierSettings | None = None,
+) -> Label:
+    """:func:`classify_file` of a run Dataset already in memory (its field ``psi``, ``box``:
+    :func:`pglsolver.io.field_of`), e.g. the one a solve just wrote: the same label file
+    without reading the run file back."""
     attrs = dict(ds.attrs)
     point = theory_point(attrs)
     if point is None:
@@ -217,6 +233,5 @@ def classify_file(
         omega, gamma, b = point
         label = classify(psi, box, omega=omega, gamma=gamma, b=b, settings=settings)
     label.features["converged"] = float(converged(attrs))
-    out = out if out is not None else label_path(path)
     write_atomic(label_dataset(label, attrs, settings), out)
     return label

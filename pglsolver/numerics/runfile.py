@@ -78,19 +78,10 @@ def make_dataset(spec: RunSpec, X: np.ndarray, hist: History, attrs: dict) -> xr
         "numerics_version": NUMERICS_VERSION,
         "spec_json": spec_json(spec),
     }
-    ds = run_dataset(
-        fields(spec, X), (spec.domain.Lx, spec.domain.Ly), {**base, **attrs}, diag, snaps
+    series = [(s.dim, s.data, s.attrs) for s in hist.series.values() if s.data.get(s.dim)]
+    return run_dataset(
+        fields(spec, X), (spec.domain.Lx, spec.domain.Ly), {**base, **attrs}, diag, snaps, series
     )
-    for ser in hist.series.values():
-        if ser.data.get(ser.dim):
-            coord = (ser.dim, np.asarray(ser.data[ser.dim]), ser.attrs.get(ser.dim, {}))
-            ds = ds.assign_coords({ser.dim: coord})
-            for name, values in ser.data.items():
-                if name != ser.dim:
-                    ds[name] = xr.DataArray(
-                        np.asarray(values), dims=ser.dim, attrs=ser.attrs.get(name, {})
-                    )
-    return ds
 
 
 #: Dimensions of a run file that are not a tracker's series.

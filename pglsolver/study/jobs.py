@@ -35,6 +35,7 @@ from pglsolver.io import (
     clean_attrs,
     drift_record,
     failure_record,
+    field_of,
     history_line,
     not_run_label,
     read_status,
@@ -96,6 +97,12 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     ``status="not_applicable"``: nothing failed.
     Returns ``{"status", "t_reached", "wall_time"}`` (plus ``failure_reason`` without a state).
     """
+    return _solve(params, out)[0]
+
+
+def _solve(params: Mapping[str, Any], out: str | os.PathLike) -> tuple[dict[str, Any], Any]:
+    """:func:`solve_point`'s info and the run Dataset it wrote to ``out`` (None where it wrote
+    a failure record)."""
     from pglsolver.numerics.params import RunSpec
     from pglsolver.numerics.solver import run
 
@@ -124,10 +131,10 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
         wall = float(ds.attrs.get("wall_time", math.nan))
         info["label_wall_time"] = float(ds.attrs.get("label_wall_time", 0.0))
         info["write_time"] = time.perf_counter() - t0 - wall  # the run file and its dataset
-        return info
+        return info, ds
     write_atomic(failure_record(params, err, wall, status=status), out)
     return {"status": status, "t_reached": float("nan"), "wall_time": wall,
-            "failure_reason": str(err)}  # fmt: skip
+            "failure_reason": str(err)}, None  # fmt: skip
 
 
 def _check_chained_start(params: Mapping[str, Any]) -> None:
@@ -186,17 +193,18 @@ def solve_batch(
         mark = params.pop(RECHECK_KEY, None)  # not a run parameter: the plan's recheck mark
         if mark is not None:  # kept, so the plan gives the same mark once the point is right
             write_text_atomic(str(mark), Path(out).with_name(RECHECK_FILE))
+        solved = None
         if resume.reuse(out, params):
             info = read_status(out)
         else:
             log.info("batch: solving %s", out)
-            info = solve_point(params, out)
+            info, solved = _solve(params, out)
             resume.keep(out, params)
         classify_s = math.nan
         if labels is not None:
             t = time.perf_counter()
             if not resume.reuse_label(labels[i], params, full):
-                classify_point(out, labels[i], settings)
+                classify_point(out, labels[i], settings, solved=solved)
                 resume.keep_label(labels[i], params, full)
             classify_s = time.perf_counter() - t
         if drifts is not None:
@@ -212,28 +220,35 @@ def classify_point(
     state: str | os.PathLike,
     out: str | os.PathLike,
     settings: Mapping[str, Any] | None = None,
+    solved: Any = None,
 ) -> str:
     """Classify a state file into the label file ``out``; returns the pattern name.
 
     A failure record (``failed`` or ``not_applicable``) gets a ``not_run`` label with its
-    status and reason without calling the classifier.
+    status and reason without calling the classifier. ``solved``: the run Dataset this process
+    has just written to ``state`` (:func:`solve_batch`), classified as it is in memory, the
+    same label without reading the file back (two opens, ~40 ms a point).
     """
+    from pglsolver.analysis.classify import ClassifierSettings, classify_file, classify_run
+
     remove_stale_temporaries(out)
-    st = read_status(state)
-    if st["status"] in RECORD_STATUSES:
-        from pglsolver.io import read_header
-        from pglsolver.study.run_record import file_params
+    cs = ClassifierSettings(**dict(settings or {}))
+    if solved is not None:
+        label = classify_run(solved, *field_of(solved, state), out=out, settings=cs)
+    else:
+        st = read_status(state)
+        if st["status"] in RECORD_STATUSES:
+            from pglsolver.io import read_header
+            from pglsolver.study.run_record import file_params
 
-        kind, attrs, _ = read_header(state)
-        label = not_run_label(
-            st["failure_reason"], pattern_code(NOT_RUN), flag_attrs(), status=st["status"],
-            params=file_params(kind, attrs),
-        )  # fmt: skip
-        write_atomic(label, out, encoding=LABEL_ENCODING)
-        return NOT_RUN
-    from pglsolver.analysis.classify import ClassifierSettings, classify_file
-
-    label = classify_file(state, out=out, settings=ClassifierSettings(**dict(settings or {})))
+            kind, attrs, _ = read_header(state)
+            record = not_run_label(
+                st["failure_reason"], pattern_code(NOT_RUN), flag_attrs(), status=st["status"],
+                params=file_params(kind, attrs),
+            )  # fmt: skip
+            write_atomic(record, out, encoding=LABEL_ENCODING)
+            return NOT_RUN
+        label = classify_file(state, out=out, settings=cs)
     log.info("classified %s as %s (confidence %.3f)", state, label.pattern, label.confidence)
     return label.pattern
 

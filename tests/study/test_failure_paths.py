@@ -173,8 +173,8 @@ def test_interrupted_batch_does_not_recompute_finished_points(study, monkeypatch
     for s in states:
         os.unlink(s)
     solved = []
-    real = jobs.solve_point
-    monkeypatch.setattr(jobs, "solve_point", lambda p, o: solved.append(o) or real(p, o))
+    real = jobs._solve
+    monkeypatch.setattr(jobs, "_solve", lambda p, o: solved.append(o) or real(p, o))
     solve_batch(runs, states)
     assert solved == [states[1]]  # only the unfinished point was solved
     assert os.stat(states[0]).st_ino == kept  # the same file, linked back

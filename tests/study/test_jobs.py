@@ -50,3 +50,31 @@ def test_solve_point_is_the_solver_with_its_trackers(tmp_path, extra):
     if extra:  # the label stop did stop this run before its cap
         assert ref.attrs["stop_reason"] == "label_settled"
         assert ref.attrs["t_reached"] < POINT["t_end"]
+
+
+def test_a_batch_labels_its_fresh_solves_as_the_classify_stage_labels_their_files(tmp_path):
+    """solve_batch classifies a point it has just solved from the Dataset in memory
+    (jobs.classify_point's ``solved``); the label file is the one classify_file makes from the
+    state file read back, variable for variable and attribute for attribute (but the history
+    line's time stamp), for a settled run, a run to its cap, one with the classifier's
+    overrides and a record of a start that does not exist (which is always read back)."""
+    from pglsolver.analysis.patterns import pattern_name
+    from pglsolver.study.jobs import classify_point, solve_batch
+
+    runs = [
+        {**POINT, **LABEL_STOP},  # settles before its cap
+        {**POINT, "init": "noise", "gamma": 2.0, "omega": 1.5, **LABEL_STOP, "t_end": 12.0},
+        {**POINT, "init": "interface", "gamma": 1.2},  # s < 1: no flat states, a record
+    ]
+    settings = {"coherence_min": 0.7}
+    states = [tmp_path / f"p{i}" / "state.nc" for i in range(len(runs))]
+    labels = [s.with_name("label.nc") for s in states]
+    for s in states:
+        s.parent.mkdir()
+    solve_batch(runs, states, labels, settings)
+    for state, label in zip(states, labels, strict=True):
+        again = classify_point(state, state.with_name("again.nc"), settings)  # from the file
+        with xr.open_dataset(label) as a, xr.open_dataset(state.with_name("again.nc")) as b:
+            assert a.attrs.pop("history") != "" and b.attrs.pop("history") != ""
+            xr.testing.assert_identical(a.load(), b.load())
+            assert pattern_name(int(a["pattern"])) == again
