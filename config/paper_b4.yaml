@@ -37,10 +37,11 @@ cube:
   # them)
   fields: true
 resources:
-  batch_size: 16
+  # 64 jobs: each pays a fresh Python, numba and pyFFTW once (~1.4 s), for ~25 s of solves
+  batch_size: 32
   solve:
     threads: 1
     mem_mb: 1000
-    # a batch of 16 points: ~1 CPU s per noise-start point on average, up to ~15 s for a point
+    # a batch of 32 points: ~1 CPU s per noise-start point on average, up to ~15 s for a point
     # that runs to the cap (10 000 steps), as most interface starts between lines 3 and 7 do
     runtime: 30
