@@ -51,7 +51,8 @@ cube:
   # 2464 fields of 128 x 128 float32 x 2 = 0.32 GB before compression (gallery, explorer)
   fields: true
 resources:
-  batch_size: 16
+  # 77 jobs: each pays a fresh Python, numba and pyFFTW once (~1.4 s), for ~40 s of solves
+  batch_size: 32
   solve:
     threads: 1
     mem_mb: 1000
