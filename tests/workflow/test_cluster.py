@@ -118,3 +118,16 @@ def test_slurm_profile_dry_run_shows_jobs_and_resources(tmp_path):
             assert int(res["runtime"]) == want["runtime"]
             assert int(res["mem_mb"]) == want["mem_mb"]
     assert not (tmp_path / "results").exists()
+
+
+def test_a_given_solve_runtime_is_each_batch_jobs_limit(tmp_path):
+    """resources.solve.runtime and mem_mb are each solve job's request (the config schema:
+    "wall-time limit of each solve job"), whatever the batch holds, not a per-point figure
+    multiplied by the batch's size."""
+    given = {"threads": 1, "mem_mb": 700, "runtime": 7}
+    cfg = write_config(tmp_path / "tiny.yaml",
+                       {**TINY, "resources": {"batch_size": 3, "solve": given}})  # fmt: skip
+    jobs = _job_resources(run_snakemake(tmp_path, cfg, "-n").stdout)
+    solves = [r for name, v in jobs.items() if name.startswith("solve_batch_") for r in v]
+    assert len(solves) == 2  # 4 points in batches of about 3
+    assert {(int(r["runtime"]), int(r["mem_mb"])) for r in solves} == {(7, 700)}

@@ -244,6 +244,6 @@ def solve_resources(batch):
     if given.get("mem_mb") is not None:
         res["mem_mb"] = given["mem_mb"]
     if given.get("runtime") is not None:
-        res["runtime"] = given["runtime"] * len(batch)
+        res["runtime"] = given["runtime"]  # of the job, as mem_mb (the schema)
     return res
 
