@@ -75,6 +75,7 @@ def test_a_batch_labels_its_fresh_solves_as_the_classify_stage_labels_their_file
     for state, label in zip(states, labels, strict=True):
         again = classify_point(state, state.with_name("again.nc"), settings)  # from the file
         with xr.open_dataset(label) as a, xr.open_dataset(state.with_name("again.nc")) as b:
-            assert a.attrs.pop("history") != "" and b.attrs.pop("history") != ""
+            assert a.attrs.pop("history") != ""  # each file's own time stamp
+            assert b.attrs.pop("history") != ""
             xr.testing.assert_identical(a.load(), b.load())
             assert pattern_name(int(a["pattern"])) == again
