@@ -229,9 +229,10 @@ PROVENANCE_KEYS = ("Software", "numerics_version", "classifier_version", "study"
 
 def config_hash(config: Mapping[str, Any] | None) -> str:
     """First 12 hex digits of the SHA-256 of a validated study config's settings that differ
-    from the schema's defaults (:func:`~pglsolver.study.schema.non_default`, keys sorted),
-    "none" for no config: the same config file gives the same hash on every machine, and a
-    key added to the schema with a default does not change it."""
+    from the schema's defaults (:func:`~pglsolver.study.schema.non_default`, keys sorted; not
+    ``results``, the folder they are written to), "none" for no config: the same config file
+    gives the same hash on every machine, and a key added to the schema with a default does not
+    change it."""
     import hashlib
     import json
 
@@ -239,7 +240,9 @@ def config_hash(config: Mapping[str, Any] | None) -> str:
 
     if not config:
         return "none"
-    text = json.dumps(non_default(config), sort_keys=True, default=str, separators=(",", ":"))
+    # where the results go is not what they are: a study moved (``results:``) draws the same
+    settings = {k: v for k, v in non_default(config).items() if k != "results"}
+    text = json.dumps(settings, sort_keys=True, default=str, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 

@@ -82,9 +82,11 @@ def test_boundaries_above_lines_3_and_7() -> None:
     begin = re.search(r"They begin (.*?) above line 7", DOC).group(1)
     for v in enter:
         assert f"{v:.2f}" in begin
-    # the committed tables were drawn with a line 7 that missed b = 0.5 (docs/atlas.md): no
-    # theory value for its to_flat rows; redrawn, they get line 7 at omega >= 2.2
-    assert _family("to_flat")[lambda d: d.b == 0.5].gamma_theory.isna().all()
+    # at b = 0.5 line 7 exists from omega ~ 2.03 on (docs/theory.md): the to_flat rows there
+    # are measured against it, those below have no line 7
+    small = _family("to_flat")[lambda d: d.b == 0.5]
+    assert small[small.omega >= 2.2].gamma_theory.notna().all()
+    assert small[small.omega < 2.0].gamma_theory.isna().all()
 
 
 def test_collapse_agreements() -> None:

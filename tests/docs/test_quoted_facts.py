@@ -80,6 +80,8 @@ def test_config_hash_is_the_hash_of_the_validated_config() -> None:
     other = {**cfg, "numerics": {**cfg["numerics"], "dt": cfg["numerics"]["dt"] / 2}}
     assert config_hash(other) != config_hash(cfg)
     assert config_hash(None) == "none"
+    # the folder the results go to is not a setting of them (a benchmark's copy of a study)
+    assert config_hash({**cfg, "results": "elsewhere/default"}) == config_hash(cfg)
 
 
 def test_config_hash_ignores_settings_left_at_their_defaults() -> None:
