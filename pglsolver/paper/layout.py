@@ -5,6 +5,7 @@
     <paper.out>/                      PaperLayout.out (default docs/paper)
         <picture>.png                 picture(name): a figure's pictures (its declaration's)
         <label>.json                  numbers(label): the numbers its table is rendered from
+        claims.json                   claims: the checks of the claims no figure draws
     <paper.page>                      page (default docs/paper.md), its links relative to it
     <results>/<study>/                the study's folder (pglsolver.study.layout.StudyLayout)
         sequences/<label>.nc          sequence_run(label): a sequence figure's run
@@ -31,6 +32,8 @@ DEFAULT_PAGE = "docs/paper.md"
 #: The study's folders of the paper's runs and logs.
 SEQUENCES = "sequences"
 LOGS = "paper"
+#: The file of :mod:`pglsolver.paper.claims`'s checks in the paper's folder.
+CLAIMS = "claims.json"
 
 
 @dataclass(frozen=True)
@@ -65,6 +68,12 @@ class PaperLayout:
     def numbers(self, label: str) -> Path:
         """``<out>/<label>.json``: the numbers of figure ``label``."""
         return self.out / f"{label}.json"
+
+    @property
+    def claims(self) -> Path:
+        """``<out>/claims.json``: the checks of the paper's claims that no figure draws
+        (:mod:`pglsolver.paper.claims`)."""
+        return self.out / CLAIMS
 
     def link(self, name: str) -> str:
         """The picture ``name`` as the page links it (relative to the page's folder)."""

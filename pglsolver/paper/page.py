@@ -20,7 +20,7 @@ from pglsolver.paper.figure import Row
 from pglsolver.paper.layout import PaperLayout
 from pglsolver.paper.registry import FIGURES
 
-__all__ = ["FIGURE_ORDER", "load_numbers", "render_page", "write_page"]
+__all__ = ["FIGURE_ORDER", "load_claims", "load_numbers", "render_page", "write_page"]
 
 
 class _FigureOrder(Mapping[str, tuple[str, ...]]):
@@ -52,6 +52,14 @@ def load_numbers(folder: str | os.PathLike) -> dict[str, dict[str, Any]]:
     return out
 
 
+def load_claims(folder: str | os.PathLike) -> dict[str, Any]:
+    """The checks of the paper's claims that no figure draws in ``folder``
+    (:attr:`PaperLayout.claims`, written by ``python scripts/paper_claims.py``); empty where it
+    has none."""
+    p = PaperLayout(out=Path(folder)).claims
+    return json.loads(p.read_text()) if p.exists() else {}
+
+
 def _table(rows: list[Row]) -> list[str]:
     out = ["| | the paper states | pglsolver gives |", "|---|---|---|"]
     out += ["| " + " | ".join(c.replace("|", "\\|") for c in row) + " |" for row in rows]
@@ -72,26 +80,6 @@ paper states against what pglsolver gives, and the erratum where the paper is wr
 """
 
 
-#: The page's last section: what the paper claims that no figure of this page checks (the
-#: paper's words, and what is or is not done here).
-UNCHECKED: list[tuple[str, str]] = [
-    ("\"We also checked that the coupling to the density field introduced in Ref. [at] also "
-     "does not provide desired saturation\"",
-     "not checked: the density model (eq0a/eq0b) runs here from noise only (Fig. "
-     "density_squares, docs/density.md), never from an interface"),
-    ("\"Swift-Hohenberg equation also possesses localized solutions\"",
-     "not checked: the SHE runs here from a spot to a labyrinth only (Fig. interf_fig1); no "
-     "localised SHE state is computed"),
-    ("\"quasi-spectral split-step method in a 100×100 domain with 256×256 mesh points\"",
-     "not checked for the sequences: each runs at 128² (dx = 0.78 at L = 100, 1.25 at L = "
-     "160); docs/resolution.md compares 128² with 256² on 33 points of the paper_b4 study "
-     "(all labels agree), not on these sequences"),
-    ("the experimental figures (Figs. phd, wid, fig_rel, fig_accl, fig_dis, fig_de)",
-     "out of scope: measurements on vibrated layers of copper and bronze balls, which no "
-     "equation of the paper computes"),
-]
-
-
 def _note(note: str | Mapping[str, str] | None, numbers: Mapping[str, Any]) -> str:
     """A figure's note: the text, or a study figure's note for the study its numbers came from
     (``numbers["study"]``), or a line saying none was written for that study."""
@@ -106,11 +94,15 @@ def _note(note: str | Mapping[str, str] | None, numbers: Mapping[str, Any]) -> s
 
 def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, str] | None = None,
                 missing: str = "not made in this run",
-                layout: PaperLayout | None = None) -> str:  # fmt: skip
+                layout: PaperLayout | None = None,
+                claims: Mapping[str, Any] | None = None) -> str:  # fmt: skip
     """The page for ``numbers`` (label -> that figure's JSON); ``notes`` (label -> text, the
     config's ``paper.notes``: what the picture shows, written after looking at it) follow the
     tables (a study figure's: study -> text, the note of the study its numbers came from);
-    ``layout``: where the page and the pictures are (None: docs/paper.md and docs/paper/)."""
+    ``layout``: where the page and the pictures are (None: docs/paper.md and docs/paper/);
+    ``claims``: the checks of :func:`load_claims` (the last section's right-hand column)."""
+    from pglsolver.paper.claims import claim_rows
+
     notes = notes or {}
     layout = layout or PaperLayout()
     lines = [HEADER.format(out=layout.out.as_posix(), link=layout.out_link)]
@@ -128,9 +120,9 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
         note = _note(notes.get(name), n)
         if note:
             lines += [" ".join(note.split()), ""]
-    lines += ["## What the page does not check", "",
+    lines += ["## The paper's claims that no figure draws", "",
               "| the paper states | here |", "|---|---|"]
-    lines += [f"| {a} | {b} |" for a, b in UNCHECKED] + [""]
+    lines += [f"| {a} | {b} |" for a, b in claim_rows(claims or {})] + [""]
     return "\n".join(lines).rstrip() + "\n"
 
 
@@ -141,4 +133,5 @@ def write_page(folder: str | os.PathLike, out: str | os.PathLike,
     from pglsolver.io import write_text_atomic
 
     layout = PaperLayout(out=Path(folder), page=Path(out))
-    return write_text_atomic(render_page(load_numbers(folder), notes, layout=layout), out)
+    page = render_page(load_numbers(folder), notes, layout=layout, claims=load_claims(folder))
+    return write_text_atomic(page, out)

@@ -12,10 +12,11 @@ import math
 import numpy as np
 import pytest
 
-from pglsolver.paper.page import FIGURE_ORDER, load_numbers, render_page
+from pglsolver.paper.page import FIGURE_ORDER, load_claims, load_numbers, render_page
 from tests.docs.test_quoted_numbers import ROOT
 
 NUMBERS = load_numbers(ROOT / "docs/paper")
+CLAIMS = load_claims(ROOT / "docs/paper")
 
 
 def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
@@ -24,7 +25,7 @@ def test_the_page_is_the_rendering_of_the_committed_numbers() -> None:
     from pglsolver.study.config import load_config
 
     notes = read_notes(paper_settings(load_config(str(ROOT / "config/paper.yaml")))["notes"])
-    assert (ROOT / "docs/paper.md").read_text() == render_page(NUMBERS, notes)
+    assert (ROOT / "docs/paper.md").read_text() == render_page(NUMBERS, notes, claims=CLAIMS)
 
 
 def test_every_figure_of_the_page_is_committed() -> None:
@@ -159,3 +160,61 @@ def test_a_study_note_must_be_text(tmp_path) -> None:
     bad.write_text("int_num: {paper: text}\n")
     with pytest.raises(ParameterError, match=r"paper\.notes\.int_num"):
         read_notes(bad)
+
+
+def test_mesh_check_compares_the_committed_sequences() -> None:
+    """The page's mesh check (docs/paper/claims.json, `python scripts/paper_claims.py mesh`)
+    covers every sequence of config/paper.yaml, at twice its N, and its coarse side is each
+    sequence's committed numbers: a sequence run again without its check fails here."""
+    from pglsolver.paper.numbers import paper_settings
+    from pglsolver.study.config import load_config
+
+    seqs = paper_settings(load_config(str(ROOT / "config/paper.yaml")))["sequences"]
+    mesh = CLAIMS["mesh"]
+    assert set(mesh) == set(seqs)
+    for name, m in mesh.items():
+        assert m["N"] == seqs[name]["run"]["N"]
+        assert m["N_fine"] == 2 * m["N"]
+        coarse = NUMBERS[name]["snapshots"]
+        assert [(s["t"], s["label"]) for s in m["snapshots"]] == [
+            (s["t"], s["label"]) for s in coarse]
+        for a, b in zip(m["snapshots"], coarse, strict=True):
+            assert a["wall_length"] == pytest.approx(b["wall_length"], rel=1e-12)
+
+
+def test_density_check_without_coupling_is_fig_interf_fig() -> None:
+    """K = 0 keeps ρ = ρ0: the run is Fig. interf_fig's eq1 run in other units (a different
+    noise field: its box differs), so at each snapshot it has interf_fig's label and wall
+    length within 5 %; every counted run keeps ρ > 0."""
+    d = CLAIMS["density"]
+    runs = {r["K"]: r for r in d["runs"]}
+    free = runs[0.0]
+    assert free["rho_min"] == pytest.approx(d["rho0"]) == pytest.approx(free["rho_max"])
+    eq1 = NUMBERS["interf_fig"]["snapshots"]
+    assert [s["t_eq1"] for s in free["snapshots"]] == pytest.approx([s["t"] for s in eq1])
+    assert [s["label"] for s in free["snapshots"]] == [s["label"] for s in eq1]
+    for a, b in zip(free["snapshots"], eq1, strict=True):
+        assert a["wall_length"] == pytest.approx(b["wall_length"], rel=0.05)
+
+
+def test_she_check_against_the_front_threshold() -> None:
+    """The SHE check's spots: δ_th is the theory's; a stationary spot only below δ_th and a
+    spot that grows into a labyrinth only above it; the stationary spot at δ = 0.6 has the
+    area a run in a box half as wide gives (tests/paper/test_claims.py runs that box)."""
+    from pglsolver.paper.claims import spot_area
+    from pglsolver.study.sequence import run_sequence
+    from pglsolver.theory.swift_hohenberg import delta_th
+
+    d = CLAIMS["she"]
+    assert d["delta_th"] == pytest.approx(delta_th(), rel=1e-8)
+    fates = {(s["delta"], s["radius"]): s for s in d["spots"]}
+    assert any(s["fate"] == "stationary" for s in fates.values())
+    for s in fates.values():
+        if s["fate"] == "stationary":
+            assert s["delta"] < d["delta_th"]
+        if s["fate"] == "grown":
+            assert s["delta"] > d["delta_th"]
+    ds = run_sequence({**d["run"], "delta": 0.6, "radius": 4.0, "L": 20.0, "N": 64,
+                       "t_end": 600.0}, [600.0])  # fmt: skip
+    area = spot_area(ds["psi_re_snap"].values[-1], (20.0, 20.0))
+    assert area == pytest.approx(fates[0.6, 4.0]["area_end"], rel=0.01)

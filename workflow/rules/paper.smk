@@ -108,11 +108,13 @@ if PAPER:
             "python -m pglsolver.cli.paper sequence --out {output:q} --log {log:q}"
             " <<'PGL_PARAMS'\n{params.spec}\nPGL_PARAMS"
 
-    # docs/paper.md from the numbers of every figure and the notes file paper.notes (what each
-    # picture shows, written after looking at it; pglsolver.paper.page).
+    # docs/paper.md from the numbers of every figure, the checks of the claims no figure draws
+    # (paper.out/claims.json, where scripts/paper_claims.py wrote it) and the notes file
+    # paper.notes (what each picture shows, written after looking at it; pglsolver.paper.page).
     rule paper_page:
         input:
             numbers=[job.numbers for job in PAPER_JOBS],
+            claims=[str(PAPER_LAYOUT.claims)] if PAPER_LAYOUT.claims.exists() else [],
             notes=[PAPER["notes"]] if PAPER["notes"] else [],
         output:
             str(PAPER_LAYOUT.page),

@@ -1,0 +1,56 @@
+"""The paper's claims that no figure of docs/paper.md draws, computed into docs/paper/claims.json
+(pglsolver.paper.claims), then the page rendered again with them.
+
+    python scripts/paper_claims.py [density] [she] [mesh]   # all three when none is named
+
+density: Fig. interf_fig's run with the density coupling at K = 0, 0.5, 0.75 (3 runs, 15 minutes);
+she: the Swift-Hohenberg equation's spots (sh1) at several delta and radii (minutes);
+mesh: every sequence of config/paper.yaml again at 256² (about 20 minutes on one core; the
+runs in results/paper_claims/). Each part replaces its own entry of claims.json, keeping the
+others; the page (docs/paper.md) is rendered again from every JSON of docs/paper.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from pglsolver.paper import claims
+from pglsolver.paper.layout import PaperLayout
+from pglsolver.paper.numbers import paper_settings, read_notes, write_numbers
+from pglsolver.paper.page import load_numbers, write_page
+from pglsolver.study.config import load_config
+
+CONFIG = "config/paper.yaml"
+WORK = Path("results/paper_claims")
+
+
+def main(parts: list[str]) -> int:
+    paper = paper_settings(load_config(CONFIG))
+    out = Path(paper["out"])
+    path = PaperLayout(out=out).claims
+    data = json.loads(path.read_text()) if path.exists() else {}
+    seqs = paper["sequences"]
+    for part in parts or ["density", "she", "mesh"]:
+        t0 = time.perf_counter()
+        if part == "density":
+            data["density"] = claims.density_interface(seqs["interf_fig"])
+        elif part == "she":
+            data["she"] = claims.she_spots()
+        elif part == "mesh":
+            coarse = {name: json.loads((out / f"{name}.json").read_text()) for name in seqs}
+            data["mesh"] = claims.mesh_check(seqs, coarse, WORK, progress=print)
+        else:
+            print(f"unknown part {part!r}: density, she or mesh", file=sys.stderr)
+            return 2
+        print(f"{part}: {time.perf_counter() - t0:.0f} s")
+        write_numbers(data, path)
+    write_page(out, paper["page"], read_notes(paper["notes"]))
+    print(f"wrote {path} and {paper['page']} ({len(load_numbers(out))} figures)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
