@@ -29,7 +29,7 @@ def test_quickstart_is_two_commands_and_the_second_is_ci_s() -> None:
     ci = [ln.strip() for ln in (ROOT / ".ci/run").read_text().splitlines()
           if ln.strip() and not ln.lstrip().startswith("#")]  # fmt: skip
     assert shell == [INSTALL, ci[-1]]
-    assert ci[-1] == ".venv/bin/python -m pytest -q -n 2"
+    assert ci[-1] == ".venv/bin/python -m pytest -q -n 3"
 
 
 def test_licence_and_citation_are_the_package_s() -> None:
