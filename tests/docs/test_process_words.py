@@ -94,7 +94,7 @@ def test_no_process_words_in_the_help_texts() -> None:
                                      "as in the stops before", "this session"])  # fmt: skip
 def test_a_planted_process_word_is_found(tmp_path: Path, planted: str) -> None:
     """A copy of this tree's user documents passes the check; with one process word planted
-    in docs/performance.md ("The default study takes 79–120 s on 2 cores, as issue 20 asked.")
+    in docs/performance.md ("The default study takes 60–120 s on 2 cores, as issue 20 asked.")
     the check names that file and that phrase, and nothing else."""
     for p in user_docs(ROOT):
         copy = tmp_path / p.relative_to(ROOT)
@@ -102,7 +102,7 @@ def test_a_planted_process_word_is_found(tmp_path: Path, planted: str) -> None:
         copy.write_text(p.read_text())
     assert process_words_in(tmp_path) == {}
     page = tmp_path / "docs" / "performance.md"
-    sentence = "The default study takes 79–120 s on 2 cores"
+    sentence = "The default study takes 60–120 s on 2 cores"
     assert sentence in page.read_text()
     page.write_text(page.read_text().replace(sentence, f"{sentence}, {planted}", 1))
     found = process_words_in(tmp_path)
