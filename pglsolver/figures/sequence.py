@@ -3,7 +3,9 @@
 * :func:`sequence_figure`: Re psi at the stored snapshot times (``t_snap``), one panel each,
   lettered (a), (b), ... with the time in each title, one shared colour scale;
 * :func:`series_figure`: the classifier's label, wall length and minority fraction over the run
-  (``t_series``, :mod:`pglsolver.study.sequence`), the snapshot times marked.
+  (``t_series``, :mod:`pglsolver.study.sequence`), the snapshot times marked;
+* :func:`field_rows`: rows of fields from several runs, each row on its own colour scale (the
+  paper page's checks of the claims no figure draws).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import xarray as xr
 
 from pglsolver.figures.style import save
 
-__all__ = ["sequence_figure", "series_figure"]
+__all__ = ["field_rows", "sequence_figure", "series_figure"]
 
 
 def sequence_figure(
@@ -89,6 +91,45 @@ def series_figure(
         for ax in axes:
             for ts in ds["t_snap"].values:
                 ax.axvline(ts, color="C3", lw=0.6, ls=":")
+    if title:
+        fig.suptitle(title, fontsize=9)
+    save(fig, out, dpi, meta)
+    return fig
+
+
+#: A panel of :func:`field_rows`: the field (Ny, Nx), its extent (x0, x1, y0, y1), its title.
+Panel = tuple[np.ndarray, tuple[float, float, float, float], str]
+
+
+def field_rows(
+    rows: Sequence[tuple[str, Sequence[Panel]]],
+    out: str | os.PathLike,
+    *,
+    title: str = "",
+    dpi: int = 90,
+    meta: Mapping[str, str] | None = None,
+) -> plt.Figure:
+    """Rows of panels, each row (its colour bar's label, its panels) on one symmetric colour
+    scale (the largest |value| of its panels); panels lettered (a), (b), ... across rows."""
+    ncol = max(len(p) for _, p in rows)
+    fig, axes = plt.subplots(len(rows), ncol, figsize=(2.1 * ncol + 0.8, 2.3 * len(rows)),
+                             constrained_layout=True, squeeze=False)  # fmt: skip
+    k = 0
+    for r, (label, panels) in enumerate(rows):
+        vmax = max(float(np.nanmax(abs(f))) for f, _, _ in panels) or 1.0
+        im = None
+        for c, ax in enumerate(axes[r]):
+            if c >= len(panels):
+                ax.set_axis_off()
+                continue
+            f, extent, name = panels[c]
+            im = ax.imshow(f, origin="lower", cmap="RdBu_r", vmin=-vmax, vmax=vmax,
+                           extent=extent)  # fmt: skip
+            ax.set_title(f"({chr(97 + k)}) {name}", fontsize=8)
+            ax.set_xticks([])
+            ax.set_yticks([])
+            k += 1
+        fig.colorbar(im, ax=list(axes[r]), shrink=0.8, label=label)
     if title:
         fig.suptitle(title, fontsize=9)
     save(fig, out, dpi, meta)

@@ -69,13 +69,15 @@ def density_rescaled(
 
 
 def density_interface(seq: Mapping[str, Any], K_values: Sequence[float] = DENSITY_K,
-                      rho0: float = 1.0, dt: float = DENSITY_DT) -> dict[str, Any]:  # fmt: skip
+                      rho0: float = 1.0, dt: float = DENSITY_DT,
+                      work: str | os.PathLike | None = None) -> dict[str, Any]:  # fmt: skip
     """The sequence ``seq`` (Fig. interf_fig's: two straight interfaces below line 7) run with
     the density coupling (eq0a, eq0b) at each K of ``K_values`` (:func:`density_rescaled`,
     time step ``dt``): per K, at each of the sequence's snapshot times t' (eq1's clock), the
     classifier's label, wall length and minority fraction of ψ' = ψ/√c on the box
     L' = √c L with eq1's ω', γ', b (the units of the eq1 run), and ρ's least and largest value
-    at the end (ρ < 0 would be a mesh too coarse for ρ's peaks)."""
+    at the end (ρ < 0 would be a mesh too coarse for ρ's peaks). With ``work``, each run's file
+    is kept there (:func:`density_file`)."""
     from pglsolver.analysis.classify import classify
     from pglsolver.study.sequence import run_sequence
 
@@ -85,7 +87,8 @@ def density_interface(seq: Mapping[str, Any], K_values: Sequence[float] = DENSIT
     runs = []
     for K in K_values:
         run, times = density_rescaled(p, seq["times"], K, rho0)
-        ds = run_sequence({**run, "dt": dt}, times)
+        out = density_file(work, K) if work is not None else None
+        ds = run_sequence({**run, "dt": dt}, times, out)
         box = (float(ds.attrs["Lx"]) * math.sqrt(c), float(ds.attrs["Ly"]) * math.sqrt(c))
         rows = []
         for i, t in enumerate(ds["t_snap"].values):
@@ -145,12 +148,13 @@ def spot_fate(area_start: float, area_half: float, area_end: float) -> str:
 
 
 def she_spots(starts: Mapping[str, Sequence[float]] = SHE_STARTS,
-              run: Mapping[str, Any] = SHE_RUN) -> dict[str, Any]:  # fmt: skip
+              run: Mapping[str, Any] = SHE_RUN,
+              work: str | os.PathLike | None = None) -> dict[str, Any]:  # fmt: skip
     """Spots of sh1 (a disc of A = −1, radius r, in A = +1, plus seeded noise) run at each δ
     and r of ``starts``: the spot's area (:func:`spot_area`) at the half time and the end,
     its fate (:func:`spot_fate`), the radius √(area/π) of a stationary one, and the front's
     transverse threshold δ_th (:func:`pglsolver.theory.swift_hohenberg.delta_th`) they are
-    compared with."""
+    compared with. With ``work``, each run's file is kept there (:func:`she_file`)."""
     from pglsolver.study.sequence import run_sequence
     from pglsolver.theory.swift_hohenberg import delta_th
 
@@ -158,8 +162,9 @@ def she_spots(starts: Mapping[str, Sequence[float]] = SHE_STARTS,
     rows = []
     for delta in starts["delta"]:
         for r in starts["radius"]:
+            out = she_file(work, delta, r) if work is not None else None
             ds = run_sequence({**run, "delta": float(delta), "radius": float(r)},
-                              [t_end / 2, t_end])  # fmt: skip
+                              [t_end / 2, t_end], out)  # fmt: skip
             box = (float(ds.attrs["Lx"]), float(ds.attrs["Ly"]))
             half, end = (spot_area(a, box) for a in ds["psi_re_snap"].values)
             fate = spot_fate(math.pi * r**2, half, end)
@@ -169,6 +174,16 @@ def she_spots(starts: Mapping[str, Sequence[float]] = SHE_STARTS,
                          "A_min_end": float(ds["psi_re_snap"].values[-1].min()),
                          "wall_time": float(ds.attrs["wall_time"])})  # fmt: skip
     return {"run": dict(run), "delta_th": delta_th(), "steady": SHE_STEADY, "spots": rows}
+
+
+def density_file(work: str | os.PathLike, K: float) -> Path:
+    """The run file of the density check at K in ``work``."""
+    return Path(work) / f"density_K{K:g}.nc"
+
+
+def she_file(work: str | os.PathLike, delta: float, radius: float) -> Path:
+    """The run file of the SHE check at δ from a disc of ``radius`` in ``work``."""
+    return Path(work) / f"she_delta{delta:g}_r{radius:g}.nc"
 
 
 def mesh_check(sequences: Mapping[str, Mapping[str, Any]], coarse: Mapping[str, Mapping],

@@ -96,3 +96,45 @@ def phase(c: Computed, pictures: Sequence[Path], *, dpi: int, meta: Meta) -> Non
 
     cube, theory = c.data
     plot_study(cube, theory, pictures[0], dpi=dpi)
+
+
+def claims(numbers: Mapping, work: Path, out: Path, *, dpi: int, meta: Meta) -> None:
+    """The checks of the claims no figure draws (:mod:`pglsolver.paper.claims`), from their
+    run files in ``work``: the density check's Re ψ' (eq1's units) at each resolved K at the
+    first snapshot and the uncoupled run at the last; sh1's A at the end at each δ from the
+    smallest disc (a stationary spot's centre, 16 × 16, or the whole box)."""
+    import math
+
+    import xarray as xr
+
+    from pglsolver.figures.sequence import field_rows
+    from pglsolver.paper.claims import density_file, she_file
+
+    d = numbers["density"]
+    c = d["loss_factor"]
+    dens = []
+    for r in [r for r in d["runs"] if r["rho_min"] >= 0]:
+        with xr.open_dataset(density_file(work, r["K"])) as ds:
+            L = float(ds.attrs["Lx"]) * math.sqrt(c)
+            ext = (0.0, L, 0.0, L)
+            picks = [0, -1] if r["K"] == 0 else [0]
+            for i in picks:
+                f = ds["psi_re_snap"].values[i] / math.sqrt(c)
+                dens.append((f, ext, f"K = {r['K']:g}, t' = {float(ds['t_snap'][i]) * c:g}"))
+    she = []
+    spots = numbers["she"]["spots"]
+    r0 = min(s["radius"] for s in spots)
+    for s in [s for s in spots if s["radius"] == r0 and s["fate"] != "gone"]:
+        with xr.open_dataset(she_file(work, s["delta"], r0)) as ds:
+            A = ds["psi_re_snap"].values[-1]
+            L, n = float(ds.attrs["Lx"]), A.shape[0]
+        if s["fate"] == "stationary":
+            m = round(8.0 / L * n)
+            A, ext = A[n // 2 - m:n // 2 + m, n // 2 - m:n // 2 + m], (-8.0, 8.0, -8.0, 8.0)
+        else:
+            ext = (0.0, L, 0.0, L)
+        she.append((A, ext, f"δ = {s['delta']:g}: {s['fate']}"))
+    field_rows([("Re ψ' (eq1's units)", dens), ("A (sh1)", she)], out, dpi=dpi, meta=meta,
+               title="top: Fig. interf_fig's run with the density coupling K; bottom: sh1 "
+                     f"from a disc of radius {r0:g} at t = {numbers['she']['run']['t_end']:g} "
+                     "(a stationary spot: the box's centre, 16 × 16)")

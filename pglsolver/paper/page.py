@@ -120,8 +120,10 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
         note = _note(notes.get(name), n)
         if note:
             lines += [" ".join(note.split()), ""]
-    lines += ["## The paper's claims that no figure draws", "",
-              "| the paper states | here |", "|---|---|"]
+    lines += ["## The paper's claims that no figure draws", ""]
+    if claims and claims.get("picture"):
+        lines += [f"![the checks' fields]({layout.link(Path(claims['picture']).stem)})", ""]
+    lines += ["| the paper states | here |", "|---|---|"]
     lines += [f"| {a} | {b} |" for a, b in claim_rows(claims or {})] + [""]
     return "\n".join(lines).rstrip() + "\n"
 

@@ -34,6 +34,7 @@ def test_every_figure_of_the_page_is_committed() -> None:
     for pictures in FIGURE_ORDER.values():
         for p in pictures:
             assert (ROOT / "docs/paper" / p).stat().st_size < 400_000, p
+    assert (ROOT / "docs/paper" / CLAIMS["picture"]).stat().st_size < 400_000  # the checks'
 
 
 def test_interface_numbers_against_the_flat_states() -> None:

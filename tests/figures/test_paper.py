@@ -8,7 +8,7 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import pattern_code
 from pglsolver.figures import paper as pf
-from pglsolver.figures.sequence import sequence_figure, series_figure
+from pglsolver.figures.sequence import field_rows, sequence_figure, series_figure
 
 P = {"omega": 1.0, "gamma": 2.0, "b": 4.0}
 
@@ -134,3 +134,22 @@ def test_series_figure_shows_label_length_fraction_and_marks_snapshots(tmp_path)
     assert frac.get_xlim() == (0.0, 40.0)
     marks = [ln.get_xdata()[0] for ln in frac.get_lines()[1:]]
     assert marks == [10.0, 30.0]
+
+
+def test_field_rows_give_each_row_its_own_colour_scale(tmp_path):
+    """Two rows (3 and 1 panels): each row's panels on the symmetric scale of that row's
+    largest |value|, lettered across the rows, the empty cells of the shorter row hidden."""
+    rng = np.random.default_rng(0)
+    top = [(k * rng.standard_normal((8, 8)), (0, 1, 0, 1), f"K = {k}") for k in (1, 2, 3)]
+    bottom = [(0.5 * rng.standard_normal((8, 8)), (-1, 1, -1, 1), "spot")]
+    fig = field_rows([("top", top), ("bottom", bottom)], tmp_path / "f.png")
+    panels = [ax for ax in fig.axes if ax.images]
+    assert [ax.get_title() for ax in panels] == ["(a) K = 1", "(b) K = 2", "(c) K = 3",
+                                                 "(d) spot"]  # fmt: skip
+    vtop = max(abs(f).max() for f, _, _ in top)
+    vbot = abs(bottom[0][0]).max()
+    for ax in panels[:3]:
+        assert ax.images[0].get_clim() == pytest.approx((-vtop, vtop))
+    assert panels[3].images[0].get_clim() == pytest.approx((-vbot, vbot))
+    assert panels[3].images[0].get_extent() == [-1, 1, -1, 1]
+    assert sum(not ax.axison for ax in fig.axes if not ax.images) >= 2

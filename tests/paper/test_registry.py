@@ -31,15 +31,15 @@ def _paper_config():
 
 def test_the_jobs_of_config_paper_write_exactly_the_committed_files():
     """config/paper.yaml's jobs make every picture and numbers file of docs/paper/ (and only
-    those, with the claims' checks that scripts/paper_claims.py writes), and every sequence the
-    config lists is a declared sequence figure."""
+    those, with the claims' checks and their picture that scripts/paper_claims.py writes), and
+    every sequence the config lists is a declared sequence figure."""
     cfg, paper = _paper_config()
     layout = PaperLayout.of(cfg, paper)
     jobs = figure_jobs(paper, layout, "cube.nc", [])
     made = {Path(p).relative_to("docs/paper").as_posix() for j in jobs
             for p in [*j.pictures, j.numbers]}  # fmt: skip
     committed = {p.name for p in (ROOT / "docs/paper").iterdir() if p.suffix in (".png", ".json")}
-    assert made | {layout.claims.name} == committed
+    assert made | {layout.claims.name, layout.picture("claims").name} == committed
     assert layout.page == Path("docs/paper.md")
     assert [j.label for j in jobs] == list(FIGURES)  # every figure, the paper's order
     assert {j.label for j in jobs if j.figure.kind == "sequence"} == set(paper["sequences"])
