@@ -23,30 +23,34 @@ supos_a: >-
   interface of about five periodic undulations per wall at t = 5000, as the paper's (a). The
   wall length is 1.4 times its start at t = 3000 and 2.4 times at t = 5000, where its growth
   has nearly stopped: the interface is not yet saturated at t = 3000.
-supos_b: >-
+supos_b: |-
   **A long transient, not a stationary state.** Continued from (a)'s final state with γ0
-  lowered to 1.75 (the table), the decorations lengthen into long interleaved fingers (wall
+  lowered to 1.75 (the first table), the decorations lengthen into long interleaved fingers (wall
   length from 748 to about 1160 by t = 8000, then level; the classifier calls them `squares`,
   a misnomer: no class describes interleaved fingers) and no spot forms. The walls feel
-  γ0 + w, not γ0: from the stored final fields with the model's own eq. w
-  (`python scripts/supos_spots.py forcing`; walls: |A| < R/2), γ0 + w on the walls is 2.0595
-  in (a) (γ0 = 1.85; 10–90 % of the wall pixels 2.048–2.073), 2.0560 in (b) (γ0 = 1.75;
-  2.050–2.062) and 2.2421 at (c)'s spot (γ0 = 2.2); γ0 plus the box mean of w gives 2.048 and
-  2.055 for (a) and (b) (r0 = 40 spreads w over the box). At ω = 1.2 line 7 is γ = 2.0473,
-  the isolated super-oscillon's fold 1 2.0477 and its saddle-node 2.3447 (docs/theory.md):
-  both saturated interfaces sit 0.01 above line 7 (eq. w holds the walls at zero line
-  tension), (c) inside the window of stable spots. A spot beside (b)'s walls feels ≈ 2.056,
-  just above fold 1, where an isolated super-oscillon is stable but large and marginal (its
-  radius grows without bound as γ falls to line 7). Spots seeded into (a)'s state at
-  γ0 = 1.75 (discs of the other phase 3 from the walls, no noise;
-  `python scripts/supos_spots.py spots 12000`, to t = 17000, four times the (b) run's 3000):
-  four of radius 5 grow at once to radius ≈ 7 (area 630 at t = 5250) and then stay bound
-  beside the decorations, their area within 8 % of 681 for t ≈ 5750–7750 — the caption's
-  picture, an interface with bound super-oscillons (panels (a)–(c) below) — and afterwards keep
-  growing (area ×2.6 by t = 17000, from 4 to 8 small domains as they lengthen and split); of
-  four of radius 10, two join the walls at once and the other two grow from t = 5250 on (area
-  455 → 1350, ×3.0). Bound super-oscillons in this model are marginal: long transients whose
-  life depends on the start.
+  γ0 + w, not γ0; from the stored final fields with the model's own eq. w
+  (`python scripts/supos_spots.py forcing`; walls: |A| < R/2), against line 7 and the isolated
+  super-oscillon's fold 1 and saddle-node at ω = 1.2 (docs/theory.md):
+
+  | state | γ0 | γ0 + w on the walls (10–90 % of the wall pixels) | γ0 + the box mean of w | line 7 | fold 1 | saddle-node |
+  |---|---|---|---|---|---|---|
+  | (a) saturated interface | 1.85 | 2.0595 (2.048–2.073) | 2.048 | 2.0473 | 2.0477 | 2.3447 |
+  | (b) continued from (a) | 1.75 | 2.0560 (2.050–2.062) | 2.055 | 2.0473 | 2.0477 | 2.3447 |
+  | (c) single spot | 2.2 | 2.2421 (at the spot) | | 2.0473 | 2.0477 | 2.3447 |
+
+  Both saturated interfaces sit 0.01 above line 7 (eq. w holds the walls at zero line
+  tension; r0 = 40 spreads w over the box, so the box mean is close), (c) inside the window of
+  stable spots. A spot beside (b)'s walls feels ≈ 2.056, just above fold 1, where an isolated
+  super-oscillon is stable but large and marginal (its radius grows without bound as γ falls
+  to line 7). Spots seeded into (a)'s state at γ0 = 1.75 (discs of the other phase 3 from the
+  walls, no noise; `python scripts/supos_spots.py spots 12000`, to t = 17000, four times the
+  (b) run's 3000): four of radius 5 grow at once to radius ≈ 7 (area 630 at t = 5250) and then
+  stay bound beside the decorations, their area within 8 % of 681 for t ≈ 5750–7750 — the
+  caption's picture, an interface with bound super-oscillons (panels (a)–(c) below) — and
+  afterwards keep growing (area ×2.6 by t = 17000, from 4 to 8 small domains as they lengthen
+  and split); of four of radius 10, two join the walls at once and the other two grow from
+  t = 5250 on (area 455 → 1350, ×3.0). Bound super-oscillons in this model are marginal: long
+  transients whose life depends on the start.
   ![spots' area and number against t](figures/supos_b_spots.png)
   ![four spots of radius 5 at t = 5250 to 17000](figures/supos_b_spots_n4_r5.png)
 supos_c: >-

@@ -92,6 +92,18 @@ def _note(note: str | Mapping[str, str] | None, numbers: Mapping[str, Any]) -> s
             f"describe the picture of {', '.join(note)}.*")
 
 
+def _paragraphs(note: str) -> list[str]:
+    """A note's paragraphs (split at blank lines), each a line of its words, but for a
+    Markdown table (a paragraph whose every line starts with ``|``), kept line by line; a blank
+    line between them."""
+    out: list[str] = []
+    for para in (p for p in note.split("\n\n") if p.strip()):
+        rows = [ln.strip() for ln in para.strip().splitlines()]
+        out += [*([""] if out else []), *(rows if all(r.startswith("|") for r in rows)
+                                          else [" ".join(para.split())])]  # fmt: skip
+    return out
+
+
 def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, str] | None = None,
                 missing: str = "not made in this run",
                 layout: PaperLayout | None = None,
@@ -119,7 +131,7 @@ def render_page(numbers: Mapping[str, Mapping[str, Any]], notes: Mapping[str, st
             lines += [f"**Erratum / difference:** {erratum}", ""]
         note = _note(notes.get(name), n)
         if note:
-            lines += [" ".join(note.split()), ""]
+            lines += [*_paragraphs(note), ""]
     lines += ["## The paper's claims that no figure draws", ""]
     if claims and claims.get("picture"):
         lines += [f"![the checks' fields]({layout.link(Path(claims['picture']).stem)})", ""]

@@ -101,3 +101,14 @@ def test_paper_dpi_has_a_maximum():
 
     with pytest.raises(ParameterError, match=r"^paper\.dpi=100000: must be in 20\.\.1200"):
         paper_settings({"paper": {"dpi": 100000}})
+
+
+def test_a_note_keeps_its_markdown_table_and_joins_its_other_paragraphs():
+    """A note's paragraphs are each joined into one line, but a Markdown table (every line
+    starting with |) stays line by line, with blank lines around it."""
+    from pglsolver.paper.page import _paragraphs
+
+    note = "one  two\nthree |A|\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\nfour\nfive"
+    assert _paragraphs(note) == ["one two three |A|", "", "| a | b |", "|---|---|", "| 1 | 2 |",
+                                 "", "four five"]  # fmt: skip
+    assert _paragraphs("a  note\n over lines") == ["a note over lines"]
