@@ -4,8 +4,9 @@
     python scripts/paper_claims.py [density] [she] [mesh]   # all three when none is named
     python scripts/paper_claims.py figure                   # docs/paper/claims.png only
 
-density: Fig. interf_fig's run with the density coupling at K = 0, 0.5, 0.75 (3 runs, 15 minutes);
-she: the Swift-Hohenberg equation's spots (sh1) at several delta and radii (minutes);
+density: Fig. interf_fig's run with the density coupling at K = 0, 0.25, 0.5, 0.75 (4 runs,
+about 13 minutes on one core);
+she: the Swift-Hohenberg equation's spots (sh1) at 7 delta from 2 radii (about a minute);
 mesh: every sequence of config/paper.yaml again at 256² (about 12 minutes of solves). The runs
 are kept in results/paper_claims/. Each part replaces its own entry of claims.json, keeping
 the others; then docs/paper/claims.png is drawn from the density and SHE runs (where both are
