@@ -34,6 +34,7 @@ __all__ = [
     "density_interface",
     "density_rescaled",
     "mesh_check",
+    "resolved",
     "she_file",
     "she_spots",
     "spot_area",
@@ -184,6 +185,12 @@ def she_spots(starts: Mapping[str, Sequence[float]] = SHE_STARTS,
     return {"run": dict(run), "delta_th": delta_th(), "steady": SHE_STEADY, "spots": rows}
 
 
+def resolved(run: Mapping[str, Any]) -> bool:
+    """Whether a run of :func:`density_interface` counts: ρ stayed ≥ 0 (its mesh held ρ's
+    peaks)."""
+    return run["rho_min"] >= 0
+
+
 def density_file(work: str | os.PathLike, K: float) -> Path:
     """The run file of the density check at K in ``work``."""
     return Path(work) / f"density_K{K:g}.nc"
@@ -277,8 +284,8 @@ def _density_row(d: Mapping[str, Any]) -> str:
         what = " (ρ uniform: eq1 itself)" if r["K"] == 0 else (
             f", ρ from {r['rho_min']:.2g} to {r['rho_max']:.2g} at the end")
         parts.append(f"K = {_g(r['K'])}{what}: {seq}")
-    bad = [r["K"] for r in d["runs"] if r["rho_min"] < 0]
-    good = [r for r in d["runs"] if r["rho_min"] >= 0]
+    bad = [r["K"] for r in d["runs"] if not resolved(r)]
+    good = [r for r in d["runs"] if resolved(r)]
     finals = {r["K"]: r["snapshots"][-1]["label"] for r in good}
     coupled = [k for k in finals if k > 0]
     first = {r["K"]: next((s["t_eq1"] for s in r["snapshots"] if s["label"] == "labyrinth"),

@@ -108,12 +108,12 @@ def claims(numbers: Mapping, work: Path, out: Path, *, dpi: int, meta: Meta) -> 
     import xarray as xr
 
     from pglsolver.figures.sequence import field_rows
-    from pglsolver.paper.claims import density_file, she_file
+    from pglsolver.paper.claims import density_file, resolved, she_file
 
     d = numbers["density"]
     c = d["loss_factor"]
     dens = []
-    for r in [r for r in d["runs"] if r["rho_min"] >= 0]:
+    for r in [r for r in d["runs"] if resolved(r)]:
         with xr.open_dataset(density_file(work, r["K"])) as ds:
             L = float(ds.attrs["Lx"]) * math.sqrt(c)
             ext = (0.0, L, 0.0, L)
