@@ -441,6 +441,11 @@ class LabelStability(OnDiagnostics):
         if same and (self.change.stationary or not self.stationary):
             self.settled_at, self.stop = float(times[-1]), True
 
+    @staticmethod
+    def series_names() -> tuple[str, ...]:
+        """The label history's variables besides its time (the run file's ``label_*``)."""
+        return ("label_pattern", "label_confidence", *(f"label_{k}" for k in HISTORY_FEATURES))
+
     def horizon(self, t: float, window: float | None = None) -> float:
         """H = max(t_end − t, W): how far ahead a rate measured at time t over ``window``
         (default the settle window W) is projected, the time left to the cap and at least one
@@ -497,6 +502,29 @@ class LabelStability(OnDiagnostics):
         }
 
 
+def change_at_end(run: Any, **numerics: Any) -> Coarsening:
+    """The stationary rule's coarsening measures at the last in-run classification of a run
+    file's Dataset ``run`` (its label history, ``label_time``): the change ratio it had there
+    over the window W of its own spec, with the Numerics fields in ``numerics`` replaced (e.g.
+    ``label_window=50.0``: the default floor, for a run made with a longer one so as not to
+    stop), the horizon that of the cap (t_end − t, at least W). What the stationary rule
+    would call stationary at that time; a run without a label history raises ValueError."""
+    import json
+
+    from pglsolver.numerics.params import RunSpec
+
+    if LABEL_DIM not in run.dims:
+        raise ValueError(f"the run has no label history ({LABEL_DIM}): solved without the stop")
+    spec = RunSpec.from_dict({**json.loads(run.attrs["spec_json"]), **numerics})
+    t = LabelStability(spec)
+    t.stationary = True
+    t.t_stop = float(run.attrs.get("t_start", 0.0)) + spec.numerics.t_end
+    t.series = Series(LABEL_DIM, data={
+        name: list(run[name].values) for name in (LABEL_DIM, *t.series_names())})  # fmt: skip
+    t._observe(len(t.series.data[LABEL_DIM]) - 1)
+    return t.change
+
+
 def _interface_attrs(rate: InterfaceRate | None) -> dict[str, Any]:
     """Run-file attributes of :func:`interface_rate` (NaN, 0 and "" where not computed)."""
     r = rate or InterfaceRate(math.nan, math.nan, 0)
@@ -541,6 +569,7 @@ __all__ = [
     "Coarsening",
     "InterfaceRate",
     "LabelStability",
+    "change_at_end",
     "coarsening",
     "compared_features",
     "feature_rate",

@@ -48,6 +48,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         "(run it in the directory the study ran in: a hysteresis point starts from its "
         "predecessor's state file)",
     )
+    p.add_argument(
+        "--seeds",
+        action="store_true",
+        help="print each cell's class fractions over its seeds instead of the points (a study "
+        "with several seeds): n_seeds, one fraction_<class> column per class that occurs, the "
+        "majority class and seed_dependent (1: the seeds disagree); the axis flags pick cells, "
+        "--pattern the cells of that majority class",
+    )
     p.set_defaults(func=run)
     return p
 
@@ -95,6 +103,36 @@ def _recorded_config(cube: str, text: str | None) -> dict[str, Any]:
     return raw
 
 
+def _seed_table(args: argparse.Namespace, sel: dict[str, Any]) -> Any:
+    """The cells of ``--seeds`` (:func:`pglsolver.cube.seeds.fractions_table`) that match."""
+    import numpy as np
+
+    from pglsolver.cube.read import open_cube
+    from pglsolver.cube.seeds import fractions_table, has_seeds
+
+    clash = [f for f, v in (("--status", args.status), ("--features", args.features),
+                            ("--as-command", args.as_command), ("--nearest", args.nearest))
+             if v]  # fmt: skip
+    if clash:
+        raise QueryError(f"--seeds prints cells, not points: it takes no {', '.join(clash)}")
+    with open_cube(args.cube) as ds:
+        if "seed" in sel:
+            raise QueryError("--seeds: the fractions are over the seeds; drop --seed")
+        if not has_seeds(ds):
+            n = ds.sizes.get("seed", 0)
+            raise QueryError(f"{args.cube} has {n} seed{'s' * (n != 1)}: class fractions over "
+                             "seeds need a study with several seeds (grid.seed)")  # fmt: skip
+        df = fractions_table(ds)
+    for a, v in sel.items():
+        if a not in df.columns:
+            raise QueryError(f"--{a}: {args.cube} has no {a} axis")
+        col = df[a]
+        df = df[np.isclose(col.astype(float), v) if isinstance(v, float) else col == v]
+    if args.pattern is not None:
+        df = df[df["majority"] == args.pattern]
+    return df
+
+
 def run(args: argparse.Namespace) -> int:
     """Print the matching points; exit code 1 (and a line on stderr) when none match."""
     from pglsolver.cube.query import essentials, query, run_files
@@ -102,6 +140,8 @@ def run(args: argparse.Namespace) -> int:
     from pglsolver.cube.shape import cube_axes
 
     sel = axis_selection(args)
+    if args.seeds:
+        return _print(_seed_table(args, sel), args)
     with open_cube(args.cube) as ds:
         df = query(ds, sel, pattern=args.pattern, status=args.status, nearest=args.nearest)
         study_config = ds.attrs.get("study_config")
@@ -124,6 +164,11 @@ def run(args: argparse.Namespace) -> int:
         df = df[[a for a in axes if a in df.columns]].assign(command=cmds)
     elif not args.features:
         df = essentials(df)
+    return _print(df, args)
+
+
+def _print(df: Any, args: argparse.Namespace) -> int:
+    """Print ``df`` in ``args.format``; 1 (and a line on stderr) when it is empty."""
     if not len(df):
         print(f"pgl query: no point of {args.cube} matches", file=sys.stderr)
         return 1

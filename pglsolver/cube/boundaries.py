@@ -8,6 +8,9 @@ the last point of one class (``gamma_lo``) and of the first point of the next (`
 the class pair, and the theory line k = 1–7 of Fig. phase (:func:`pglsolver.theory.phase_lines`)
 whose γ_k(ω, b) lies nearest the midpoint of the two, with γ_k, the distance
 ``γ_k − (gamma_lo + gamma_hi)/2`` and whether γ_k lies inside [gamma_lo, gamma_hi].
+With several seeds the table is that of the cube's cells, each its seeds' majority class
+(:func:`pglsolver.cube.seeds.collapse_seeds`), and a cell whose seeds disagree bounds nothing:
+its class is chance, not the phase.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import xarray as xr
 
 from pglsolver.analysis.patterns import pattern_name
 from pglsolver.cube.refine import boundary_edges
+from pglsolver.cube.seeds import collapse_seeds, has_seeds
 from pglsolver.io import write_text_atomic
 from pglsolver.study.points import AXES, SWEEP
 from pglsolver.theory.sampling import sampled_phase_lines
@@ -87,7 +91,8 @@ def boundary_table(
 
     ``theory`` maps b to a Dataset ``gamma(line, omega)`` (the workflow's theory files);
     without it the lines are computed at the cube's ω values
-    (:func:`pglsolver.theory.sampling.sampled_phase_lines`). Lines 1–7 are eq1's: a cube of
+    (:func:`pglsolver.theory.sampling.sampled_phase_lines`). Several seeds: one row per class
+    change of the collapsed cells, none at a seed-dependent one. Lines 1–7 are eq1's: a cube of
     another model (density) or without a γ axis (an ε axis) gets an empty table whose
     ``attrs["note"]`` says why.
     """
@@ -102,6 +107,8 @@ def boundary_table(
             f"{', '.join(str(d) for d in cube.dims)}) has no (ω, γ) plane of eq1.\n"
         )
         return df
+    if has_seeds(cube):
+        cube = collapse_seeds(cube)
     e = _edges(cube)
     keys = [a for a in (*AXES, SWEEP) if a in cube.dims and a not in ("omega", "gamma")]
     keys = [a for a in keys if a == "b" or cube.sizes[a] > 1]

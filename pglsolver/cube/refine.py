@@ -16,6 +16,9 @@ Rules:
   grid with most cells not_run); failed and not applicable points (status ``failed``,
   ``not_applicable``) are on the line but have no class: an edge touching one is not refined,
   and no edge reaches across it.
+* A cell of a cube whose seeds were collapsed (:func:`pglsolver.cube.seeds.collapse_seeds`) and
+  disagree (``seed_dependent``) is treated the same way: its class is chance, so it bounds
+  nothing.
 * New values are canonically rounded with :func:`pglsolver.study.points.canonical` (10
   significant digits of the axis's largest magnitude, the same rounding as the grid), so equal
   points give equal paths; a new point equal to a solved point of the cube, or to another new
@@ -70,7 +73,8 @@ def _points_table(cube: xr.Dataset) -> pd.DataFrame:
     if missing or "pattern" not in cube or "status" not in cube:
         what = [*missing] + [v for v in ("pattern", "status") if v not in cube]
         raise RefineError(f"cube: lacks {', '.join(what)} (not a pglsolver result cube)")
-    sub = cube[["pattern", "status"]].load()
+    names = ["pattern", "status", *(["seed_dependent"] if "seed_dependent" in cube else [])]
+    sub = cube[names].load()
     df = sub.to_dataframe().reset_index()
     df = df[df["status"].astype(int) != _STATUS_NOT_RUN].copy()
     df["pattern"] = df["pattern"].astype(int)
@@ -83,7 +87,8 @@ def _points_table(cube: xr.Dataset) -> pd.DataFrame:
 
 
 def boundary_edges(cube: xr.Dataset, axes: tuple[str, ...] = REFINE_AXES) -> pd.DataFrame:
-    """Pairs of consecutive solved points along each grid line whose classes differ.
+    """Pairs of consecutive solved points along each grid line whose classes differ (a
+    seed-dependent cell of a collapsed cube is no solved point).
 
     Returns one row per edge: ``axis`` (the varying axis), the coordinates :data:`AXES` of the
     lower point, ``hi`` (the upper value along ``axis``), ``pattern_lo`` and ``pattern_hi``
@@ -100,6 +105,8 @@ def boundary_edges(cube: xr.Dataset, axes: tuple[str, ...] = REFINE_AXES) -> pd.
             vals = line[axis].to_numpy()
             pat = line["pattern"].to_numpy()
             ok = np.isin(line["status"].to_numpy(), _STATUS_OK) & (pat >= 0)
+            if "seed_dependent" in line:
+                ok &= line["seed_dependent"].to_numpy() == 0
             recs = line[list(AXES)].to_dict("records")
             for i in range(len(vals) - 1):
                 if ok[i] and ok[i + 1] and pat[i] != pat[i + 1]:

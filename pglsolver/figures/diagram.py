@@ -12,7 +12,10 @@ marker on each point; a 1-D sweep or a drift study (one ω or one γ) as line pl
 band (:func:`pglsolver.figures.sweep.sweep_figure`). Every form fades low-confidence points,
 hatches provisional / not converged ones, crosses failed ones and draws the points whose start
 does not exist (``not_applicable``: an interface or flat start where s ≤ 1) as plain light-grey
-cells with one legend entry (:func:`pglsolver.figures.style.mark_cells`). One panel per b and
+cells with one legend entry (:func:`pglsolver.figures.style.mark_cells`). A cube with several
+seeds is drawn as one cell per point of the other axes, in the class most of its seeds end in,
+with a ring where they disagree (:func:`pglsolver.cube.seeds.collapse_seeds`; every seed's own
+field is on the explorer page). One panel per b and
 per value of every other axis that varies (``init: [noise, interface]``: two panels side by side,
 each titled with its init).
 """
@@ -30,6 +33,7 @@ from scipy.spatial import cKDTree
 
 from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.cube.read import point_form
+from pglsolver.cube.seeds import collapse_seeds, has_seeds
 from pglsolver.cube.shape import is_point_form, is_sweep, panels, plane_axes, select
 from pglsolver.figures.style import (
     BELOW_GRID_COLOR,
@@ -42,6 +46,7 @@ from pglsolver.figures.style import (
     NOT_APPLICABLE_COLOR,
     PATTERN_COLORS,
     PROVISIONAL_STROKE,
+    SEED_MARK,
     STATUS_HATCH,
     edges,
     legend_patterns,
@@ -132,6 +137,9 @@ def phase_diagram(
     points = is_point_form(ds)
     if points and "point" not in ds.dims:
         ds = point_form(ds, solved_only=True)
+    seeds = "" if points or not has_seeds(ds) else f", majority of {ds.sizes['seed']} seeds"
+    if seeds:
+        ds = collapse_seeds(ds)
     sels = panels(ds)
     xv, yv = ds[x].values.astype(float), ds[y].values.astype(float)
     xlim, ylim = (xv.min(), xv.max()), (yv.min(), yv.max())
@@ -189,7 +197,7 @@ def phase_diagram(
         handles=handles, loc="outside right center", title="class / theory", fontsize="small"
     )
     kind = " (refined: Voronoi cells of the points)" if points else ""
-    fig.suptitle(f"Phase diagram{kind}{study_suffix(ds)}")
+    fig.suptitle(f"Phase diagram{kind}{seeds}{study_suffix(ds)}")
     save(fig, out, dpi, meta)
     return fig
 
@@ -260,7 +268,13 @@ def _draw_cells(
     ax.pcolormesh(oe, ge, pat, cmap=cmap, norm=norm, edgecolors="0.6", linewidth=0.3)
     status = sub["status"].transpose(y, x).values
     conf = _confidence(sub, (y, x))
-    return legend_patterns(pat, status), mark_cells(ax, oe, ge, status, conf, (om, ga))
+    marks = mark_cells(ax, oe, ge, status, conf, (om, ga))
+    if "seed_dependent" in sub:  # a collapsed cube: ring the cells whose seeds disagree
+        i, j = np.nonzero(sub["seed_dependent"].transpose(y, x).values == 1)
+        if i.size:
+            ax.scatter(om[j], ga[i], zorder=3, gid="seed_dependent", **SEED_MARK)
+            marks.add("seed_dependent")
+    return legend_patterns(pat, status), marks
 
 
 def _confidence(sub: xr.Dataset, dims: tuple[str, ...]) -> np.ndarray:
@@ -378,7 +392,7 @@ def _draw_lines(ax: plt.Axes, t: xr.Dataset, xlim: tuple, ylim: tuple) -> None:
         if inside.any():
             i = np.flatnonzero(inside)[-1]
             if i + 1 < g.size and np.isfinite(g[i + 1]) and g[i + 1] > ylim[1]:
-                _number_at_top(ax, k, omega[i:i + 2], g[i:i + 2], ylim[1])
+                _number_at_top(ax, k, omega[i : i + 2], g[i : i + 2], ylim[1])
                 continue
             anchors.append([float(g[i]), float(omega[i]), k])
     for y_text, y_line, x, ks in _number_slots(anchors, ylim):

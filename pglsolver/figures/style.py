@@ -75,6 +75,12 @@ MARK_COLOR = "0.15"
 #: grey, lighter than ``not_run``'s, no mark; and its legend entry.
 NOT_APPLICABLE_COLOR = "#efefef"
 NOT_APPLICABLE_LABEL = "no start state (s ≤ 1)"
+#: The mark of a cell whose seeds end in different classes (a cube with a seed axis, drawn as
+#: each cell's majority class, :func:`pglsolver.cube.seeds.collapse_seeds`): an open ring at
+#: its centre, and its legend entry.
+SEED_MARK = {"marker": "o", "s": 34, "facecolors": "none", "edgecolors": MARK_COLOR,
+             "linewidths": 1.2}  # fmt: skip
+SEED_LABEL = "seeds disagree (majority class shown)"
 
 
 def edges(c: np.ndarray) -> np.ndarray:
@@ -164,6 +170,9 @@ def mark_handles(marks: set[str]) -> list[Any]:
         out.append(Patch(fc=NOT_APPLICABLE_COLOR, ec="0.5", label=NOT_APPLICABLE_LABEL))
     if "below_grid" in marks:
         out.append(Patch(fc="w", ec=BELOW_GRID_COLOR, hatch="..", label=BELOW_GRID_LABEL))
+    if "seed_dependent" in marks:
+        out.append(plt.Line2D([], [], ls="", marker="o", ms=7, mfc="none", mec=MARK_COLOR,
+                              mew=1.2, label=SEED_LABEL))  # fmt: skip
     return out
 
 

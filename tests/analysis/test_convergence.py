@@ -14,6 +14,7 @@ from pglsolver.analysis.convergence import (
     RATE_FEATURES,
     SETTLE_FEATURES,
     LabelStability,
+    change_at_end,
     coarsening,
     feature_rate,
     interface_rate,
@@ -294,6 +295,29 @@ def test_shrinking_disk_is_provisional_and_records_the_curvature_rate(monkeypatc
     assert ds.attrs["label_change_ratio"] > 1
     assert ds.attrs["label_change_feature"] in RATE_FEATURES
     assert ds["label_interface_length"].values[-1] < ds["label_interface_length"].values[2]
+
+
+def test_change_at_end_replays_the_stationary_rule_on_a_run_file(monkeypatch):
+    """change_at_end gives, from a run file's label history, the change ratio and measure the
+    stationary rule recorded at the run's end (the shrinking disk above, provisional at its
+    cap); from a run made with a label window as long as the cap (it cannot stop) and the
+    floor put back, the same numbers: the field and the checks are the same, only the rule's
+    window differs."""
+    p = dict(omega=1.0, gamma=2.1, b=4.0, L=50.0, N=64, dt=0.1, stepper="split", init="spot",
+             radius=12.0, noise=0.0, seed=1, t_end=100.0, label_every=5.0)  # fmt: skip
+    monkeypatch.setattr(LabelStability, "stationary", True)
+    ds = _run(p)
+    got = change_at_end(ds)
+    assert got.ratio == ds.attrs["label_change_ratio"]
+    assert got.feature == ds.attrs["label_change_feature"]
+    long = _run(p, label_window=100.0)
+    assert long.attrs["label_window_effective"] >= 100.0
+    np.testing.assert_array_equal(long["label_frac_minor"].values, ds["label_frac_minor"].values)
+    again = change_at_end(long, label_window=ds.attrs["label_window_effective"])
+    assert again.ratio == ds.attrs["label_change_ratio"]
+    assert again.feature == ds.attrs["label_change_feature"]
+    with pytest.raises(ValueError, match="no label history"):
+        change_at_end(ds.drop_dims(LABEL_DIM))
 
 
 def test_resumed_run_has_the_same_label_history_and_stop(tmp_path):

@@ -235,3 +235,53 @@ def test_a_line_leaving_through_the_top_is_numbered_there_without_a_leader():
         if a.arrow_patch is not None:
             assert not (a.xy[1] == ylim[1] and a.xyann[1] == ylim[1] and a.xy[0] < xlim[1])
     plt.close(fig)
+
+
+def test_seeds_drawn_as_majority_with_a_ring_where_they_disagree(tmp_path, lines):
+    """Four seeds: one panel (not one per seed), each cell in its seeds' majority class, an open
+    ring exactly at the cells whose seeds disagree, its legend entry, and the title says so."""
+    from pglsolver.figures.style import SEED_LABEL
+
+    ds = xr.concat([cube()] * 4, dim="seed").assign_coords(seed=[1, 2, 3, 4])
+    ds = ds.transpose(*cube()["pattern"].dims)
+    ds["pattern"].loc[{"omega": 1.0, "gamma": 2.0, "seed": 2}] = PATTERN_FLAGS["flat"]
+    ds["pattern"].loc[{"omega": 2.0, "gamma": 1.0, "seed": [1, 3, 4]}] = PATTERN_FLAGS["flat"]
+    fig = phase_diagram(ds, tmp_path / "pd.png", theory=lines)
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert [ax.get_title() for ax in axes] == ["b = 4"]
+    rings = [c for c in axes[0].collections if c.get_gid() == "seed_dependent"]
+    assert len(rings) == 1
+    assert sorted(map(tuple, rings[0].get_offsets().tolist())) == [(1.0, 2.0), (2.0, 1.0)]
+    n = len(OMEGA) * len(GAMMA)
+    (mesh,) = [c for c in axes[0].collections if getattr(c, "get_array", lambda: None)() is not None
+               and c.get_array().size == n]  # fmt: skip
+    cells = np.asarray(mesh.get_array()).reshape(len(GAMMA), len(OMEGA))
+    assert cells[1, 1] == PATTERN_FLAGS["stripes"]  # 3 of 4 seeds
+    assert cells[0, 2] == PATTERN_FLAGS["flat"]  # 3 of 4 seeds
+    assert SEED_LABEL in _legend(fig)
+    assert "majority of 4 seeds" in fig._suptitle.get_text()
+
+
+def test_explorer_shows_every_seed_with_its_own_field():
+    """The explorer keeps one panel per seed (titled with it), each cell with that seed's own
+    class and field, where the diagram collapses them."""
+    import base64
+
+    from pglsolver.figures.explorer import THUMB, explorer_data, thumbnail_png
+
+    ds = xr.concat([cube()] * 2, dim="seed").assign_coords(seed=[1, 2])
+    ds = ds.transpose(*cube()["pattern"].dims)
+    ds["pattern"].loc[{"omega": 1.0, "gamma": 2.0, "seed": 2}] = PATTERN_FLAGS["flat"]
+    rng = np.random.default_rng(5)
+    field = rng.uniform(-1, 1, (*ds["pattern"].shape, 4, 4))
+    ds["psi_re"] = ((*ds["pattern"].dims, "y", "x"), field)
+    data = explorer_data(ds, lines=False)
+    assert [p["title"] for p in data["panels"]] == ["b = 4, seed = 1", "b = 4, seed = 2"]
+    for panel, seed in zip(data["panels"], (1, 2), strict=True):
+        cell = next(r for r in panel["points"] if (r["x"], r["y"]) == (1.0, 2.0))
+        assert cell["point"]["seed"] == seed
+        assert cell["pattern"] == ("stripes" if seed == 1 else "flat")
+        f = ds["psi_re"].sel(omega=1.0, gamma=2.0, seed=seed).squeeze().values
+        vmax = float(np.abs(ds["psi_re"]).max())
+        png = base64.b64encode(thumbnail_png(f, vmax, THUMB)).decode()
+        assert cell["img"] == "data:image/png;base64," + png
