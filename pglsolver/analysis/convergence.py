@@ -7,9 +7,10 @@ here) classifies the field every ``label_every`` time units with
 :func:`pglsolver.analysis.classify.classify` (the run's ω, γ, b; θ for other models) and stops
 the run once, over a window of W time units, the label stayed the same and its confidence and the
 deciding features :data:`SETTLE_FEATURES` stayed within ``label_tol``. A run that reaches its
-``t_end`` cap first is ``provisional``. The history (time, class, confidence, features) is kept
-on the run file's ``label_time`` dimension, and in checkpoints, so a resumed run decides as an
-uninterrupted one.
+``t_end`` cap first is ``provisional``; one whose window is longer than its cap cannot settle
+at all and is classified sparsely up to its last ``label_window`` (:data:`SPARSE_FACTOR`). The
+history (time, class, confidence, features) is kept on the run file's ``label_time``
+dimension, and in checkpoints, so a resumed run decides as an uninterrupted one.
 
 The window is the dynamics' own time scale: W = max(``label_window``,
 ``label_window_factor`` · τ), τ = 1/|σ| with σ the largest linear growth rate of the point's
@@ -142,6 +143,14 @@ COUNT_TOL = 0.5
 #: every study; docs/numerics.md ("Stationary states") has the rule's validation. Either way the
 #: run file and the cube record the coarsening measures' rates and change ratio.
 STATIONARY_STOP = False
+
+#: A run whose window W is longer than its cap t_end cannot settle (its window is never covered,
+#: so it ends provisional by rule): its classifications decide nothing and only record its label
+#: history and, over the last ``label_window`` before the cap, the rates it ends with. Such a run
+#: is classified every SPARSE_FACTOR · ``label_every`` until that last window and every
+#: ``label_every`` within it, so its stop (none), status, last label and recorded rates are those
+#: of classifying every ``label_every`` throughout; its history is sparser before the last window.
+SPARSE_FACTOR = 10
 
 #: Every feature the label history records (``label_<name>``): those compared, then those
 #: whose rate is bounded (the confidence is recorded as ``label_confidence`` beside the class).
@@ -370,6 +379,10 @@ class LabelStability(OnDiagnostics):
         self.interface = interface_rate(spec)
         lam = None if self.interface is None else self.interface.rate
         self.window = settle_window(num, self.rate, lam)
+        #: whether a stop can happen before the cap (a settle at t needs an observation at or
+        #: before t − W, the first one at the run's start); else classified sparsely
+        self.stoppable = self.window <= num.t_end + 1e-9
+        self.tail = self.total - num.steps(num.label_window)  # the last window's first step
         self.box = (spec.domain.Lx, spec.domain.Ly)
         point = theory_point(spec.to_dict())  # the classifier gets (ω, γ, b) where they apply
         self.point = (
@@ -387,6 +400,17 @@ class LabelStability(OnDiagnostics):
         self.t_stop = num.t_end  # the run's end time (start() corrects it for a continued clock)
         self.series = Series(LABEL_DIM)
         self.seconds = 0.0  # wall time spent classifying in this segment
+
+    def next_step(self, step: int) -> int | None:
+        """Every ``label_every``; where no stop can happen, every :data:`SPARSE_FACTOR` of them
+        up to the last ``label_window`` before the cap (each check still on the dense
+        schedule's steps, the cap's step included)."""
+        dense = super().next_step(step)
+        if self.stoppable or dense is None or dense >= self.tail:
+            return dense
+        sparse = (step // (self.every * SPARSE_FACTOR) + 1) * self.every * SPARSE_FACTOR
+        first_tail = -(-self.tail // self.every) * self.every  # the tail's first dense step
+        return min(sparse, first_tail, self.total)
 
     def start(self, step: int, run: RunState) -> None:
         self.t_stop = run.time(self.total)
@@ -566,6 +590,7 @@ __all__ = [
     "LABEL_DIM",
     "RATE_FEATURES",
     "SETTLE_FEATURES",
+    "SPARSE_FACTOR",
     "Coarsening",
     "InterfaceRate",
     "LabelStability",

@@ -108,6 +108,34 @@ def test_label_still_changing_at_the_cap_is_provisional(factor):
     assert a[-1] > 2 * a[1]  # the pattern is still rising
 
 
+@pytest.mark.parametrize("stationary", [False, True])
+def test_a_run_that_cannot_settle_is_classified_sparsely_to_the_same_end(monkeypatch, stationary):
+    """W ~ 200 beyond the cap t = 30: no stop can happen, so the run is classified every
+    SPARSE_FACTOR label_every (here every 20) and every label_every in its last label_window
+    (t = 26, 28, 30). Its status, stop, last label and recorded rates and change ratio equal
+    those of classifying every label_every throughout (SPARSE_FACTOR = 1), under both rules;
+    its checks are those times of the dense history, with the same values there."""
+    import pglsolver.analysis.convergence as conv
+
+    monkeypatch.setattr(LabelStability, "stationary", stationary)
+    kw = dict(t_end=30.0, label_every=2.0, label_window=4.0, label_window_factor=10.0)
+    sparse = _run(SLOW_RISE, **kw)
+    monkeypatch.setattr(conv, "SPARSE_FACTOR", 1)
+    dense = _run(SLOW_RISE, **kw)
+    assert sparse.attrs["label_window_effective"] > 30.0
+    np.testing.assert_allclose(sparse[LABEL_DIM].values, [0.0, 20.0, 26.0, 28.0, 30.0])
+    np.testing.assert_allclose(dense[LABEL_DIM].values, np.arange(0.0, 31.0, 2.0))
+    keys = ["status", "stop_reason", "t_reached", "label_last", "label_change_ratio",
+            "label_change_feature", *(f"label_rate_{k}" for k in RATE_FEATURES)]  # fmt: skip
+    for k in keys:
+        a, b = sparse.attrs[k], dense.attrs[k]
+        assert a == b or (a != a and b != b), k  # equal, or both NaN
+    at = dense.sel({LABEL_DIM: sparse[LABEL_DIM].values})
+    for name in LabelStability.series_names():
+        np.testing.assert_array_equal(sparse[name].values, at[name].values)
+    np.testing.assert_array_equal(sparse["psi_re"].values, dense["psi_re"].values)
+
+
 def _tracker(stationary: bool = False, **kw):
     """A label stop on made-up observations: the studies' rule, or the stationary one."""
     spec = RunSpec.from_dict({**STABLE_FLAT, "t_end": 100.0, "label_every": 1.0,
