@@ -10,6 +10,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from tests.docs.test_stationary_paper_b4 import stationary_join
+
 ROOT = Path(__file__).resolve().parents[2]
 TEXT = " ".join((ROOT / "docs" / "numerics.md").read_text().split())
 ATLAS = " ".join((ROOT / "docs" / "atlas.md").read_text().split())
@@ -17,14 +19,7 @@ ATLAS = " ".join((ROOT / "docs" / "atlas.md").read_text().split())
 
 @pytest.fixture(scope="module")
 def both() -> pd.DataFrame:
-    old = pd.read_csv(ROOT / "docs" / "atlas" / "points.csv")
-    new = pd.read_csv(ROOT / "docs" / "stop_rule" / "atlas_stationary.csv")
-    m = old.merge(new, on=["omega", "gamma", "b"], suffixes=("_old", "_new"))
-    assert len(m) == len(old) == len(new) == 2464
-    lines = pd.read_csv(ROOT / "docs" / "atlas" / "lines.csv")
-    m = m.merge(lines[["b", "omega", "line7"]], on=["b", "omega"], how="left")
-    m["above7"] = m["gamma"] - m["line7"]
-    return m[~m["status_old"].isin(["not_applicable", "failed"])]
+    return stationary_join("atlas", ["omega", "gamma", "b"], 2464)
 
 
 def test_classes_that_change(both):

@@ -15,16 +15,25 @@ ROOT = Path(__file__).resolve().parents[2]
 TEXT = " ".join((ROOT / "docs" / "numerics.md").read_text().split())
 
 
+def stationary_join(study: str, keys: list[str], n: int) -> pd.DataFrame:
+    """docs/<study>/points.csv (``_old``) joined on ``keys`` with the stationary rule's
+    docs/stop_rule/<study>_stationary.csv (``_new``), both of ``n`` points, and with line 7 of
+    docs/<study>/lines.csv (``above7`` = γ − line 7); the points not applicable or failed
+    left out."""
+    old = pd.read_csv(ROOT / "docs" / study / "points.csv")
+    new = pd.read_csv(ROOT / "docs" / "stop_rule" / f"{study}_stationary.csv")
+    m = old.merge(new, on=keys, suffixes=("_old", "_new"))
+    assert len(m) == len(old) == len(new) == n
+    lines = pd.read_csv(ROOT / "docs" / study / "lines.csv")
+    on = [k for k in ("b", "omega") if k in lines.columns]
+    m = m.merge(lines[[*on, "line7"]], on=on, how="left")
+    m["above7"] = m["gamma"] - m["line7"]
+    return m[~m["status_old"].isin(["not_applicable", "failed"])]
+
+
 @pytest.fixture(scope="module")
 def both() -> pd.DataFrame:
-    old = pd.read_csv(ROOT / "docs" / "paper_b4" / "points.csv")
-    new = pd.read_csv(ROOT / "docs" / "stop_rule" / "paper_b4_stationary.csv")
-    m = old.merge(new, on=["omega", "gamma", "init"], suffixes=("_old", "_new"))
-    lines = pd.read_csv(ROOT / "docs" / "paper_b4" / "lines.csv")
-    m = m.merge(lines[["omega", "line3", "line7"]], on="omega", how="left")
-    m["above7"] = m["gamma"] - m["line7"]
-    assert len(m) == len(old) == len(new) == 2046
-    return m[~m["status_old"].isin(["not_applicable", "failed"])]
+    return stationary_join("paper_b4", ["omega", "gamma", "init"], 2046)
 
 
 def _changed(df: pd.DataFrame) -> pd.DataFrame:
