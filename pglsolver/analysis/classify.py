@@ -92,6 +92,7 @@ def classify(
     b: float | None = None,
     settings: ClassifierSettings | None = None,
     lazy: bool = False,
+    known: FieldFeatures | None = None,
 ) -> Label:
     """Label the pattern of a complex field ψ (Ny, Nx) on the periodic box ``box = (Lx, Ly)``.
 
@@ -116,6 +117,12 @@ def classify(
         confidence are the same); ``label.features`` is then the mapping
         (:class:`~pglsolver.analysis.features.FieldFeatures`) that computes any other feature
         when it is read. Default: every feature, as a dict.
+    known
+        Features computed before, e.g. by the last in-run label of the run that ended in ψ
+        (:class:`~pglsolver.analysis.convergence.LabelStability`): used, with what they hold,
+        where they describe this very ψ, box, phase, settings and point
+        (:meth:`~pglsolver.analysis.features.FieldFeatures.describes`), else ignored. The label
+        and every feature are the same either way.
     """
     st = settings or ClassifierSettings()
     psi = np.asarray(psi)
@@ -127,7 +134,11 @@ def classify(
         raise ValueError(f"omega={omega!r}, gamma={gamma!r}: give both or neither")
     if theta is None and omega is not None:
         theta = theta_from_attrs({"omega": omega, "gamma": gamma})
-    feats = FieldFeatures(psi, box, theta=theta, settings=st, amplitude=(omega, gamma, b))
+    point = (omega, gamma, b)
+    if known is not None and known.describes(psi, box, theta, st, point):
+        feats = known
+    else:
+        feats = FieldFeatures(psi, box, theta=theta, settings=st, amplitude=point)
     with np.errstate(all="ignore"):
         label = decide(feats, box, st)
         if not lazy:
@@ -221,17 +232,20 @@ def classify_run(
     *,
     out: str | os.PathLike,
     settings: ClassifierSettings | None = None,
+    known: FieldFeatures | None = None,
 ) -> Label:
     """:func:`classify_file` of a run Dataset already in memory (its field ``psi``, ``box``:
     :func:`pglsolver.io.field_of`), e.g. the one a solve just wrote: the same label file
-    without reading the run file back."""
+    without reading the run file back. ``known``: as for :func:`classify` (the solve's last
+    in-run features, so that its final label computes only what they lack)."""
     attrs = dict(ds.attrs)
     point = theory_point(attrs)
     if point is None:
-        label = classify(psi, box, theta=theta_from_attrs(attrs), settings=settings)
+        label = classify(psi, box, theta=theta_from_attrs(attrs), settings=settings, known=known)
     else:
         omega, gamma, b = point
-        label = classify(psi, box, omega=omega, gamma=gamma, b=b, settings=settings)
+        label = classify(psi, box, omega=omega, gamma=gamma, b=b, settings=settings,
+                         known=known)  # fmt: skip
     label.features["converged"] = float(converged(attrs))
     write_atomic(label_dataset(label, attrs, settings), out)
     return label

@@ -90,7 +90,7 @@ from pglsolver.analysis.classify import (
     theory_point,
     theta_from_attrs,
 )
-from pglsolver.analysis.features import FEATURE_INFO
+from pglsolver.analysis.features import FEATURE_INFO, FieldFeatures
 from pglsolver.analysis.patterns import PATTERN_CLASSES, flag_attrs, pattern_code, pattern_name
 from pglsolver.numerics.models import is_eq1
 from pglsolver.numerics.params import Numerics, RunSpec
@@ -400,6 +400,9 @@ class LabelStability(OnDiagnostics):
         self.t_stop = num.t_end  # the run's end time (start() corrects it for a continued clock)
         self.series = Series(LABEL_DIM)
         self.seconds = 0.0  # wall time spent classifying in this segment
+        #: the features of the last in-run label (lazy: those it read), for the final label
+        #: of the state the run ends in (``classify(..., known=...)``)
+        self.last_features: FieldFeatures | None = None
 
     def next_step(self, step: int) -> int | None:
         """Every ``label_every``; where no stop can happen, every :data:`SPARSE_FACTOR` of them
@@ -432,6 +435,7 @@ class LabelStability(OnDiagnostics):
         psi = f["psi_re"] + 1j * f["psi_im"]
         # only the features its rules and SETTLE_FEATURES read (the same values as in full)
         label = classify(psi, self.box, settings=self.settings, lazy=True, **self.point)
+        self.last_features = label.features
         row = {LABEL_DIM: run.time(step), "label_pattern": np.int8(pattern_code(label.pattern)),
                "label_confidence": label.confidence}  # fmt: skip
         row.update({f"label_{k}": float(label.features.get(k, math.nan))

@@ -278,6 +278,22 @@ class FieldFeatures(Mapping[str, float]):
     def __iter__(self) -> Iterator[str]:
         return iter(self._steps)
 
+    def describes(
+        self,
+        psi: np.ndarray,
+        box: tuple[float, float],
+        theta: float | None,
+        settings: ClassifierSettings,
+        amplitude: tuple[float | None, float | None, float | None] | None,
+    ) -> bool:
+        """Whether these are the features of exactly this field, box, phase, settings and
+        point: then every value computed so far is the one a new instance would compute."""
+        return (
+            tuple(self.box) == tuple(box) and self.theta0 == theta and self.st == settings
+            and self.point == amplitude and self.psi.shape == np.shape(psi)
+            and np.array_equal(self.psi, psi)
+        )  # fmt: skip
+
     def __len__(self) -> int:
         return len(self._steps)
 

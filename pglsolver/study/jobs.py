@@ -100,9 +100,10 @@ def solve_point(params: Mapping[str, Any], out: str | os.PathLike) -> dict[str, 
     return _solve(params, out)[0]
 
 
-def _solve(params: Mapping[str, Any], out: str | os.PathLike) -> tuple[dict[str, Any], Any]:
-    """:func:`solve_point`'s info and the run Dataset it wrote to ``out`` (None where it wrote
-    a failure record)."""
+def _solve(params: Mapping[str, Any], out: str | os.PathLike) -> tuple[dict[str, Any], Any, Any]:
+    """:func:`solve_point`'s info, the run Dataset it wrote to ``out`` (None where it wrote
+    a failure record) and the features of its last in-run label (None: none), which the
+    final label reuses where they are of the state the run ended in."""
     from pglsolver.numerics.params import RunSpec
     from pglsolver.numerics.solver import run
 
@@ -131,10 +132,10 @@ def _solve(params: Mapping[str, Any], out: str | os.PathLike) -> tuple[dict[str,
         wall = float(ds.attrs.get("wall_time", math.nan))
         info["label_wall_time"] = float(ds.attrs.get("label_wall_time", 0.0))
         info["write_time"] = time.perf_counter() - t0 - wall  # the run file and its dataset
-        return info, ds
+        return info, ds, (trackers[0].last_features if trackers else None)
     write_atomic(failure_record(params, err, wall, status=status), out)
     return {"status": status, "t_reached": float("nan"), "wall_time": wall,
-            "failure_reason": str(err)}, None  # fmt: skip
+            "failure_reason": str(err)}, None, None  # fmt: skip
 
 
 def _check_chained_start(params: Mapping[str, Any]) -> None:
@@ -193,18 +194,18 @@ def solve_batch(
         mark = params.pop(RECHECK_KEY, None)  # not a run parameter: the plan's recheck mark
         if mark is not None:  # kept, so the plan gives the same mark once the point is right
             write_text_atomic(str(mark), Path(out).with_name(RECHECK_FILE))
-        solved = None
+        solved = known = None
         if resume.reuse(out, params):
             info = read_status(out)
         else:
             log.info("batch: solving %s", out)
-            info, solved = _solve(params, out)
+            info, solved, known = _solve(params, out)
             resume.keep(out, params)
         classify_s = math.nan
         if labels is not None:
             t = time.perf_counter()
             if not resume.reuse_label(labels[i], params, full):
-                classify_point(out, labels[i], settings, solved=solved)
+                classify_point(out, labels[i], settings, solved=solved, known=known)
                 resume.keep_label(labels[i], params, full)
             classify_s = time.perf_counter() - t
         if drifts is not None:
@@ -221,20 +222,24 @@ def classify_point(
     out: str | os.PathLike,
     settings: Mapping[str, Any] | None = None,
     solved: Any = None,
+    known: Any = None,
 ) -> str:
     """Classify a state file into the label file ``out``; returns the pattern name.
 
     A failure record (``failed`` or ``not_applicable``) gets a ``not_run`` label with its
     status and reason without calling the classifier. ``solved``: the run Dataset this process
     has just written to ``state`` (:func:`solve_batch`), classified as it is in memory, the
-    same label without reading the file back (two opens, ~40 ms a point).
+    same label without reading the file back (two opens, ~40 ms a point); ``known``: the
+    features of its last in-run label (:func:`pglsolver.analysis.classify.classify`'s), the
+    same label computing only what they lack.
     """
     from pglsolver.analysis.classify import ClassifierSettings, classify_file, classify_run
 
     remove_stale_temporaries(out)
     cs = ClassifierSettings(**dict(settings or {}))
     if solved is not None:
-        label = classify_run(solved, *field_of(solved, state), out=out, settings=cs)
+        label = classify_run(solved, *field_of(solved, state), out=out, settings=cs,
+                             known=known)  # fmt: skip
     else:
         st = read_status(state)
         if st["status"] in RECORD_STATUSES:

@@ -52,26 +52,43 @@ def test_solve_point_is_the_solver_with_its_trackers(tmp_path, extra):
         assert ref.attrs["t_reached"] < POINT["t_end"]
 
 
-def test_a_batch_labels_its_fresh_solves_as_the_classify_stage_labels_their_files(tmp_path):
+@pytest.mark.parametrize("settings", [{}, {"coherence_min": 0.7}], ids=["default", "overrides"])
+def test_a_batch_labels_its_fresh_solves_as_the_classify_stage_labels_their_files(
+    tmp_path, monkeypatch, settings
+):
     """solve_batch classifies a point it has just solved from the Dataset in memory
-    (jobs.classify_point's ``solved``); the label file is the one classify_file makes from the
-    state file read back, variable for variable and attribute for attribute (but the history
-    line's time stamp), for a settled run, a run to its cap, one with the classifier's
-    overrides and a record of a start that does not exist (which is always read back)."""
+    (jobs.classify_point's ``solved``), reusing the features of its last in-run label where
+    the classifier's settings are those of the in-run labels (``known``); the label file is the
+    one classify_file makes from the state file read back, variable for variable and attribute
+    for attribute (but the history line's time stamp), for a settled run, a run to its cap,
+    with and without the classifier's overrides, and for a record of a start that does not
+    exist (which is always read back)."""
+    from pglsolver.analysis.features import FieldFeatures
     from pglsolver.analysis.patterns import pattern_name
     from pglsolver.study.jobs import classify_point, solve_batch
+
+    reused = []
+    describes = FieldFeatures.describes
+
+    def spy(self, *args):
+        reused.append(describes(self, *args))
+        return reused[-1]
+
+    monkeypatch.setattr(FieldFeatures, "describes", spy)
 
     runs = [
         {**POINT, **LABEL_STOP},  # settles before its cap
         {**POINT, "init": "noise", "gamma": 2.0, "omega": 1.5, **LABEL_STOP, "t_end": 12.0},
         {**POINT, "init": "interface", "gamma": 1.2},  # s < 1: no flat states, a record
     ]
-    settings = {"coherence_min": 0.7}
     states = [tmp_path / f"p{i}" / "state.nc" for i in range(len(runs))]
     labels = [s.with_name("label.nc") for s in states]
     for s in states:
         s.parent.mkdir()
     solve_batch(runs, states, labels, settings)
+    # both solved runs end at an in-run label, whose features the final label reuses unless
+    # the settings differ (the record has none)
+    assert reused == [not settings] * 2
     for state, label in zip(states, labels, strict=True):
         again = classify_point(state, state.with_name("again.nc"), settings)  # from the file
         with xr.open_dataset(label) as a, xr.open_dataset(state.with_name("again.nc")) as b:
