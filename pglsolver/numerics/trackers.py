@@ -120,7 +120,8 @@ class DiagnosticsRecorder(OnDiagnostics):
             self.handle(0, run)
 
     def handle(self, step: int, run: RunState) -> None:
-        d = diagnostics(run.spec, run.X, run.stepper.time_derivative(run.X), self.frame)
+        st = run.stepper
+        d = diagnostics(run.spec, run.X, st.time_derivative(run.X), self.frame, st.kern)
         diag = run.history.diag
         diag["time"].append(run.time(step))
         for k, v in d.items():

@@ -236,3 +236,32 @@ def test_a_corrupt_cache_is_compiled_again(tmp_path):
                 scale = float(np.abs(ref["psi_re"]).max())
                 for f in ("psi_re", "psi_im"):
                     assert float(np.abs(ds[f] - ref[f]).max()) <= 1e-12 * scale, (name, f)
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32"])
+@pytest.mark.parametrize("name", list(MODELS))
+def test_compiled_diagnostics_equal_numpy(name, precision):
+    """The one-pass diagnostics kernel gives numpy's sample to round-off (sums in another
+    order: 1e-12 relative in float64, 1e-5 in float32) and the same phase fractions exactly
+    (A is computed in the fields' dtype by both), NaN fractions where there are no flat states
+    (sh1, and eq1 below s = 1)."""
+    from pglsolver.numerics.diagnostics import DIAGNOSTICS, diagnostics, sample_frame
+
+    cases = [_spec(name)]
+    if MODELS[name].get("model") == "pgle":
+        cases.append(_spec(name, gamma=1.2))  # s < 1: no flat states
+    for spec in cases:
+        X, st = _step(spec, "split", precision, "numba")
+        dX = st.time_derivative(X)
+        frame = sample_frame(spec)
+        ref = diagnostics(spec, X, dX, frame)
+        got = diagnostics(spec, X, dX, frame, st.kern)
+        assert list(got) == list(DIAGNOSTICS) == list(ref)
+        tol = TOL[precision] * 10
+        for k in ("mean_abs2", "rate"):
+            assert got[k] == pytest.approx(ref[k], rel=tol)
+        assert got["mean_locked"] == pytest.approx(ref["mean_locked"], rel=tol, abs=tol)
+        for k in ("frac_plus", "frac_minus"):
+            assert got[k] == ref[k] or (np.isnan(got[k]) and np.isnan(ref[k]))
+        assert ref["rate"] > 0
+        assert ref["mean_abs2"] > 0

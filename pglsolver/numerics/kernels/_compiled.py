@@ -300,3 +300,35 @@ def divergence_spectrum(fh, dkx, dky, out):
             kx, ky = dkx[i, k], dky[i, k]
             out[i, 2 * k] = -(kx * fh[0, i, 2 * k + 1]) + -(ky * fh[1, i, 2 * k + 1])
             out[i, 2 * k + 1] = kx * fh[0, i, 2 * k] + ky * fh[1, i, 2 * k]
+
+
+# --------------------------------------------------------------------------------------------
+# the run's diagnostics (pglsolver.numerics.diagnostics)
+
+
+@njit(**_JIT)
+def diag_sums(X, dX, ncomp, c, s, half):
+    """One pass over the ψ components X[:ncomp] and their ∂t dX[:ncomp]: (Σ|ψ|², Σ|∂tψ|², ΣA,
+    #{A > half}, #{A < −half}) with the phase-locked A = c X0 (+ s X1 where ncomp = 2),
+    computed in the fields' dtype as the numpy reference computes A, summed in float64."""
+    ny, nx = X.shape[1], X.shape[2]
+    p2, r2, a = 0.0, 0.0, 0.0
+    above, below = 0, 0
+    for i in range(ny):
+        for j in range(nx):
+            u = X[0, i, j]
+            du = dX[0, i, j]
+            q, r = u * u, du * du
+            A = u * c
+            if ncomp == 2:
+                v, dv = X[1, i, j], dX[1, i, j]
+                q, r = q + v * v, r + dv * dv
+                A = A + v * s
+            p2 += q
+            r2 += r
+            a += A
+            if half < A:
+                above += 1
+            if -half > A:
+                below += 1
+    return p2, r2, a, above, below
