@@ -29,6 +29,10 @@ class ParameterError(PglError, ValueError):
     def naming(cls, field: str, value: object, reason: str) -> ParameterError:
         return cls(field, value, reason)
 
+    def __reduce__(self) -> tuple:
+        # rebuilt from its fields, so that it crosses a process boundary (pglsolver.parallel)
+        return type(self), (self.field, self.value, self.reason)
+
 
 class MissingKeys(ParameterError):
     """Required keys (flags) that were not given, every one named in one message:
@@ -38,6 +42,9 @@ class MissingKeys(ParameterError):
         self.keys = tuple(keys)
         super().__init__(self.keys[0], None, reason)
         self.args = (f"{', '.join(self.keys)}: {reason}",)
+
+    def __reduce__(self) -> tuple:
+        return type(self), (self.keys, self.reason)
 
 
 class InapplicableStart(ParameterError):

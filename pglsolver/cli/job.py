@@ -117,8 +117,11 @@ STAGES: dict[str, Stage] = {
     ),
     "merge": Stage(
         "merge a study's point files into cube.nc and points.nc (the study config on stdin)",
-        ((("--cube",), {"required": True}), (("--points",), {"required": True})),
-        lambda a: jobs.merge_study(json.loads(sys.stdin.read()), a.cube, points_out=a.points),
+        ((("--cube",), {"required": True}), (("--points",), {"required": True}),
+         (("--workers",), {"type": int, "default": 1,
+                           "help": "processes reading the point files (the job's threads)"})),
+        lambda a: jobs.merge_study(json.loads(sys.stdin.read()), a.cube, points_out=a.points,
+                                   workers=a.workers),
     ),
     "theory": Stage(
         "phase-diagram lines 1-7 at one b",

@@ -35,6 +35,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParse
         help="leave out solved points the config does not list (default: refuse; the "
         "config's cube.drop_points)",
     )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=2,
+        help="processes reading the point files (default 2; the same cube for any number)",
+    )
     from pglsolver.cli.checks import add_force
 
     add_force(p)
@@ -66,7 +72,12 @@ def run(args: argparse.Namespace) -> int:
         from pglsolver.errors import OutputPathError
 
         raise OutputPathError("points", str(pts), "is the cube's path too; give another file")
-    ds = merge_study(cfg, out, points_out=pts, drop_points=args.drop_points)
+    if args.workers < 1:
+        from pglsolver.errors import ParameterError
+
+        raise ParameterError("workers", args.workers, "must be at least 1")
+    ds = merge_study(cfg, out, points_out=pts, drop_points=args.drop_points,
+                     workers=args.workers)  # fmt: skip
     print(f"{out}: {ds.attrs['comment']}")
     return 0
 

@@ -5,8 +5,9 @@ b, q, Phi, init, seed`` for pgle; plus ``y, x`` for the final fields), each with
 of its declaration (:func:`axis_attrs`), and
 holds, per point: ``pattern`` (int8 CF flag, :mod:`pglsolver.analysis.patterns`),
 ``confidence``, one variable per classifier feature, ``status`` (int8 CF flag
-:data:`~pglsolver.io.STATUS_FLAGS`), ``failure_reason``, ``t_reached``, ``wall_time`` and
-optionally ``psi_re``, ``psi_im``. Every grid point is present: points without a state file are
+:data:`~pglsolver.io.STATUS_FLAGS`), ``failure_reason``, ``t_reached``, ``wall_time``,
+``stop_reason`` and ``label_reason`` (the run and label files' reasons) and optionally
+``psi_re``, ``psi_im``. Every grid point is present: points without a state file are
 ``not_run``, failed solves are ``failed`` with their reason. A hysteresis cube (dim ``sweep``)
 also holds ``start``, the state each solve started from as its state file records it
 (:func:`start_of`): its ``init`` coordinate is the grid's init, not the chained start.
@@ -94,6 +95,14 @@ _SCALAR_ATTRS: dict[str, dict[str, Any]] = {
     "t_reached": {"long_name": "time reached by the solve", "units": "1"},
     "wall_time": {"long_name": "wall-clock time of the solve", "units": "s"},
     "failure_reason": {"long_name": "why the solve failed (empty when it did not)"},
+    "stop_reason": {
+        "long_name": "why the solve stopped where it did (its run file's "
+        "stop_reason: t_end, label_settled, steady; empty without a run)"
+    },
+    "label_reason": {
+        "long_name": "the decision rule's reason for the label (its label "
+        "file's label_reason; empty without a label)"
+    },
     "v": {
         **DRIFT_ATTRS["v"],
         "comment": "pglsolver.analysis.drift.interface_velocity; NaN where not measured",
@@ -158,6 +167,7 @@ def _scalar_vars(recs: list[dict[str, Any]], drift: bool) -> dict[str, Any]:
         "failure_reason": ("point", col("failure_reason", object), _SCALAR_ATTRS["failure_reason"]),
         "t_reached": ("point", col("t_reached"), _SCALAR_ATTRS["t_reached"]),
         "wall_time": ("point", col("wall_time"), _SCALAR_ATTRS["wall_time"]),
+        **{k: ("point", col(k, object), _SCALAR_ATTRS[k]) for k in ("stop_reason", "label_reason")},
     }
     for name in varying_numerics(recs):
         vals = np.array([r.get("numerics", {}).get(name, np.nan) for r in recs], dtype=float)
@@ -302,6 +312,7 @@ def merge(
     attrs: Mapping[str, Any] | None = None,
     drift: bool = False,
     points_out: str | os.PathLike | None = None,
+    workers: int = 1,
 ) -> xr.Dataset:
     """Build the cube of ``points`` (columns: the study's axes, ``sweep``) from
     ``runs_dir/<point>/``; ``attrs["model"]`` names the model whose axes they are (None: pgle).
@@ -311,11 +322,11 @@ def merge(
     along ``point``, indexed by the axes and unstacked into the grid (cells of the product of
     the axes that are not among ``points`` — an irregular, refined grid — are ``not_run``).
     Written atomically to ``out`` when given; ``points_out`` gets the point-indexed form
-    (:func:`point_form`).
+    (:func:`point_form`). ``workers``: processes reading the point files (:func:`read_points`).
     """
     import dask
 
-    recs = read_points(points, runs_dir, fields=fields, drift=drift)
+    recs = read_points(points, runs_dir, fields=fields, drift=drift, workers=workers)
     flat = point_dataset(points, recs, fields=fields, drift=drift)
     # the grid form of everything but the fields; their grid form reads each cell's state file
     scalars = flat.drop_vars([*FIELDS, "x", "y"], errors="ignore")
@@ -367,11 +378,15 @@ def cube_encoding(ds: xr.Dataset, *, chunked: bool = True) -> dict[str, dict[str
             e.update(dtype="int8", _FillValue=None)
             if chunked:
                 e.update(zlib=True, chunksizes=grid_shape)
+        elif var.dtype.kind == "f" and var.dims[-2:] == ("y", "x"):
+            # a field: byte-shuffled, then zlib level 1: paper_b4's merge 47.6 -> 39.0 s, its
+            # cube 3 % larger than with level 4 unshuffled
+            e.update(zlib=True, complevel=1, shuffle=True)
+            if chunked:
+                e["chunksizes"] = (1,) * len(axes) + tuple(var.shape[-2:])
         elif var.dtype.kind == "f":
             e.update(zlib=True, complevel=4)
-            if chunked and var.dims[-2:] == ("y", "x"):
-                e["chunksizes"] = (1,) * len(axes) + tuple(var.shape[-2:])
-            elif chunked:
+            if chunked:
                 e["chunksizes"] = grid_shape
         enc[name] = e
     return enc

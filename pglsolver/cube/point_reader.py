@@ -79,6 +79,8 @@ class _Seen:
     xy: tuple[np.ndarray, np.ndarray] | None = None
     shape: tuple[int, ...] | None = None
     field_bytes: int = 0
+    #: the bytes of fields it may hold (default :data:`FIELD_MEMORY_BYTES`)
+    budget: int = field(default_factory=lambda: FIELD_MEMORY_BYTES)
 
 
 def read_fields(nc: netCDF4.Dataset, index: tuple, shape: tuple[int, ...]) -> np.ndarray:
@@ -127,6 +129,8 @@ def _read_point(
         "psi": None,
         "xy": None,
         "start": "",
+        "stop_reason": "",
+        "label_reason": "",
     }
     if not state.is_file():
         rec["failure_reason"] = (
@@ -139,6 +143,7 @@ def _read_point(
         rec.update(run_status(attrs))
         rec["run"] = {n: float(attrs[n]) for n in DERIVED_AXES.values() if n in attrs}
         rec["start"] = start_of(attrs.get("init"))
+        rec["stop_reason"] = str(nc.getncattr("stop_reason")) if "stop_reason" in names else ""
         rec["numerics"] = {k: float(nc.getncattr(k)) for k in RUN_NUMERICS if k in names}
         rec["change"] = {k: float(nc.getncattr(k)) for k in sorted(names)
                          if k == CHANGE_RATIO or k.startswith(RATE_PREFIX)}  # fmt: skip
@@ -148,7 +153,7 @@ def _read_point(
                 seen.shape = nc["psi_re"].shape
                 rec["xy"], rec["shape"] = seen.xy, seen.shape
             size = 2 * 4 * int(np.prod(seen.shape))
-            if seen.field_bytes + size <= FIELD_MEMORY_BYTES:
+            if seen.field_bytes + size <= seen.budget:
                 rec["psi"] = read_fields(nc, (), seen.shape)
                 seen.field_bytes += size
             else:
@@ -165,6 +170,8 @@ def _read_point(
         with netCDF4.Dataset(label, "r") as lab:  # a label file has no coordinates
             rec["pattern"] = label_code(lab, label)
             rec["confidence"] = float(nc_read(lab["confidence"], attrs=False)[0])
+            if "label_reason" in lab.ncattrs():
+                rec["label_reason"] = str(lab.getncattr("label_reason"))
             for name, var in lab.variables.items():
                 if name not in _NOT_FEATURES and var.ndim == 0:
                     new = name not in seen.features
@@ -177,12 +184,30 @@ def _read_point(
 
 
 def read_points(
-    points: pd.DataFrame, runs_dir: str | os.PathLike, *, fields: bool, drift: bool
+    points: pd.DataFrame,
+    runs_dir: str | os.PathLike,
+    *,
+    fields: bool,
+    drift: bool,
+    workers: int = 1,
 ) -> list[dict[str, Any]]:
-    """The record of every point of ``points`` from its files in ``runs_dir/<point>/``."""
+    """The record of every point of ``points`` from its files in ``runs_dir/<point>/``, read
+    by ``workers`` processes (:func:`pglsolver.parallel.map_chunks`: the same records, each
+    process holding at most its share of :data:`FIELD_MEMORY_BYTES` of fields)."""
+    from pglsolver.parallel import map_chunks
+
+    budget = FIELD_MEMORY_BYTES // max(1, int(workers))
+    paths = list(point_paths(points))
+    return map_chunks(_read_chunk, paths, workers, str(runs_dir), fields, drift, budget)
+
+
+def _read_chunk(
+    paths: list[str], runs_dir: str, fields: bool, drift: bool, budget: int
+) -> list[dict[str, Any]]:
+    """:func:`read_points` of the point folders ``paths``, in one process."""
     recs = []
-    seen = _Seen()
-    for path in point_paths(points):
+    seen = _Seen(budget=budget)
+    for path in paths:
         d = Path(runs_dir) / path
         recs.append(_read_point(d / STATE_FILE, d / LABEL_FILE, fields, seen))
         if drift:

@@ -112,7 +112,8 @@ def _number(v: Any) -> Any:
 
 def _reasons(cube_dir: Path | None, points: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """Each point's ``stop_reason`` (its state.nc) and ``label_reason`` (its label.nc), read from
-    the study's run directory beside the cube where it exists (empty dicts otherwise)."""
+    the study's run directory beside the cube where it exists (empty dicts otherwise): for a
+    cube merged before it held them as variables."""
     out: list[dict[str, Any]] = [{} for _ in points]
     runs = StudyLayout(cube_dir).runs if cube_dir is not None else None
     if runs is None or not runs.is_dir() or not points:
@@ -202,6 +203,31 @@ def _css(color: str) -> str:
     return to_hex(color)
 
 
+#: the per-cell variables a point's record reads besides the features
+_CELL_VARS = ("pattern", "status", "confidence", "t_reached", "failure_reason")
+#: the run and label files' reasons, as the cube holds them (else read from the files)
+_REASONS = ("stop_reason", "label_reason")
+
+
+def _cell_columns(
+    sub: xr.Dataset, n: int, coords: list[str], plane: tuple[str, str], names: list[str]
+) -> dict[str, np.ndarray]:
+    """Each coordinate of ``coords`` (the plane's two ``plane`` among them), each variable of
+    ``names`` and the reasons that ``sub`` holds, as an array over its ``n`` cells in the
+    order (y, x) or point, and the field ``psi_re`` as (n, Ny, Nx): one read of each
+    variable, not one per cell."""
+    like = sub["status"]
+    out = {}
+    for name in [*coords, *plane, *names, *_REASONS]:
+        if name not in out and name in sub.variables:
+            arr = sub[name].broadcast_like(like).transpose(*like.dims).values
+            out[name] = np.asarray(arr).reshape(n)
+    if "psi_re" in sub:
+        arr = sub["psi_re"].transpose(*like.dims, ...).values
+        out["psi_re"] = arr.reshape(n, *arr.shape[like.ndim :])
+    return out
+
+
 def explorer_data(
     ds: xr.Dataset,
     *,
@@ -238,34 +264,33 @@ def explorer_data(
     for sel in panels(ds):
         sub = select(ds, sel)
         if points:
-            cells = range(sub.sizes["point"])
-            pick = [{"point": i} for i in cells]
+            cells = [{"point": i} for i in range(sub.sizes["point"])]
             xe = ye = None
             xv, yv = sub[x].values.astype(float), sub[y].values.astype(float)
         else:
             sub = sub.transpose(*[d for d in (y, x) if d in sub.dims], ...)
             xv, yv = sub[x].values.astype(float), sub[y].values.astype(float)
             xe, ye = edges(xv).tolist(), edges(yv).tolist()
-            pick = [{y: i, x: j} for i in range(len(yv)) for j in range(len(xv))]
+            cells = [{y: i, x: j} for i in range(len(yv)) for j in range(len(xv))]
+        col = _cell_columns(sub, len(cells), [a for a in axes if a in sub.coords], (x, y),
+                            [*features, *_CELL_VARS])  # fmt: skip
         pts = []
-        for where in pick:
-            p = sub.isel(where)
-            p = p.squeeze() if not points else p
-            point = {a: _plain(p[a].values) for a in axes if a in p.coords}
-            pat = pattern_name(int(p["pattern"]))
-            st = int(p["status"])
+        for k, where in enumerate(cells):
+            point = {a: _plain(col[a][k]) for a in axes if a in col}
+            pat = pattern_name(int(col["pattern"][k]))
+            st = int(col["status"][k])
             rec: dict[str, Any] = {
-                "x": float(p[x]), "y": float(p[y]),
+                "x": float(col[x][k]), "y": float(col[y][k]),
                 "point": point,
                 "pattern": pat,
                 "status": str(status_names(np.asarray(st))),
-                "conf": _number(p["confidence"]) if "confidence" in p else None,
-                "t": _number(p["t_reached"]) if "t_reached" in p else None,
-                "failure": str(p["failure_reason"].values) if "failure_reason" in p else "",
+                "conf": _number(col["confidence"][k]) if "confidence" in col else None,
+                "t": _number(col["t_reached"][k]) if "t_reached" in col else None,
+                "failure": str(col["failure_reason"][k]) if "failure_reason" in col else "",
             }  # fmt: skip
             if not points:
                 rec["i"], rec["j"] = where[y], where[x]
-            feats = {f[8:]: float(p[f]) for f in features}
+            feats = {f[8:]: float(col[f][k]) for f in features}
             rec["features"] = {k: _number(v) for k, v in feats.items() if np.isfinite(v)}
             feats = feats if any(np.isfinite(v) for v in feats.values()) else {}
             if pat != NOT_RUN and feats:
@@ -278,7 +303,7 @@ def explorer_data(
                 except Exception as exc:  # a page with a note beats no page
                     rec["cmd"] = f"(no command: {' '.join(str(exc).split())})"
             if has_field and st not in _NO_STATE:
-                f = np.asarray(p["psi_re"].values, dtype=float)
+                f = np.asarray(col["psi_re"][k], dtype=float)
                 if np.isfinite(f).all():
                     own = float(np.max(np.abs(f))) or 1.0
                     mine = WEAK_FLOOR <= own < WEAK_FRACTION * vmax
@@ -288,6 +313,9 @@ def explorer_data(
                     rec["scale"] = (f"own scale ±{own:.2g} (weak field)" if mine
                                     else f"shared scale ±{vmax:.2g}")  # fmt: skip
                     rec["shape"], rec["vmax"] = list(f.shape), v
+            for key in _REASONS:
+                if key in col and col[key][k]:
+                    rec[key] = str(col[key][k])
             pts.append(rec)
         panel: dict[str, Any] = {"title": panel_title(sel, ds), "points": pts,
                                  "xe": xe, "ye": ye}  # fmt: skip
@@ -298,10 +326,11 @@ def explorer_data(
             lo, hi = float(np.min(ds[x])), float(np.max(ds[x]))
             panel["lines"] = _lines(float(sel["b"]), (lo, hi), theory) if hi > lo else []
         out_panels.append(panel)
-    recs = [p for panel in out_panels for p in panel["points"]]
-    for rec, extra in zip(recs, _reasons(cube_dir and Path(cube_dir), [r["point"] for r in recs]),
-                          strict=True):  # fmt: skip
-        rec.update(extra)
+    if not set(_REASONS) <= set(ds.data_vars):  # a cube merged before it held them
+        recs = [p for panel in out_panels for p in panel["points"]]
+        reasons = _reasons(cube_dir and Path(cube_dir), [r["point"] for r in recs])
+        for rec, extra in zip(recs, reasons, strict=True):
+            rec.update(extra)
     return {
         "study": str(ds.attrs.get("study", "")),
         "source": str(ds.attrs.get("source", "")),

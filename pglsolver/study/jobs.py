@@ -322,8 +322,10 @@ def merge_study(
     points_out: str | os.PathLike | None = None,
     *,
     drop_points: bool | None = None,
+    workers: int = 1,
 ) -> xr.Dataset:
-    """Merge every point's state and label file of a study into the cube ``out``.
+    """Merge every point's state and label file of a study into the cube ``out``, the files
+    read by ``workers`` processes (the same cube for any number).
 
     ``points_out``: also the point-indexed form (see :func:`pglsolver.cube.merge.merge`). With
     ``analysis.drift`` the drift files give ``v`` and ``v_stderr``. Before anything is written
@@ -352,7 +354,7 @@ def merge_study(
         raise UnlistedPointsError(f"merge: {exc}") from None
     if unlisted:
         log.warning("merge: leaving out %d solved points not in the config", len(unlisted))
-    settings = check_states(config, points, runs)
+    settings = check_states(config, points, runs, workers)
     for side in ("L", "N"):  # a square box and mesh: also as the config writes them
         if side + "x" in settings and settings[side + "x"] == settings.get(side + "y"):
             settings[side] = settings[side + "x"]
@@ -373,4 +375,5 @@ def merge_study(
         attrs=attrs,
         drift=config["analysis"]["drift"],
         points_out=points_out,
+        workers=workers,
     )

@@ -417,32 +417,37 @@ def _cube_settings(attrs: Mapping[str, Any], want: Mapping[str, Any]) -> dict[st
 
 
 def check_states(
-    config: Mapping[str, Any], points: pd.DataFrame, runs_dir: str | os.PathLike
+    config: Mapping[str, Any],
+    points: pd.DataFrame,
+    runs_dir: str | os.PathLike,
+    workers: int = 1,
 ) -> dict[str, Any]:
-    """Audit every existing state and label file of ``points`` (:func:`audit_state`); the
-    common settings of the run files (empty: none yet).
+    """Audit every existing state and label file of ``points`` (:func:`audit_state`), in
+    ``workers`` processes (:func:`pglsolver.parallel.map_chunks`); the common settings of the
+    run files (empty: none yet).
 
     Refuses the merge on any problem: :class:`~pglsolver.errors.VersionError` when a file has
     another ``numerics_version``, :class:`~pglsolver.errors.ParameterError` naming the first
     differing key (``Nx=16: ...``) or the file otherwise; ``pgl retry`` solves such points again.
     """
+    from pglsolver.parallel import map_chunks
+
     bad: dict[tuple, list] = {}
     settings: dict[str, Any] = {}
-    n_files = 0
     retry = f"`pgl retry <config>` (study {config.get('study')}) solves them again"
+    rows = []
     for path, point in zip(point_paths(points), points.to_dict("records"), strict=True):
         state = Path(runs_dir) / path / STATE_FILE
-        if not state.is_file():
-            continue
-        n_files += 1
-        want = point_record(config, point)
-        a = audit_state(state, want)
+        if state.is_file():
+            rows.append((state, point_record(config, point)))
+    n_files = len(rows)
+    for (state, want), (a, why) in zip(rows, map_chunks(_audit_files, rows, workers), strict=True):
         if a.reason is not None:
             group = (a.how, a.key, a.have, a.want) if a.how != "file" else ("file", a.reason)
             bad.setdefault(group, []).append((state, a))
             continue
-        label = state.with_name(LABEL_FILE)
-        if label.is_file() and (why := audit_label(label, want, state_kind=a.kind)) is not None:
+        if why is not None:
+            label = state.with_name(LABEL_FILE)
             bad.setdefault(("file", why), []).append((label, Audit("label", why)))
         if not settings and a.kind == "run":
             settings = _cube_settings(read_header(state)[1], want)
@@ -462,6 +467,20 @@ def check_states(
             f"gives {a.want!r}: those solves are stale; {retry} before merging",
         )  # fmt: skip
     raise PglError(f"{example}: {a.reason} ({n} such files); {retry} before merging")
+
+
+def _audit_files(rows: list[tuple[Path, dict[str, Any]]]) -> list[tuple[Audit, str | None]]:
+    """(:func:`audit_state`, :func:`audit_label` of the label beside it, None where it is
+    right or absent) of each (state file, record) of :func:`check_states`; the label is not
+    read where the state is wrong."""
+    out = []
+    for state, want in rows:
+        a, why = audit_state(state, want), None
+        label = state.with_name(LABEL_FILE)
+        if a.reason is None and label.is_file():
+            why = audit_label(label, want, state_kind=a.kind)
+        out.append((a, why))
+    return out
 
 
 __all__ = [

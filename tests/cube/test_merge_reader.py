@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from pglsolver import parallel
 from pglsolver.analysis.patterns import PATTERN_FLAGS, pattern_code
 from pglsolver.cube import field_stream, point_reader
 from pglsolver.cube.read import open_cube, open_points
@@ -68,8 +69,9 @@ def solved(tmp_path_factory):
     return work, cfg
 
 
-def _merged(solved, tmp_path, monkeypatch, memory=None, block=None):
-    """merge_study of a private copy of the study (``memory``, ``block``: the field budgets)."""
+def _merged(solved, tmp_path, monkeypatch, memory=None, block=None, workers=1):
+    """merge_study of a private copy of the study (``memory``, ``block``: the field budgets;
+    ``workers``: processes reading the files, one point each at the least)."""
     work, cfg = solved
     shutil.copytree(work / "results", tmp_path / "results")
     monkeypatch.chdir(tmp_path)
@@ -77,8 +79,10 @@ def _merged(solved, tmp_path, monkeypatch, memory=None, block=None):
         monkeypatch.setattr(point_reader, "FIELD_MEMORY_BYTES", memory)
     if block is not None:
         monkeypatch.setattr(field_stream, "FIELD_BLOCK_BYTES", block)
+    if workers > 1:
+        monkeypatch.setattr(parallel, "MIN_PER_WORKER", 1)
     base = study_dir(cfg)
-    ds = merge_study(cfg, base / "cube.nc", points_out=base / "points.nc")
+    ds = merge_study(cfg, base / "cube.nc", points_out=base / "points.nc", workers=workers)
     return cfg, ds
 
 
@@ -138,6 +142,9 @@ def test_cube_holds_what_each_points_files_hold(solved, tmp_path, monkeypatch, m
                 continue
             assert int(cell["pattern"]) == int(lab["pattern"]) == int(row["pattern"])
             assert _same(cell["confidence"].values, lab["confidence"].values)
+            assert str(cell["stop_reason"].values) == st.attrs.get("stop_reason", "")
+            assert str(cell["label_reason"].values) == lab.attrs.get("label_reason", "")
+            assert (status != "ok") or lab.attrs["label_reason"] != ""
             features = [n for n in lab.data_vars if n not in ("pattern", "confidence", "converged")]
             n_features += len(features)
             for name in features:
@@ -152,9 +159,13 @@ def test_cube_holds_what_each_points_files_hold(solved, tmp_path, monkeypatch, m
     assert np.isnan(hole["psi_re"].values).all()
 
 
-def test_field_budgets_change_nothing_in_the_files(solved, tmp_path, monkeypatch):
+@pytest.mark.parametrize("workers", [1, 3], ids=["one_process", "three_processes"])
+def test_field_budgets_change_nothing_in_the_files(solved, tmp_path, monkeypatch, workers):
+    """Nor does the number of processes that read the files (four files in three chunks,
+    sharing one field's memory: each holds none and the fields are read again)."""
     _merged(solved, tmp_path / "a", monkeypatch)
-    cfg, _ = _merged(solved, tmp_path / "b", monkeypatch, memory=ONE_FIELD, block=1)
+    cfg, _ = _merged(solved, tmp_path / "b", monkeypatch, memory=ONE_FIELD, block=1,
+                     workers=workers)  # fmt: skip
     for name in ("cube.nc", "points.nc"):
         a, b = (xr.open_dataset(tmp_path / d / study_dir(cfg) / name).load() for d in "ab")
         for ds in (a, b):
@@ -196,6 +207,25 @@ def test_a_label_file_of_another_flag_table_is_decoded_by_its_own(solved, tmp_pa
     want = f"{label}: pattern code {pattern_code(other)} means 'spirals', not a registered class"
     with pytest.raises(RunFileError, match=re.escape(want)):
         merge_study(cfg, base / "cube.nc", points_out=base / "points.nc")
+
+
+def test_a_bad_file_read_by_another_process_is_refused_naming_it(solved, tmp_path,
+                                                                  monkeypatch):  # fmt: skip
+    """The audit of the state files in several processes refuses the merge as one does: a
+    label file of another flag table's unknown class in the last chunk names that file."""
+    cfg, _ = _merged(solved, tmp_path, monkeypatch)
+    runs = study_dir(cfg) / "runs"
+    label = [p for p in sorted(runs.glob("**/" + LABEL_FILE))
+             if int(xr.open_dataset(p)["pattern"]) != pattern_code("not_run")][-1]  # fmt: skip
+    with netCDF4.Dataset(label) as nc:
+        code = int(nc["pattern"][...])
+    table = dict(zip(PATTERN_FLAGS.values(), PATTERN_FLAGS, strict=True))
+    table[code] = "spirals"
+    _relabel(label, table, code)
+    monkeypatch.setattr(parallel, "MIN_PER_WORKER", 1)
+    base = study_dir(cfg)
+    with pytest.raises(RunFileError, match=re.escape(f"{label}: pattern code {code} means")):
+        merge_study(cfg, base / "cube.nc", points_out=base / "points.nc", workers=3)
 
 
 def test_only_the_memory_budget_of_fields_is_held(solved, tmp_path, monkeypatch):

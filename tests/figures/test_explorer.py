@@ -122,6 +122,23 @@ def test_page_holds_every_point_as_the_cube_says(study, capsys):
         assert p["stop_reason"] == "t_end"
 
 
+def test_a_cube_without_the_reasons_takes_them_from_its_run_files(study):
+    """A cube merged before it held ``stop_reason`` and ``label_reason`` gets the same page:
+    the reasons read from the run and label files beside it."""
+    from pglsolver.figures.explorer import explorer_data
+
+    root = study / "results/exptiny"
+    with xr.open_dataset(root / "cube.nc") as ds:
+        ds = ds.load()
+    new = explorer_data(ds, cube_dir=root, lines=False)
+    old = explorer_data(ds.drop_vars(["stop_reason", "label_reason"]), cube_dir=root,
+                        lines=False)  # fmt: skip
+    assert old == new
+    pts = [p for panel in new["panels"] for p in panel["points"]]
+    assert {p["stop_reason"] for p in pts} == {"t_end"}
+    assert all(p["label_reason"] for p in pts if p["pattern"] != "not_run")
+
+
 def _cell_centre(b: Browser, cell_id: str) -> tuple[float, float]:
     js = ".getBoundingClientRect();return [e.x+e.width/2,e.y+e.height/2]})()"
     r = b.evaluate(f"(function(){{var e=document.getElementById('{cell_id}')" + js)
@@ -215,6 +232,8 @@ def hostile(tmp_path_factory, study) -> tuple[Path, dict]:
     reason = ds["failure_reason"].values.astype(object)
     reason.flat[0] = HOSTILE
     ds["failure_reason"] = (ds["failure_reason"].dims, reason)
+    for name in ("stop_reason", "label_reason"):  # the page shows the cube's
+        ds[name] = (ds[name].dims, np.full(ds[name].shape, HOSTILE, dtype=object))
     ds = ds.rename({"feature_a_sat": HOSTILE_FEATURE})
     (root / "cube.nc").unlink()
     ds.to_netcdf(root / "cube.nc")

@@ -145,6 +145,9 @@ GROUP = "points"
 OTHER = config["resources"]["other"]
 OTHER_THREADS = OTHER["threads"]
 OTHER_RESOURCES = {"mem_mb": OTHER["mem_mb"], "runtime": OTHER["runtime"]}
+# The merge waits for every point and the figures wait for it: it reads the point files with
+# two processes (Snakemake gives it fewer where --cores is 1)
+MERGE_THREADS = max(OTHER_THREADS, 2)
 
 
 wildcard_constraints:

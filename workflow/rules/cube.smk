@@ -17,11 +17,12 @@ rule merge:
     params:
         # the whole config, in its order (the cube's study_config): changing it remakes the cube
         config=STUDY_CONFIG_JSON,
-    threads: OTHER_THREADS
+    # its point files read by as many processes (nothing else runs while it does)
+    threads: MERGE_THREADS
     resources:
         **OTHER_RESOURCES,
     conda:
         "../envs/pglsolver.yaml"
     shell:
         "python -m pglsolver.cli.job merge --cube {output.cube:q} --points {output.points:q}"
-        " --log {log:q} <<'PGL_CONFIG'\n{params.config}\nPGL_CONFIG"
+        " --workers {threads} --log {log:q} <<'PGL_CONFIG'\n{params.config}\nPGL_CONFIG"
