@@ -20,8 +20,9 @@ from typing import Any, TypeVar
 T = TypeVar("T")
 R = TypeVar("R")
 
-#: below this many items per process a spawned interpreter (~1 s of imports) does not pay
-MIN_PER_WORKER = 200
+#: below this many items (files) per process a spawned interpreter (~1.5 s CPU of imports) does
+#: not pay: a 396-point study (632 files) merges in one process
+MIN_PER_WORKER = 500
 
 
 def map_chunks(

@@ -55,6 +55,10 @@ def run(args: argparse.Namespace) -> int:
     from pglsolver.study.jobs import merge_study
     from pglsolver.study.layout import POINTS_FILE, StudyLayout
 
+    if args.workers < 1:
+        from pglsolver.errors import ParameterError
+
+        raise ParameterError("--workers", args.workers, "must be at least 1")
     cfg = load_config(args.config)
     layout = StudyLayout.of(cfg)
     out = Path(args.output) if args.output else layout.cube
@@ -72,10 +76,6 @@ def run(args: argparse.Namespace) -> int:
         from pglsolver.errors import OutputPathError
 
         raise OutputPathError("points", str(pts), "is the cube's path too; give another file")
-    if args.workers < 1:
-        from pglsolver.errors import ParameterError
-
-        raise ParameterError("workers", args.workers, "must be at least 1")
     ds = merge_study(cfg, out, points_out=pts, drop_points=args.drop_points,
                      workers=args.workers)  # fmt: skip
     print(f"{out}: {ds.attrs['comment']}")

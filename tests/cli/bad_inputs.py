@@ -108,6 +108,8 @@ CASES: list[Case] = [
          ("merge", "{cfg}", "-o", "{run}", "--force"), "the merge's input"),
     Case("merge-out-over-cube", "-o naming another study's cube",
          ("merge", "{cfg}", "-o", "{cube2}"), "exists and is a result cube"),
+    Case("merge-no-workers", "no process to read the files",
+         ("merge", "{cfg}", "--workers", "0"), "--workers=0: must be at least 1"),
     Case("theory-out-over-cube", "-o naming a study's cube",
          ("theory", "--omega", "0:1:3", "-o", "{cube}"), "--force replaces it"),
     # --- pgl run

@@ -102,7 +102,7 @@ def _wall(profile: dict) -> str:
 def test_the_cost_is_the_committed_profiles():
     prof = ROOT / "benchmarks" / "study_profiles"
     new = json.loads((prof / "paper_b4_stationary.json").read_text())
-    old = json.loads((prof / "paper_b4_after.json").read_text())
+    old = json.loads((prof / "paper_b4_sparse.json").read_text())
     assert new["config"] == old["config"] == "config/paper_b4.yaml"
     walls = (_wall(new), _wall(old), new["wall_s"] / old["wall_s"])
     assert (
