@@ -65,13 +65,15 @@ DETERMINISTIC = ("pattern", "confidence", "status", "converged", "t_reached", "p
 
 def _expected(cfg: dict, comment: str) -> dict[str, int]:
     """What a job should ask SLURM for (TimelimitRaw, ReqMem in MB, ReqCPUS), from the rules its
-    comment names: a rule of resources.other, or a bundle of batches (each solves and labels its
-    points): the sum of their threads and memory, the longest one's runtime (Snakemake's group
-    job runs the bundle's batches side by side)."""
+    comment names: a rule of resources.other (the merge at least 2 CPUs), or a bundle of
+    batches (each solves and labels its points): the sum of their threads and memory, the
+    longest one's runtime (Snakemake's group job runs the bundle's batches side by side)."""
     other = cfg["resources"]["other"]
     batches = sorted({int(i) for i in re.findall(r"solve_batch_(\d+)", comment)})
-    if not batches:
-        return {"runtime": other["runtime"], "mem_mb": other["mem_mb"], "cpus": other["threads"]}
+    if not batches:  # the merge reads the point files with two processes (MERGE_THREADS)
+        merge = re.match(r"rule_merge(_wildcards|$)", comment)
+        cpus = max(other["threads"], 2) if merge else other["threads"]
+        return {"runtime": other["runtime"], "mem_mb": other["mem_mb"], "cpus": cpus}
     runs = [run_params(cfg, p) for p in grid(cfg).to_dict("records")]
     cut = balanced([run_seconds(r) for r in runs], cfg["resources"]["batch_size"])  # the workflow's
     batch = [[runs[i] for i in cut[b]] for b in batches]
