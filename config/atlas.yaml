@@ -1,4 +1,6 @@
-# The phase atlas: the numerical diagram of eq1 over (omega, gamma, b), from noise.
+# The phase atlas: the numerical diagram of eq1 over (omega, gamma, b), from two starts: noise
+# and two straight interfaces (as config/paper_b4.yaml; the interface start shows where straight
+# walls stay straight, line 7, and needs flat states: points with s <= 1 are not_applicable).
 #   snakemake --cores 2 --configfile config/atlas.yaml
 # (wall time, figures and what they show: docs/atlas.md)
 #
@@ -17,7 +19,6 @@
 # no stability limit), the cap t = 1000 (L/100)^2 (domains shrink by curvature; never below
 # 1000) or four growth times of the noise if longer, at most 2000. The rule's check at b = 0.5,
 # 1 and 8: docs/resolution.md.
-# The interface start is not run: it would double the cost (docs/atlas.md).
 study: atlas
 grid:
   omega: {start: 0.0, stop: 3.0, num: 16}
@@ -25,7 +26,7 @@ grid:
   b: [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0]
   q: [0.0]
   Phi: [0.0]
-  init: [noise]
+  init: [noise, interface]
   seed: [1]
 model:
   name: pgle
@@ -48,10 +49,10 @@ theory:
   omega_points: 601
   line7_points: 31
 cube:
-  # 2464 fields of 128 x 128 float32 x 2 = 0.32 GB before compression (gallery, explorer)
+  # 2 x 2464 fields of 128 x 128 float32 x 2 = 0.65 GB before compression (gallery, explorer)
   fields: true
 resources:
-  # 77 jobs: each pays a fresh Python, numba and pyFFTW once (~1.4 s), for ~40 s of solves
+  # 154 jobs: each pays a fresh Python, numba and pyFFTW once (~1.4 s), for ~40 s of solves
   batch_size: 32
   solve:
     threads: 1

@@ -20,8 +20,10 @@ except PackageNotFoundError:  # running from a source tree that was not installe
 #: waits while a shrinking minority phase would vanish before the cap; a continued sweep
 #: point gets the seeded noise (``perturb``). "4": an interface start's stop also waits for the
 #: walls' transverse modes (λ_max of eq16); a start that needs flat states where s ≤ 1 is
-#: recorded ``not_applicable`` instead of ``failed``.
-NUMERICS_VERSION = "4"
+#: recorded ``not_applicable`` instead of ``failed``. "5": the stop also waits for a stationary
+#: state: the coarsening measures' projected change to the cap within tolerance
+#: (:data:`pglsolver.analysis.convergence.STATIONARY_STOP`).
+NUMERICS_VERSION = "5"
 
 
 #: Lazy top-level names (PEP 562): ``import pglsolver`` stays light (a job imports only what

@@ -60,8 +60,8 @@ where the runs now last to the cap (~15 s at N = 128).
 (coef3: a wall moves with normal velocity σ_s κ towards its centre of curvature, λ = −σ_s k²), so
 above line 7 a label can hold over W while the state still changes: a closed domain's area
 falls at 2πσ_s whatever its size, and a minority domain of area A is gone after A/(2πσ_s).
-The stationary rule (:attr:`LabelStability.stationary`; not yet the studies' rule,
-:data:`STATIONARY_STOP`) therefore also bounds the change of the coarsening measures
+The stationary rule (:attr:`LabelStability.stationary`, the studies' rule since
+NUMERICS_VERSION 5, :data:`STATIONARY_STOP`) therefore also bounds the change of the coarsening measures
 :data:`RATE_FEATURES`
 (wall length, minority area, numbers of domains and spots, spot area): each one's rate, the
 least-squares slope over the window, times the horizon H = max(t_end − t, W) (the time left to
@@ -138,11 +138,11 @@ RATE_FEATURES: dict[str, str] = {
 COUNT_TOL = 0.5
 
 #: Whether the studies' label stop also requires a stationary state (:attr:`LabelStability.
-#: stationary`). Not yet: the committed studies were solved with the rule of NUMERICS_VERSION 4
-#: (label, features, minority area), and making this the rule (with NUMERICS_VERSION 5) re-solves
-#: every study; docs/numerics.md ("Stationary states") has the rule's validation. Either way the
-#: run file and the cube record the coarsening measures' rates and change ratio.
-STATIONARY_STOP = False
+#: stationary`): the rule since NUMERICS_VERSION 5; False gives the rule of version 4 (label,
+#: features, minority area extrapolated to the cap). docs/numerics.md ("Stationary states") has
+#: the rule's validation. Either way the run file and the cube record the coarsening measures'
+#: rates and change ratio.
+STATIONARY_STOP = True
 
 #: A run whose window W is longer than its cap t_end cannot settle (its window is never covered,
 #: so it ends provisional by rule): its classifications decide nothing and only record its label
