@@ -1,9 +1,10 @@
 """Stop-rule validation: does a point the label-stability stop calls settled keep its class?
 
 Points of every class where it occurs (super-oscillons, decorated interfaces, interfaces and
-flat states above line 7, labyrinths near line 7, stripes, mixed) are drawn from the committed
-tables of the atlas (docs/atlas/points.csv, b = 0.5, 1, 2, 8, and b = 4 where paper_b4 has too
-few) and of paper_b4 (docs/paper_b4/points.csv, b = 4, both starts); the interface start at
+flat states above line 7, labyrinths near line 7, stripes, mixed) are drawn from the tables
+the atlas and paper_b4 had under the rule of NUMERICS_VERSION 4 (docs/stop_rule/atlas_v4.csv,
+b = 0.5, 1, 2, 8, and b = 4 where paper_b4 has too few; docs/stop_rule/paper_b4_v4.csv, b = 4,
+both starts); the interface start at
 b ≠ 4, which no committed study ran, is drawn by region (above line 7, between lines 3 and 7,
 between lines 2 and 3). Each point runs with its study's numerics
 (:func:`pglsolver.study.config.solve_params`: the atlas's numerics rule, or paper_b4's) to its
@@ -98,11 +99,11 @@ def _spread(cands: list[dict], n: int, key) -> list[dict]:
 
 
 def _table_points() -> list[dict]:
-    """Every committed point with its lines and region."""
+    """Every point of the version-4 tables with its lines and region."""
     lines = _lines()
     pts = []
     for source in ("atlas", "paper_b4"):
-        for r in csv.DictReader((ROOT / "docs" / source / "points.csv").open()):
+        for r in csv.DictReader((ROOT / "docs" / "stop_rule" / f"{source}_v4.csv").open()):
             b = float(r.get("b", 4.0))
             if b not in B_VALUES or (source == "atlas" and r.get("init", "noise") != "noise"):
                 continue
@@ -537,9 +538,9 @@ def report_text(rows: list[dict], topology: dict[str, str] | None = None) -> str
         f"{len(rows)} points of docs/stop_rule/points.csv, {n_long} of them run to 4× the cap. "
         "`old`: the label-stability stop of NUMERICS_VERSION 4 (label, features and minority "
         "area); `new`: the current one, which also asks for stationary coarsening measures "
-        '(docs/numerics.md, "Stationary states"). The class is the one the committed study '
-        "table (docs/atlas/points.csv, docs/paper_b4/points.csv) has at the point; for the "
-        "interface start at b ≠ 4, which no committed table has, the region.",
+        '(docs/numerics.md, "Stationary states"). The class is the one the study tables of '
+        "version 4 (docs/stop_rule/atlas_v4.csv, paper_b4_v4.csv) have at the point; for the "
+        "interface start at b ≠ 4, which no such table has, the region.",
         "",
         "| rule | points | settled | changed class by the cap | long runs settled "
         "| changed class by 4× the cap | median stop t | time simulated to the stops |",

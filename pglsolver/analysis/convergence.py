@@ -61,8 +61,8 @@ where the runs now last to the cap (~15 s at N = 128).
 above line 7 a label can hold over W while the state still changes: a closed domain's area
 falls at 2πσ_s whatever its size, and a minority domain of area A is gone after A/(2πσ_s).
 The stationary rule (:attr:`LabelStability.stationary`, the studies' rule since
-NUMERICS_VERSION 5, :data:`STATIONARY_STOP`) therefore also bounds the change of the coarsening measures
-:data:`RATE_FEATURES`
+NUMERICS_VERSION 5, :data:`STATIONARY_STOP`) therefore also bounds the change of the
+coarsening measures :data:`RATE_FEATURES`
 (wall length, minority area, numbers of domains and spots, spot area): each one's rate, the
 least-squares slope over the window, times the horizon H = max(t_end − t, W) (the time left to
 the cap, and at least one more window) must stay within its tolerance — ``label_tol`` of its

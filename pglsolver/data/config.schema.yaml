@@ -200,14 +200,15 @@ properties:
     description: >-
       The label-stability stop (pglsolver.analysis.convergence): classify the field during each
       solve and stop once its label and deciding features stayed the same for a window of
-      W = max(label_window, label_window_factor / |sigma|), sigma the point's slowest linear rate;
-      t_end stays the cap, and a point that reaches it with its label still changing is
-      provisional. Changing these reruns the solves.
+      W = max(label_window, label_window_factor / |sigma|), sigma the point's slowest linear rate,
+      and its coarsening measures (wall length, minority area, domains, spots) would change by
+      less than their tolerance up to the cap; t_end stays the cap, and a point that reaches it
+      still changing is provisional. Changing these reruns the solves.
     type: object
     additionalProperties: false
     default: {}
     properties:
-      enabled: {type: boolean, default: false, description: "classify during the solves and stop on a settled label"}
+      enabled: {type: boolean, default: false, description: "classify during the solves and stop on a settled label and a stationary state"}
       label_every: {type: number, exclusiveMinimum: 0, default: 10.0, description: "time between in-run classifications (~50 ms each at N = 256)"}
       label_window: {type: number, exclusiveMinimum: 0, description: "least time the label must hold (the floor of W)"}
       label_window_factor: {type: number, exclusiveMinimum: 0, description: "W is at least this many linear time scales 1/|sigma| (a linear perturbation changes by e^factor over W)"}

@@ -1,5 +1,5 @@
 """config/paper_b4.yaml's measured cost is one number wherever the docs quote it: the committed
-profile of the from-empty run (benchmarks/study_profiles/paper_b4_after.json), its wall time,
+profile of the from-empty run (benchmarks/study_profiles/paper_b4_v5.json), its wall time,
 CPU, Σ solve and efficiency, and the batch size it ran with."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import yaml
 
 from tests.docs.test_quoted_numbers import ROOT, text
 
-PROFILE = json.loads((ROOT / "benchmarks/study_profiles/paper_b4_after.json").read_text())
+PROFILE = json.loads((ROOT / "benchmarks/study_profiles/paper_b4_v5.json").read_text())
 PAGE = " ".join(text("docs/paper_b4.md").split())
 
 
@@ -45,6 +45,6 @@ def test_the_batch_size_quoted_is_the_configs() -> None:
     size = config["resources"]["batch_size"]
     assert f"cap t = 1000, batches of {size} points." in PAGE
     jobs = int(re.search(r"solve-batch \((\d+) jobs\)", (ROOT / "benchmarks/study_profiles/"
-                                                          "paper_b4_after.md").read_text())[1])
+                                                          "paper_b4_v5.md").read_text())[1])
     assert jobs == -(-2046 // size)  # the profile ran with the config's batches
     assert f"per batch of {size}, {jobs} jobs)" in PAGE

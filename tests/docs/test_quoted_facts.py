@@ -24,11 +24,13 @@ from pglsolver.analysis.patterns import PATTERN_FLAGS
 from pglsolver.figures.style import PROVENANCE_KEYS, config_hash
 from pglsolver.io import STATUS_FLAGS
 from pglsolver.study.config import load_config
-from pglsolver.theory.lines import line1, line3, line7
+from pglsolver.theory.lines import line1, line3
 from tests.docs.test_quoted_numbers import ROOT, text
 
 POINTS = pd.read_csv(ROOT / "docs/default/points.csv")
 BOUNDS = pd.read_csv(ROOT / "docs/default/boundaries.csv")
+#: Line 7 at each ω of the default study, from its theory file (the line its picture draws).
+LINE7 = pd.read_csv(ROOT / "docs/default/lines.csv").set_index("omega")["line7"]
 
 #: Committed pictures made before pictures were stamped, each with what redraws it. Keep this
 #: short: a picture leaves it when it is redrawn (and then must stay current).
@@ -108,16 +110,22 @@ def _lines(omega: float) -> dict[int, float]:
 
 
 def test_default_counts_and_provisional_points() -> None:
-    """112 points, 6 provisional (5 %), all within 0.1 of line 1 or line 3; two mixed cells."""
+    """112 points, 7 provisional (6 %): six within 0.05 of line 1 or line 3, one interface 0.31
+    above line 7 (a shrinking domain); two mixed cells."""
     readme = text("docs/default.md")
     cfg = load_config(str(ROOT / "config" / "config.yaml"))
     assert len(POINTS) == 8 * 14 == cfg["grid"]["omega"]["num"] * cfg["grid"]["gamma"]["num"]
     prov = POINTS[POINTS.status == "provisional"]
     share = round(100 * len(prov) / len(POINTS))
     assert f"{len(prov)} of the {len(POINTS)} points ({share} %) are provisional" in readme
-    for _, p in prov.iterrows():
-        ln = _lines(p.omega)
-        assert min(abs(p.gamma - ln[1]), abs(p.gamma - ln[3])) < 0.1, (p.omega, p.gamma)
+    near = [min(abs(p.gamma - _lines(p.omega)[1]), abs(p.gamma - _lines(p.omega)[3])) < 0.05
+            for _, p in prov.iterrows()]  # fmt: skip
+    assert sum(near) == 6
+    assert "six within 0.05 of line 1 or line 3" in readme
+    (far,) = [p for (_, p), n in zip(prov.iterrows(), near, strict=True) if not n]
+    above7 = far.gamma - LINE7[far.omega]
+    assert far.pattern == "interface"
+    assert f"one interface {above7:.2f} above line 7 whose domain was still shrinking" in readme
     mixed = POINTS[POINTS.pattern == "mixed"]
     assert sorted(zip(mixed.omega, mixed.gamma, strict=True)) == [(1.75, 1.5), (1.75, 2.3)]
     assert "`mixed` at ω = 1.75 (γ = 1.5)" in readme
@@ -144,16 +152,39 @@ def test_default_below_and_just_above_line_1() -> None:
 
 def test_default_stripes_to_labyrinth_above_line_6() -> None:
     """The stripes -> labyrinth change at ω = 1, 1.25, 1.5, 2: 0.006–0.094 above line 6; at
-    ω = 0.5, 0.75 the labyrinth cell lies just above line 7."""
+    ω = 0.5, 0.75 the cell just above line 7 is an interface and a labyrinth."""
     sl = BOUNDS[(BOUNDS.class_lo == "stripes") & (BOUNDS.class_hi == "labyrinth")]
     six = sl[sl.line == 6]
     assert sorted(six.omega) == [1.0, 1.25, 1.5, 2.0]
     above = -six.distance  # distance = line - midpoint
     assert (above > 0).all()
     assert f"lies {above.min():.1g}–{above.max():.2g} above line 6" in text("docs/default.md")
-    lab = POINTS[(POINTS.pattern == "labyrinth") & POINTS.omega.isin([0.5, 0.75])]
-    for _, p in lab.iterrows():
-        assert 0 < p.gamma - float(line7(np.array([p.omega]), 4.0)[0]) < 0.2
+    for omega, name in ((0.5, "an interface"), (0.75, "a labyrinth")):
+        col = POINTS[np.isclose(POINTS.omega, omega)]
+        first = col[col.gamma > LINE7[omega]].sort_values("gamma").iloc[0]
+        assert first.pattern == name.split()[1]
+        d = first.gamma - LINE7[omega]
+        assert f"{name} at ω = {omega:g} ({d:.2f} above" in text("docs/default.md")
+
+
+def test_default_above_line_7() -> None:
+    """Super-oscillons at ω ≥ 1.25 and 0.19–0.39 above line 7; one decorated interface, at
+    ω = 1, γ = 1.9, settled at t = 350 of the cap 400; otherwise flat and interfaces."""
+    doc = " ".join(text("docs/default.md").split())
+    pts = POINTS.copy()
+    pts["above7"] = pts.gamma - LINE7[pts.omega].to_numpy()
+    up = pts[pts.above7 > 0]
+    so = up[up.pattern == "super_oscillons"]
+    assert so.omega.min() == 1.25
+    assert f"at ω ≥ 1.25, {so.above7.min():.2f}–{so.above7.max():.2f} above line 7" in doc
+    (dec,) = [p for _, p in up.iterrows() if p.pattern == "decorated_interface"]
+    assert (dec.omega, dec.gamma, dec.status, dec.t_reached) == (1.0, 1.9, "ok", 350.0)
+    assert f"(ω = 1, γ = 1.9, {dec.above7:.2f} above line 7)" in doc
+    assert "it settled at t = 350, stationary up to the cap" in doc
+    others = set(up.pattern) - {"super_oscillons", "decorated_interface"}
+    assert others == {"flat", "interface", "labyrinth"}
+    lab = up[up.pattern == "labyrinth"]
+    assert f"Labyrinths reach up to {lab.above7.max():.2f} above line 7" in doc
 
 
 # --- paper_b4: the boundaries quoted from docs/paper_b4/boundaries.csv ------------------------

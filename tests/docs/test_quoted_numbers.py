@@ -89,7 +89,7 @@ def phrases() -> list[tuple[str, str]]:
          "{tol}".format(**d)),
         ("docs/workflow.md", "ω ∈ [{omin}, {omax}] and γ ∈ [{gmin}, {gmax}] in steps of 0.1 "
          "({no} × {ng} = {n} points), L = {L}, N = {N}, {stepper} dt = {dt}, to a settled label "
-         "or t = {t_end}".format(n=p["no"] * p["ng"], **p)),
+         "and a stationary state or t = {t_end}".format(n=p["no"] * p["ng"], **p)),
         ("docs/workflow.md", f"both starts at ≈ {cpu} CPU hours"),
         ("docs/workflow.md", f"one start's {p['no'] * p['ng']} points, each run to its cap, at "
          f"≈ {one} CPU hours"),

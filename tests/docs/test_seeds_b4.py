@@ -110,16 +110,26 @@ def test_super_oscillon_edges_and_the_saddle_node(cells):
     np.testing.assert_allclose(want, [0.22, 0.25, 0.27, 0.30], atol=0.005)
 
 
+def _seed_one_against(table: str, points: pd.DataFrame) -> pd.DataFrame:
+    """Seed 1 of the strip (at the cap) joined with a paper_b4 table's noise start (at its stop)
+    at the 32 points both have."""
+    pb4 = pd.read_csv(ROOT / "docs" / table)
+    pb4 = pb4[pb4.init == "noise"]
+    both = points[points.seed == 1].merge(pb4, on=["omega", "gamma"], suffixes=("_cap", "_stop"))
+    assert len(both) == 32
+    return both
+
+
 def test_seed_one_against_paper_b4_at_its_stop(points):
     """Seed 1 of the strip at the cap against paper_b4's noise start at the same 32 points
-    (labels at the stop): the 7 that differ, as the page lists them."""
-    pb4 = pd.read_csv(ROOT / "docs" / "paper_b4" / "points.csv")
-    pb4 = pb4[pb4.init == "noise"]
-    one = points[points.seed == 1]
-    both = one.merge(pb4, on=["omega", "gamma"], suffixes=("_cap", "_stop"))
-    assert len(both) == 32
+    (labels at the stop): all the same under the stationary stop; the 7 that the label-only
+    stop of NUMERICS_VERSION 4 made differ, as the page lists them."""
+    both = _seed_one_against("paper_b4/points.csv", points)
+    assert (both.pattern_cap == both.pattern_stop).all()
+    assert "All 32 have the same class." in TEXT
+    both = _seed_one_against("stop_rule/paper_b4_v4.csv", points)
     diff = both[both.pattern_cap != both.pattern_stop]
-    assert "7 of the 32 differ" in TEXT
+    assert "differed at 7 of the 32" in TEXT
     assert len(diff) == 7
     pairs = sorted(zip(diff.pattern_stop, diff.pattern_cap, strict=True))
     want = [("labyrinth", "super_oscillons")] * 3 + [("super_oscillons", "interface")] * 2

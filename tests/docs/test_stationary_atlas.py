@@ -1,6 +1,7 @@
-"""docs/numerics.md and docs/atlas.md on what the stationary rule changes in the atlas: their
-numbers against the committed points of that run (docs/stop_rule/atlas_stationary.csv), of the
-committed atlas (docs/atlas/points.csv, lines.csv) and its profile (benchmarks/study_profiles)."""
+"""docs/numerics.md and docs/atlas.md on what the stationary rule changed in the atlas's noise
+start: their numbers against the committed atlas (docs/atlas/points.csv, lines.csv), the classes
+of the rule of NUMERICS_VERSION 4 (docs/stop_rule/atlas_v4.csv) and the profile of the noise
+start's run (benchmarks/study_profiles)."""
 
 from __future__ import annotations
 

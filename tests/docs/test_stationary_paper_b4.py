@@ -1,7 +1,7 @@
-"""docs/numerics.md on what the stationary rule changes in paper_b4: its numbers against the
-committed points of that run (docs/stop_rule/paper_b4_stationary.csv) and of the committed
-study (docs/paper_b4/points.csv, lines.csv), and its cost against the same day's run of the
-current rule (benchmarks/study_profiles)."""
+"""docs/numerics.md on what the stationary rule changed in paper_b4: its numbers against the
+committed study (docs/paper_b4/points.csv, lines.csv) and the classes of the rule of
+NUMERICS_VERSION 4 (docs/stop_rule/paper_b4_v4.csv), and its cost against the same day's run
+of that rule (benchmarks/study_profiles)."""
 
 from __future__ import annotations
 
@@ -16,12 +16,15 @@ TEXT = " ".join((ROOT / "docs" / "numerics.md").read_text().split())
 
 
 def stationary_join(study: str, keys: list[str], n: int) -> pd.DataFrame:
-    """docs/<study>/points.csv (``_old``) joined on ``keys`` with the stationary rule's
-    docs/stop_rule/<study>_stationary.csv (``_new``), both of ``n`` points, and with line 7 of
-    docs/<study>/lines.csv (``above7`` = γ − line 7); the points not applicable or failed
+    """The classes of the rule of NUMERICS_VERSION 4, docs/stop_rule/<study>_v4.csv (``_old``),
+    joined on ``keys`` with the committed study's, docs/<study>/points.csv (``_new``, the
+    stationary rule; only the starts the old table has), both of ``n`` points, and with line 7
+    of docs/<study>/lines.csv (``above7`` = γ − line 7); the points not applicable or failed
     left out."""
-    old = pd.read_csv(ROOT / "docs" / study / "points.csv")
-    new = pd.read_csv(ROOT / "docs" / "stop_rule" / f"{study}_stationary.csv")
+    old = pd.read_csv(ROOT / "docs" / "stop_rule" / f"{study}_v4.csv")
+    new = pd.read_csv(ROOT / "docs" / study / "points.csv")
+    if "init" in new.columns and "init" not in old.columns:
+        new = new[new.init == "noise"].drop(columns="init")
     m = old.merge(new, on=keys, suffixes=("_old", "_new"))
     assert len(m) == len(old) == len(new) == n
     lines = pd.read_csv(ROOT / "docs" / study / "lines.csv")
@@ -106,7 +109,7 @@ def test_the_cost_is_the_committed_profiles():
     assert new["config"] == old["config"] == "config/paper_b4.yaml"
     walls = (_wall(new), _wall(old), new["wall_s"] / old["wall_s"])
     assert (
-        "The study took {} on 2 cores against {} with this code's rule on the same day "
+        "The study took {} on 2 cores against {} with the rule of version 4 on the same day "
         "({:.2f}×;".format(*walls)
         in TEXT
     )
