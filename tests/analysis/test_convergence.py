@@ -300,21 +300,23 @@ def test_shrinking_disk_is_provisional_and_records_the_curvature_rate(monkeypatc
     """A disk of psi- (radius 12) in psi+ above line 7 (omega = 1, gamma = 2.1, b = 4,
     sigma_s = 0.45, coef3): its area falls at 2 pi sigma_s whatever its radius (normal velocity
     sigma_s kappa), so its area fraction at -2 pi sigma_s / (Lx Ly). Its label holds over the
-    window; under the stationary rule the run to t = 100 is provisional (the disk, gone by
-    t ~ 160, still shrinks at the cap); both rules record that rate within 5 %; the studies'
-    rule (NUMERICS_VERSION 4) stops it at t <= 60 as an interface."""
+    window; under the stationary rule (the studies' since NUMERICS_VERSION 5) the run to
+    t = 100 is provisional (the disk, gone by t ~ 160, still shrinks at the cap); both rules
+    record that rate within 5 %; the label-only rule of NUMERICS_VERSION 4 stops it at t <= 60
+    as an interface."""
     from pglsolver.theory.interface_profile import interface_fd
     from pglsolver.theory.interface_stability import surface_tension
 
     p = dict(omega=1.0, gamma=2.1, b=4.0, L=50.0, N=64, dt=0.1, stepper="split", init="spot",
              radius=12.0, noise=0.0, seed=1, t_end=100.0, label_every=5.0)  # fmt: skip
     sigma_s = surface_tension(interface_fd(1.0, 2.1, 4.0))
+    assert LabelStability.stationary  # the studies' rule
+    ds = _run(p)
+    monkeypatch.setattr(LabelStability, "stationary", False)
     old = _run(p)
     assert old.attrs["status"] == "ok"
     assert old.attrs["label_last"] == "interface"
     assert old.attrs["t_reached"] <= 60.0
-    monkeypatch.setattr(LabelStability, "stationary", True)
-    ds = _run(p)
     assert ds.attrs["status"] == "provisional"
     assert (ds["label_pattern"].values[2:] == PATTERN_FLAGS["interface"]).all()
     for d in (ds, old):
