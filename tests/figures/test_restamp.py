@@ -52,3 +52,24 @@ def test_a_study_s_picture_or_another_version_is_refused(tmp_path, capsys, meta,
     assert restamp.main([str(png), "--from", "0", "--reason", "x"]) == 2
     assert word in capsys.readouterr().err
     assert png.read_bytes() == before
+
+
+def _hash(study: str) -> str:
+    from pglsolver.figures.style import config_hash
+    from pglsolver.study.config import load_config
+
+    return config_hash(load_config(str(ROOT / "config" / f"{study}.yaml")))
+
+
+@pytest.mark.parametrize(("study", "ok"), [("drift", True), ("paper_b4", False)])
+def test_label_stop_only_takes_a_study_that_runs_without_it(tmp_path, study, ok):
+    """config/drift.yaml has no label-stability stop, config/paper_b4.yaml has: under
+    ``--label-stop-only`` the first's picture is carried over, the second's refused; a picture
+    of another config of the first is refused too."""
+    png = tmp_path / "p.png"
+    _picture(png, study=study, numerics_version="0", config_hash=_hash(study))
+    argv = [str(png), "--from", "0", "--label-stop-only", "--reason", "x"]
+    assert restamp.main(argv) == (0 if ok else 2)
+    assert (Image.open(png).info["numerics_version"] == NUMERICS_VERSION) == ok
+    _picture(png, study=study, numerics_version="0", config_hash="another")
+    assert restamp.main(argv) == 2
