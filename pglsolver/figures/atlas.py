@@ -163,14 +163,21 @@ def boundary_shift_figure(
     table: pd.DataFrame,
     theory: Mapping[float, xr.Dataset],
     out: str | os.PathLike,
+    init: str = "noise",
     *,
     dpi: int = 150,
 ) -> Path:
     """One panel per family of :data:`FAMILIES` on the (ω, γ) plane: per b, the family's first
-    boundaries (:func:`boundary_families`) as error bars gamma_lo–gamma_hi with a marker at the
-    midpoint (○ enter, ▽ leave), and its lines from ``theory[b]`` in the same colour (first
-    solid, second dashed). Saved atomically to ``out``; returns its path."""
+    boundaries (:func:`boundary_families`) of start ``init`` (where the table has several) as
+    error bars gamma_lo–gamma_hi with a marker at the midpoint (○ enter, ▽ leave), and its
+    lines from ``theory[b]`` in the same colour (first solid, second dashed). Saved atomically
+    to ``out``; returns its path."""
     fam = boundary_families(table, theory)
+    starts = sorted(set(fam["init"])) if "init" in fam else []
+    if len(starts) > 1:
+        if init not in starts:
+            raise ValueError(f"init={init!r}: not in the boundary table ({starts})")
+        fam = fam[fam["init"] == init]
     bs = np.unique(fam["b"].to_numpy(float))
     colors = _b_colors(bs) if bs.size else {}
     fig, axs = plt.subplots(2, 2, figsize=(11.5, 8.4), sharex=True, sharey=True,
@@ -200,7 +207,8 @@ def boundary_shift_figure(
                 for ls, w in (("-", "first"), ("--", "second"))]  # fmt: skip
     handles.append(plt.Line2D([], [], color="0.3", marker="v", ls="", label="leave (super-osc.)"))
     fig.legend(handles=handles, loc="outside right center", fontsize="small")
-    fig.suptitle("Class boundaries against the theory lines, by dispersion ratio b")
+    title = "Class boundaries against the theory lines, by dispersion ratio b"
+    fig.suptitle(title + (f", init = {init}" if len(starts) > 1 else ""))
     save(fig, out, dpi, provenance())
     return Path(out)
 

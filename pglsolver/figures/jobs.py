@@ -85,10 +85,10 @@ def plot_atlas_files(
     if lines is None:  # computed as the boundary table computes them
         lines = _computed_lines(ds)
     table = pd.read_csv(boundaries) if boundaries else boundary_table(ds, lines)
-    atlas.boundary_shift_figure(table, lines, shift_png, dpi=dpi)
-    write_text_atomic(atlas.boundary_families(table, lines).to_csv(index=False), families_csv)
     inits = [str(v) for v in ds["init"].values] if "init" in ds.dims else ["noise"]
     init = "noise" if "noise" in inits else inits[0]
+    atlas.boundary_shift_figure(table, lines, shift_png, init, dpi=dpi)
+    write_text_atomic(atlas.boundary_families(table, lines).to_csv(index=False), families_csv)
     atlas.collapse_figure(ds, collapse_png, init=init, dpi=dpi)
     theory_vars = atlas.collapse_overlap(ds, init=init)
     plain = atlas.collapse_overlap(ds, init=init, coordinates=atlas.plain_coordinates)

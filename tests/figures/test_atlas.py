@@ -131,6 +131,24 @@ def test_shift_figure_draws_the_tables_boundaries(tmp_path, theory, monkeypatch)
     assert {c.get_label() for c in so.containers} == {"b = 4", "b = 4 (leave)"}
 
 
+def test_shift_figure_draws_one_start_of_a_table_of_two(tmp_path, theory, monkeypatch):
+    """A table of both starts: the figure draws the asked start's boundaries only (the
+    interface start's onset bars, shifted by 0.5 here, are not drawn), says which start, and
+    refuses a start the table does not have."""
+    two = pd.concat([table(), table().assign(init="interface", gamma_lo=lambda d: d.gamma_lo + .5,
+                                             gamma_hi=lambda d: d.gamma_hi + .5)])  # fmt: skip
+    figs = capture(monkeypatch)
+    boundary_shift_figure(two, theory, tmp_path / "shift.png", "noise", dpi=40)
+    (fig,) = figs
+    onset = fig.axes[list(FAMILIES).index("onset")]
+    (bars,) = [c for c in onset.containers if c.get_label() == "b = 4"]
+    rows = {k[1]: v for k, v in EXPECTED.items() if k[0] == 4.0 and k[2] == "onset"}
+    np.testing.assert_allclose(np.array(bars[2][0].get_segments())[:, :, 1], list(rows.values()))
+    assert fig.get_suptitle().endswith("init = noise")
+    with pytest.raises(ValueError, match="init='seeds'"):
+        boundary_shift_figure(two, theory, tmp_path / "x.png", "seeds", dpi=40)
+
+
 def test_theory_coordinates_signed_s():
     om = np.array([0.5, 2.0, 1.0, 3.0])
     ga = np.array([1.3, 1.0, 1.0, 2.0])
