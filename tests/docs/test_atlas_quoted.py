@@ -1,5 +1,6 @@
 """docs/atlas.md's counts, distances and agreements are those of the committed atlas tables
-(docs/atlas/points.csv, atlas_boundaries.csv, atlas_collapse.csv), and its wall time is the one
+(docs/atlas/points.csv, atlas_boundaries.csv, atlas_collapse.csv: the noise start's where the
+page speaks of it, the interface start's in its own section), and its wall time is the one
 quoted elsewhere."""
 
 from __future__ import annotations
@@ -13,8 +14,11 @@ import pandas as pd
 from tests.docs.test_quoted_numbers import ROOT, text
 
 DOC = " ".join(text("docs/atlas.md").split())
-POINTS = pd.read_csv(ROOT / "docs/atlas/points.csv")
+ALL = pd.read_csv(ROOT / "docs/atlas/points.csv")
+POINTS = ALL[ALL.init == "noise"]
+INTERFACE = ALL[(ALL.init == "interface") & (ALL.status != "not_applicable")]
 FAMILIES = pd.read_csv(ROOT / "docs/atlas/atlas_boundaries.csv")
+FAMILIES = FAMILIES[FAMILIES.init == "noise"]
 PAIRS = pd.read_csv(ROOT / "docs/atlas/atlas_collapse.csv")
 B = sorted(POINTS["b"].unique())
 
@@ -50,12 +54,12 @@ def test_class_counts_per_plane() -> None:
     so = ", ".join(str(_count(b, "super_oscillons")) for b in B)
     assert f"Their count by b, from b = {B[0]:g} to {B[-1]:g}: {so}." in DOC
     for b in B:
-        sub = POINTS[POINTS.b == b]
         row = f"| b = {b:g} | "
         assert row in DOC
         tail = DOC.split(row, 1)[1].split("|")
-        assert float(tail[3]) == np.median(sub.t_reached)
-        assert int(tail[4]) == int((sub.status == "provisional").sum())
+        for k, sub in ((2, POINTS[POINTS.b == b]), (4, INTERFACE[INTERFACE.b == b])):
+            assert float(tail[k]) == np.median(sub.t_reached), (b, k)
+            assert int(tail[k + 1]) == int((sub.status == "provisional").sum()), (b, k)
 
 
 def test_line_1_holds_at_every_b() -> None:
@@ -108,7 +112,7 @@ def test_atlas_time_agrees_wherever_quoted() -> None:
     efficiency is its committed profile's."""
     measured = re.search(r"\*\*All seven planes from empty: (\d+ min \d+ s) wall", DOC).group(1)
     assert f"| {measured} (" in " ".join(text("README.md").split())
-    prof = json.loads((ROOT / "benchmarks/study_profiles/atlas_after.json").read_text())
+    prof = json.loads((ROOT / "benchmarks/study_profiles/atlas_v5.json").read_text())
     minutes, seconds = divmod(round(prof["wall_s"]), 60)
     assert measured == f"{minutes} min {seconds} s"
     assert f"{prof['efficiency']:.2f} of the two cores' time goes to solving" in DOC
@@ -143,3 +147,40 @@ def test_rule_check_table_is_the_committed_results() -> None:
                     f"b = {b:g}, ({k[0]:g}, {k[1]:g})" in doc
                 ), (b, k)
     assert f"**{agreed} of {total} labels agree.**" in doc
+
+
+def test_interface_start_by_region() -> None:
+    """The interface start's table (per b: above line 7 or where it does not exist, between lines
+    3 and 7, straight but provisional there, stripes between lines 2 and 3), the settle times
+    above line 7, and the band at b = 1 and 0.5, from docs/atlas/points.csv and lines.csv."""
+    lines = pd.read_csv(ROOT / "docs/atlas/lines.csv")
+    m = INTERFACE.merge(lines, on=["b", "omega"])
+    meds = []
+    for b in B:
+        g = m[m.b == b]
+        up = g[(g.gamma > g.line7) | g.line7.isna()]
+        mid = g[(g.gamma > g.line3) & (g.gamma <= g.line7)]
+        low = g[(g.gamma >= g.line2) & (g.gamma <= g.line3)]
+        assert len(up) + len(mid) + len(low) == len(g)
+        still = int(((mid.pattern == "interface") & (mid.status == "provisional")).sum())
+        row = (f"| {b:g} | {(up.pattern == 'interface').sum()} of {len(up)} | {len(mid)} | "
+               f"{still} | {(low.pattern == 'stripes').sum()} of {len(low)} |")  # fmt: skip
+        assert row in DOC, row
+        assert set(up.pattern) == {"interface"}
+        meds.append(up.t_reached.median())
+    assert f"settled by t = {min(meds):g}–{max(meds):g} (median per plane)" in DOC
+    assert len(ALL[ALL.status == "not_applicable"]) == 672
+    assert "672 of them not applicable" in DOC
+    band = m[(m.b == 1.0) & (m.gamma > m.line3) & (m.gamma <= m.line7)].sort_values("omega")
+    straight = band[band.pattern == "interface"]
+    assert (straight.status == "provisional").all()
+    assert list(straight.omega) == [1.8, 2.0, 2.2, 2.4]
+    assert list(band[band.pattern == "decorated_interface"].omega) == [2.6, 2.8]
+    assert list(band[band.pattern == "stripes"].omega) == [3.0]
+    below = (straight.line7 - straight.gamma)
+    assert f"({below.min():.2f}–{below.max():.2f} below line 7)" in DOC
+    half = m[(m.b == 0.5) & (m.gamma > m.line3) & (m.gamma <= m.line7)]
+    assert len(half) == 3
+    assert set(half.pattern) == {"interface"}
+    assert (half.status == "ok").all()
+    assert f"settled at t = {half.t_reached.min():g}–{half.t_reached.max():g})" in DOC
