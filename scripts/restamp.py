@@ -31,7 +31,7 @@ from pglsolver.io import atomic_path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _without_label_stop(png: Path, meta: dict[str, str]) -> bool:
+def _without_label_stop(meta: dict[str, str]) -> bool:
     """Whether a study's picture is of its shipped config, and that config has no label stop."""
     from pglsolver.figures.style import config_hash
     from pglsolver.study.config import load_config
@@ -50,7 +50,7 @@ def restamp(png: Path, old: str, reason: str, label_stop_only: bool = False) -> 
     without the label-stability stop)."""
     img = Image.open(png)
     meta = {k: v for k, v in img.info.items() if isinstance(v, str)}
-    if meta.get("study") != "none" and not (label_stop_only and _without_label_stop(png, meta)):
+    if meta.get("study") != "none" and not (label_stop_only and _without_label_stop(meta)):
         raise ValueError(
             f"{png}: study={meta.get('study')!r}: redraw a study's picture from its run"
         )
